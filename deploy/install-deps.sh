@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Installs every Debian package adcs-hil uses. Idempotent: quiet and quick when all is there.
+# Usage: deploy/install-deps.sh        (as root, or with sudo available)
+set -euo pipefail
+
+readonly PACKAGES=(
+  # build
+  cmake g++ make pkg-config git
+  # libraries
+  libeigen3-dev libspdlog-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libnlopt-cxx-dev libnlopt-dev
+  # DDS
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+  # CAN, kernel for vcan where the host has none
+  can-utils user-mode-linux kmod iproute2
+  # sanitizers and fuzzing
+  clang libclang-rt-14-dev
+  # reports and measurement
+  gnuplot-nox rt-tests stress-ng
+)
+
+missing=()
+for pkg in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$pkg")
+  fi
+done
+[[ ${#missing[@]} -eq 0 ]] && exit 0
+
+SUDO=""
+if [[ $(id -u) -ne 0 ]]; then
+  command -v sudo >/dev/null || { echo "install-deps: need root or sudo to install: ${missing[*]}" >&2; exit 1; }
+  SUDO="sudo"
+fi
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+echo "install-deps: done"
