@@ -1,0 +1,10 @@
+# adcs_dds: Fast DDS set-up shared by every rig process: the QoS file, one RAII participant,
+# typed writers/readers with counting listeners, a lock-free latest-sample slot, and the
+# validation of incoming samples.
+if(NOT ADCS_BUILD_RIG)
+  return()
+endif()
+add_library(adcs_dds STATIC src/qos_file.cpp src/participant.cpp src/sample_check.cpp)
+target_include_directories(adcs_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(adcs_dds PUBLIC adcs_idl adcs_rt adcs_common spdlog::spdlog fastrtps
+                      PRIVATE adcs_warnings)

@@ -1,0 +1,149 @@
+#pragma once
+/// @file
+/// Typed writer and reader with small counting listeners (matches, deadline misses,
+/// liveliness). The reader's listener thread takes each sample and hands it to a callback
+/// that validates it and writes it into a LatestSlot; it never blocks the RT loop.
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <thread>
+
+#include "adcs/dds/participant.h"
+#include "adcs/rt/clock.h"
+
+namespace adcs::dds {
+
+/// A writer of the generated type PubSubT::type.
+template <typename PubSubT>
+class Writer {
+ public:
+  using Sample = typename PubSubT::type;
+
+  Writer(Participant& participant, const std::string& topic, const std::string& profile)
+      : participant_(participant),
+        writer_(participant.CreateWriter(fdds::TypeSupport(new PubSubT()), topic, profile,
+                                         &listener_)) {}
+  ~Writer() { participant_.DeleteWriter(writer_); }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  /// Publishes one sample; false when Fast DDS refused it (counted).
+  bool Write(Sample& sample) noexcept {
+    if (writer_->write(&sample)) return true;
+    failed_writes_.fetch_add(1, std::memory_order_relaxed);
+    return false;
+  }
+
+  int matched() const noexcept { return listener_.matched.load(std::memory_order_relaxed); }
+  std::uint64_t offered_deadline_misses() const noexcept {
+    return listener_.deadline_misses.load(std::memory_order_relaxed);
+  }
+  std::uint64_t failed_writes() const noexcept {
+    return failed_writes_.load(std::memory_order_relaxed);
+  }
+  /// Polls until at least `count` readers matched or the timeout passes (setup only).
+  bool WaitForMatch(int count, std::chrono::milliseconds timeout) const {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (matched() < count) {
+      if (std::chrono::steady_clock::now() > end) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return true;
+  }
+  /// The offered deadline from the profile [ns].
+  std::int64_t deadline_ns() const {
+    const auto& d = writer_->get_qos().deadline().period;
+    return static_cast<std::int64_t>(d.seconds) * rt::kNsPerSecond + d.nanosec;
+  }
+
+ private:
+  struct Listener : fdds::DataWriterListener {
+    void on_publication_matched(fdds::DataWriter*,
+                                const fdds::PublicationMatchedStatus& info) override {
+      matched.store(info.current_count, std::memory_order_relaxed);
+    }
+    void on_offered_deadline_missed(fdds::DataWriter*,
+                                    const fdds::OfferedDeadlineMissedStatus&) override {
+      deadline_misses.fetch_add(1, std::memory_order_relaxed);
+    }
+    std::atomic<int> matched{0};
+    std::atomic<std::uint64_t> deadline_misses{0};
+  };
+
+  Participant& participant_;
+  Listener listener_;
+  fdds::DataWriter* writer_;
+  std::atomic<std::uint64_t> failed_writes_{0};
+};
+
+/// A reader of PubSubT::type. on_sample runs on a Fast DDS listener thread for each valid
+/// sample, with the local CLOCK_MONOTONIC receive time [ns].
+template <typename PubSubT>
+class Reader {
+ public:
+  using Sample = typename PubSubT::type;
+  using OnSample =
+      std::function<void(const Sample&, const fdds::SampleInfo&, std::int64_t rx_mono_ns)>;
+
+  Reader(Participant& participant, const std::string& topic, const std::string& profile,
+         OnSample on_sample)
+      : participant_(participant), listener_(std::move(on_sample)) {
+    reader_ = participant.CreateReader(fdds::TypeSupport(new PubSubT()), topic, profile,
+                                       &listener_);
+  }
+  ~Reader() { participant_.DeleteReader(reader_); }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  int matched() const noexcept { return listener_.matched.load(std::memory_order_relaxed); }
+  /// Requested-deadline misses reported by Fast DDS so far.
+  std::uint64_t deadline_misses() const noexcept {
+    return listener_.deadline_misses.load(std::memory_order_relaxed);
+  }
+  /// Writers currently alive (liveliness).
+  int alive_writers() const noexcept { return listener_.alive.load(std::memory_order_relaxed); }
+  /// The requested deadline from the profile [ns]: data older than this is stale.
+  std::int64_t deadline_ns() const {
+    const auto& d = reader_->get_qos().deadline().period;
+    return static_cast<std::int64_t>(d.seconds) * rt::kNsPerSecond + d.nanosec;
+  }
+
+ private:
+  struct Listener : fdds::DataReaderListener {
+    explicit Listener(OnSample callback) : on_sample(std::move(callback)) {}
+    void on_data_available(fdds::DataReader* reader) override {
+      fdds::SampleInfo info;
+      while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+        if (info.valid_data && info.instance_state == fdds::ALIVE_INSTANCE_STATE) {
+          on_sample(sample, info, rt::NowNs());
+        }
+      }
+    }
+    void on_subscription_matched(fdds::DataReader*,
+                                 const fdds::SubscriptionMatchedStatus& status) override {
+      matched.store(status.current_count, std::memory_order_relaxed);
+    }
+    void on_requested_deadline_missed(fdds::DataReader*,
+                                      const fdds::RequestedDeadlineMissedStatus&) override {
+      deadline_misses.fetch_add(1, std::memory_order_relaxed);
+    }
+    void on_liveliness_changed(fdds::DataReader*,
+                               const fdds::LivelinessChangedStatus& status) override {
+      alive.store(status.alive_count, std::memory_order_relaxed);
+    }
+    OnSample on_sample;
+    Sample sample;
+    std::atomic<int> matched{0};
+    std::atomic<std::uint64_t> deadline_misses{0};
+    std::atomic<int> alive{0};
+  };
+
+  Participant& participant_;
+  Listener listener_;
+  fdds::DataReader* reader_{nullptr};
+};
+
+}  // namespace adcs::dds

@@ -1,0 +1,69 @@
+#pragma once
+/// @file
+/// One RAII owner of a process's Fast DDS entities (Fast DDS HelloWorld shape): participant →
+/// publisher/subscriber → topics → writers/readers, each null-checked, deleted in reverse, and
+/// delete_contained_entities() before the participant itself. Create it on a non-RT thread:
+/// Fast DDS threads inherit the scheduling policy of the thread that creates the participant.
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <cstdint>
+#include <map>
+#include <string>
+
+namespace adcs::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+/// Where a participant lives and which profiles it uses.
+struct ParticipantOptions {
+  /// DDS domain id 0..232 (tests use distinct ids to stay apart).
+  std::uint32_t domain_id{0};
+  /// Participant profile of the loaded QoS file: the transport (adcs_udp_loopback, adcs_shm,
+  /// adcs_udp).
+  std::string profile{"adcs_udp_loopback"};
+  /// Participant name seen by other participants (e.g. "controller").
+  std::string name{"adcs"};
+};
+
+class Participant {
+ public:
+  /// Creates the participant and one publisher and one subscriber. The QoS file must be
+  /// loaded (LoadQosFile). Throws std::runtime_error naming the step that failed, e.g.
+  /// "participant profile 'x' not found in the loaded QoS file".
+  explicit Participant(const ParticipantOptions& options);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  /// A writer on `topic` with the data_writer profile `profile`. Throws on failure.
+  fdds::DataWriter* CreateWriter(const fdds::TypeSupport& type, const std::string& topic,
+                                 const std::string& profile, fdds::DataWriterListener* listener);
+  /// A reader on `topic` with the data_reader profile `profile`. Throws on failure.
+  fdds::DataReader* CreateReader(const fdds::TypeSupport& type, const std::string& topic,
+                                 const std::string& profile, fdds::DataReaderListener* listener);
+  /// Deletes one writer/reader (detaching its listener first). Null is ignored.
+  void DeleteWriter(fdds::DataWriter* writer) noexcept;
+  void DeleteReader(fdds::DataReader* reader) noexcept;
+
+  const ParticipantOptions& options() const { return options_; }
+
+ private:
+  fdds::Topic* TopicFor(const fdds::TypeSupport& type, const std::string& topic);
+
+  ParticipantOptions options_;
+  fdds::DomainParticipant* participant_{nullptr};
+  fdds::Publisher* publisher_{nullptr};
+  fdds::Subscriber* subscriber_{nullptr};
+  std::map<std::string, fdds::Topic*> topics_;
+};
+
+}  // namespace adcs::dds

@@ -1,0 +1,80 @@
+#pragma once
+/// @file
+/// Validation of every incoming sample at the process boundary, before it can reach a law or a
+/// plant: wrong satellite, NaN/Inf, quaternion far from unit norm, stale or repeated sequence
+/// number. A rejected sample is dropped and counted per reason; a non-RT thread logs the
+/// counts at most once a second (FaultCounters::ReportChanges).
+
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "adcs/idl/topics.h"
+
+namespace adcs::dds {
+
+/// Why a sample was rejected.
+enum class SampleFault : std::uint8_t {
+  kNone = 0,
+  kWrongSatellite,      // satellite_id is not ours
+  kNonFinite,           // NaN or Inf in a value
+  kNotUnitQuaternion,   // | |q| - 1 | > kUnitQuaternionTolerance
+  kStaleSequence,       // seq not newer than the last accepted one from the same writer
+  kCount
+};
+
+/// "wrong satellite id", "NaN/Inf value", ...
+std::string_view Describe(SampleFault fault);
+
+/// Largest accepted | |q| − 1 | (the plant renormalises q every step, so a real sample is
+/// within 1e-12; 1e-3 still flags a corrupted one).
+inline constexpr double kUnitQuaternionTolerance = 1e-3;
+
+/// Accepts strictly increasing sequence numbers per writer. A sample from a different writer
+/// than the last accepted one (a restarted peer) re-arms the gate. seq 0 is never valid.
+class SequenceGate {
+ public:
+  /// kNone and remembers seq when it is newer; kStaleSequence otherwise. Call it last, after
+  /// the other checks passed, so a rejected sample never advances the gate.
+  SampleFault Accept(std::uint64_t seq, const eprosima::fastdds::dds::InstanceHandle_t& writer) noexcept;
+  std::uint64_t last() const noexcept { return last_seq_; }
+
+ private:
+  std::uint64_t last_seq_{0};
+  eprosima::fastdds::dds::InstanceHandle_t writer_{};
+};
+
+/// The content checks of each topic (satellite, finiteness, unit norm); no sequence check.
+SampleFault CheckContent(const adcs::msg::Attitude& s, std::uint32_t satellite_id) noexcept;
+SampleFault CheckContent(const adcs::msg::BodyRate& s, std::uint32_t satellite_id) noexcept;
+SampleFault CheckContent(const adcs::msg::WheelTelemetry& s, std::uint32_t satellite_id) noexcept;
+SampleFault CheckContent(const adcs::msg::WheelTorqueCommand& s, std::uint32_t satellite_id) noexcept;
+
+/// Rejection counts per reason, written by listener threads, read by anyone.
+class FaultCounters {
+ public:
+  explicit FaultCounters(std::string topic) : topic_(std::move(topic)) {}
+  void Count(SampleFault fault) noexcept {
+    counts_[static_cast<std::size_t>(fault)].fetch_add(1, std::memory_order_relaxed);
+  }
+  std::uint64_t count(SampleFault fault) const noexcept {
+    return counts_[static_cast<std::size_t>(fault)].load(std::memory_order_relaxed);
+  }
+  /// All rejections.
+  std::uint64_t total() const noexcept;
+  /// Logs (spdlog warn) the reasons whose count grew since the previous call, one line per
+  /// reason. Call from one non-RT thread, at most once a second: that is the rate limit.
+  void ReportChanges();
+  const std::string& topic() const { return topic_; }
+
+ private:
+  std::string topic_;
+  std::array<std::atomic<std::uint64_t>, static_cast<std::size_t>(SampleFault::kCount)> counts_{};
+  std::array<std::uint64_t, static_cast<std::size_t>(SampleFault::kCount)> reported_{};
+};
+
+}  // namespace adcs::dds

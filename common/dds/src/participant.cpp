@@ -1,0 +1,97 @@
+#include "adcs/dds/participant.h"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <spdlog/spdlog.h>
+
+#include <stdexcept>
+
+namespace adcs::dds {
+
+Participant::Participant(const ParticipantOptions& options) : options_(options) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(options.profile, qos) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("participant profile '" + options.profile +
+                             "' not found in the loaded QoS file");
+  }
+  qos.name(options.name);
+  participant_ = factory->create_participant(options.domain_id, qos);
+  if (participant_ == nullptr) {
+    throw std::runtime_error("could not create the DDS participant on domain " +
+                             std::to_string(options.domain_id) + " with profile '" +
+                             options.profile + "'");
+  }
+  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (publisher_ == nullptr || subscriber_ == nullptr) {
+    participant_->delete_contained_entities();
+    factory->delete_participant(participant_);
+    throw std::runtime_error("could not create the DDS publisher/subscriber");
+  }
+}
+
+Participant::~Participant() {
+  // Reverse order of creation; delete_contained_entities() catches anything left.
+  participant_->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+fdds::Topic* Participant::TopicFor(const fdds::TypeSupport& type, const std::string& topic) {
+  if (const auto it = topics_.find(topic); it != topics_.end()) return it->second;
+  fdds::TypeSupport copy = type;
+  if (copy.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("could not register type '" + copy.get_type_name() + "'");
+  }
+  fdds::Topic* created =
+      participant_->create_topic(topic, copy.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  if (created == nullptr) throw std::runtime_error("could not create topic '" + topic + "'");
+  topics_.emplace(topic, created);
+  return created;
+}
+
+fdds::DataWriter* Participant::CreateWriter(const fdds::TypeSupport& type, const std::string& topic,
+                                            const std::string& profile,
+                                            fdds::DataWriterListener* listener) {
+  fdds::DataWriterQos qos;
+  if (publisher_->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("data_writer profile '" + profile +
+                             "' not found in the loaded QoS file");
+  }
+  fdds::DataWriter* writer =
+      publisher_->create_datawriter(TopicFor(type, topic), qos, listener, fdds::StatusMask::all());
+  if (writer == nullptr) {
+    throw std::runtime_error("could not create writer on '" + topic + "' (profile " + profile + ")");
+  }
+  return writer;
+}
+
+fdds::DataReader* Participant::CreateReader(const fdds::TypeSupport& type, const std::string& topic,
+                                            const std::string& profile,
+                                            fdds::DataReaderListener* listener) {
+  fdds::DataReaderQos qos;
+  if (subscriber_->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("data_reader profile '" + profile +
+                             "' not found in the loaded QoS file");
+  }
+  fdds::DataReader* reader =
+      subscriber_->create_datareader(TopicFor(type, topic), qos, listener, fdds::StatusMask::all());
+  if (reader == nullptr) {
+    throw std::runtime_error("could not create reader on '" + topic + "' (profile " + profile + ")");
+  }
+  return reader;
+}
+
+void Participant::DeleteWriter(fdds::DataWriter* writer) noexcept {
+  if (writer == nullptr) return;
+  writer->set_listener(nullptr);
+  publisher_->delete_datawriter(writer);
+}
+
+void Participant::DeleteReader(fdds::DataReader* reader) noexcept {
+  if (reader == nullptr) return;
+  reader->set_listener(nullptr);
+  subscriber_->delete_datareader(reader);
+}
+
+}  // namespace adcs::dds

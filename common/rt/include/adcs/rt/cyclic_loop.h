@@ -1,0 +1,61 @@
+#pragma once
+/// @file
+/// The periodic RT loop every process shares (cyclictest's measurement, cactus-rt's shape).
+/// The loop thread is created by Start(): it applies the RT options to itself (so DDS threads
+/// created earlier by the caller keep SCHED_OTHER), then sleeps to absolute deadlines on
+/// CLOCK_MONOTONIC and calls the body once per period. Late cycles skip whole periods, never
+/// burst. Each cycle's timing leaves through a lock-free ring that a non-RT thread drains.
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <future>
+#include <thread>
+
+#include "adcs/rt/rt_setup.h"
+#include "adcs/rt/spsc_ring.h"
+#include "adcs/rt/timing_stats.h"
+
+namespace adcs::rt {
+
+class CyclicLoop {
+ public:
+  /// Ring size: 2 s of cycles at 4 kHz; the drain runs several times a second.
+  static constexpr std::size_t kRingCapacity = 8192;
+  using Ring = SpscRing<CycleRecord, kRingCapacity>;
+
+  /// The work of one cycle. Gets the intended wake-up time [ns, CLOCK_MONOTONIC]; returns true
+  /// to stop the loop. Must not allocate, lock or block: it runs on the RT thread.
+  using Body = std::function<bool(std::int64_t intended_wake_ns)>;
+
+  /// @param period_ns  the loop period [ns] > 0 (throws std::invalid_argument otherwise).
+  CyclicLoop(std::int64_t period_ns, const RtOptions& options);
+  ~CyclicLoop();
+  CyclicLoop(const CyclicLoop&) = delete;
+  CyclicLoop& operator=(const CyclicLoop&) = delete;
+
+  /// Starts the loop thread and waits until its RT set-up is done. Rethrows a set-up failure
+  /// (require_rt). Returns what the thread obtained.
+  RtReport Start(Body body);
+  /// Asks the loop to stop after the current cycle (async-signal-safe: one atomic store).
+  void RequestStop() noexcept { stop_.store(true, std::memory_order_relaxed); }
+  /// Waits for the loop thread to end.
+  void Join();
+  bool finished() const noexcept { return finished_.load(std::memory_order_acquire); }
+
+  /// The consumer end of the timing ring (one non-RT thread only).
+  Ring& records() noexcept { return ring_; }
+  std::int64_t period_ns() const noexcept { return period_ns_; }
+
+ private:
+  void Loop(const Body& body) noexcept;
+
+  std::int64_t period_ns_;
+  RtOptions options_;
+  Ring ring_;
+  std::atomic<bool> stop_{false};
+  std::atomic<bool> finished_{false};
+  std::thread thread_;
+};
+
+}  // namespace adcs::rt

@@ -1,0 +1,64 @@
+#include "adcs/rt/cyclic_loop.h"
+
+#include <stdexcept>
+
+#include "adcs/rt/clock.h"
+
+namespace adcs::rt {
+
+CyclicLoop::CyclicLoop(std::int64_t period_ns, const RtOptions& options)
+    : period_ns_(period_ns), options_(options) {
+  if (period_ns <= 0) throw std::invalid_argument("CyclicLoop: period must be > 0 ns");
+}
+
+CyclicLoop::~CyclicLoop() {
+  RequestStop();
+  Join();
+}
+
+RtReport CyclicLoop::Start(Body body) {
+  std::promise<RtReport> setup;
+  std::future<RtReport> obtained = setup.get_future();
+  thread_ = std::thread([this, b = std::move(body), &setup]() mutable {
+    try {
+      setup.set_value(ApplyRt(options_));
+    } catch (...) {
+      setup.set_exception(std::current_exception());
+      finished_.store(true, std::memory_order_release);
+      return;
+    }
+    Loop(b);
+  });
+  try {
+    return obtained.get();
+  } catch (...) {
+    Join();
+    throw;
+  }
+}
+
+void CyclicLoop::Join() {
+  if (thread_.joinable()) thread_.join();
+}
+
+void CyclicLoop::Loop(const Body& body) noexcept {
+  std::int64_t next_ns = NowNs() + period_ns_;
+  while (!stop_.load(std::memory_order_relaxed)) {
+    SleepUntil(next_ns);
+    const std::int64_t woke_ns = NowNs();
+    const bool done = body(next_ns);
+    const std::int64_t end_ns = NowNs();
+    CycleRecord record{woke_ns - next_ns, end_ns - woke_ns, 0};
+    next_ns += period_ns_;
+    if (end_ns > next_ns) {  // late: skip the missed periods, never burst
+      const std::int64_t missed = (end_ns - next_ns) / period_ns_ + 1;
+      next_ns += missed * period_ns_;
+      record.overruns = static_cast<std::uint32_t>(missed);
+    }
+    ring_.TryPush(record);
+    if (done) break;
+  }
+  finished_.store(true, std::memory_order_release);
+}
+
+}  // namespace adcs::rt

@@ -1,0 +1,82 @@
+#include "adcs/rt/rt_setup.h"
+
+#include <pthread.h>
+#include <sched.h>
+#include <spdlog/spdlog.h>
+#include <sys/mman.h>
+
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
+
+namespace adcs::rt {
+namespace {
+
+// A refused step: fatal with require_rt, else one warning with what to do about it.
+void Refused(bool require_rt, const std::string& step, int err, const char* advice) {
+  const std::string what = step + " refused: " + std::strerror(err);
+  if (require_rt) throw std::runtime_error(what + " (--require-rt set). " + advice);
+  spdlog::warn("{}. Running without it. {}", what, advice);
+}
+
+const char* MlockAdvice(int err) {
+  switch (err) {
+    case ENOMEM:
+      return "Raise the locked-memory limit (ulimit -l unlimited, or memlock in "
+             "/etc/security/limits.conf).";
+    case EPERM:
+      return "Run as root or grant CAP_IPC_LOCK.";
+    default:
+      return "See mlockall(2).";
+  }
+}
+
+}  // namespace
+
+std::string RtReport::Describe() const {
+  return std::string(policy == SCHED_FIFO ? "SCHED_FIFO " : "SCHED_OTHER ") +
+         std::to_string(priority);
+}
+
+bool LockMemory(bool require_rt) {
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) return true;
+  const int err = errno;
+  Refused(require_rt, "mlockall", err, MlockAdvice(err));
+  return false;
+}
+
+RtReport ApplyRt(const RtOptions& options) {
+  RtReport report;
+  if (options.lock_memory) report.memory_locked = LockMemory(options.require_rt);
+  if (options.cpu >= 0) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(static_cast<unsigned>(options.cpu), &set);
+    const int err = pthread_setaffinity_np(pthread_self(), sizeof(set), &set);
+    if (err == 0) {
+      report.cpu = options.cpu;
+    } else {
+      Refused(options.require_rt, "CPU affinity to CPU " + std::to_string(options.cpu), err,
+              "Pick a CPU that exists and is in this process's cpuset (see taskset(1)).");
+    }
+  }
+  if (options.fifo_priority > 0) {
+    sched_param param{};
+    param.sched_priority = options.fifo_priority;
+    const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
+    if (err != 0) {
+      Refused(options.require_rt,
+              "SCHED_FIFO priority " + std::to_string(options.fifo_priority), err,
+              "Run as root, grant CAP_SYS_NICE, or set rtprio in /etc/security/limits.conf; "
+              "inside a container allow --cap-add=SYS_NICE.");
+    }
+  }
+  sched_param now{};
+  int policy = SCHED_OTHER;
+  pthread_getschedparam(pthread_self(), &policy, &now);
+  report.policy = policy;
+  report.priority = now.sched_priority;
+  return report;
+}
+
+}  // namespace adcs::rt

@@ -1,0 +1,203 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!--
+  adcs-hil QoS: the single place where QoS lives (see deploy/RIG.md, "QoS").
+  Processes load this file by default (command-line option "qos", or the ADCS_QOS_PROFILE environment
+  variable) and pick a participant profile by name (command-line option "transport").
+
+  Participant profiles (transport):
+    adcs_udp_loopback  UDPv4 on 127.0.0.1 only, unicast discovery to localhost (the default:
+                       measured faster than SHM for our ~100-byte samples on the 2-core VM).
+    adcs_shm           shared memory only (one host).
+    adcs_udp           UDPv4 on every interface, multicast discovery (across hosts).
+
+  Endpoint profiles: every periodic topic has a deadline; the writer offers half of what the
+  reader requests (offered <= requested, or the endpoints do not match). The reader's 50 ms is
+  5 periods at 100 Hz and 50 at 1 kHz: above the 12-29 ms stalls cyclictest shows on the VM, so
+  an idle machine sees no misses, and still short next to the attitude dynamics (seconds).
+  Fast DDS 2.9 reports spurious misses when the deadline is close to the period, hence the
+  margin. Supported control rates: 50 Hz to 1 kHz (a writer at < 40 Hz would miss 25 ms).
+  Real-time streams: KEEP_LAST 1, best effort (the newest sample is the only one that
+  matters). Lockstep: reliable (every step must arrive). Liveliness: AUTOMATIC with a lease.
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>adcs_udp_lo</transport_id>
+        <type>UDPv4</type>
+        <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
+      </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>adcs_udp_any</transport_id>
+        <type>UDPv4</type>
+      </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>adcs_shm_t</transport_id>
+        <type>SHM</type>
+      </transport_descriptor>
+    </transport_descriptors>
+
+    <participant profile_name="adcs_udp_loopback">
+      <rtps>
+        <userTransports><transport_id>adcs_udp_lo</transport_id></userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <initialPeersList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </initialPeersList>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <participant profile_name="adcs_shm">
+      <rtps>
+        <userTransports><transport_id>adcs_shm_t</transport_id></userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
+    <participant profile_name="adcs_udp">
+      <rtps>
+        <userTransports><transport_id>adcs_udp_any</transport_id></userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
+    <!-- attitude, body rate, wheel telemetry (realtime clock): offers 25 ms -->
+    <data_writer profile_name="rt_sensor_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>25000000</nanosec></period></deadline>
+          <liveliness>
+            <kind>AUTOMATIC</kind>
+            <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
+            <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
+          </liveliness>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+    <!-- attitude, body rate, wheel telemetry (realtime clock): requests 50 ms; a miss = safe mode -->
+    <data_reader profile_name="rt_sensor_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>50000000</nanosec></period></deadline>
+          <liveliness>
+            <kind>AUTOMATIC</kind>
+            <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
+          </liveliness>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+    <!-- wheel torque command (realtime clock): offers 25 ms -->
+    <data_writer profile_name="rt_command_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>25000000</nanosec></period></deadline>
+          <liveliness>
+            <kind>AUTOMATIC</kind>
+            <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
+            <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
+          </liveliness>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+    <!-- wheel torque command (realtime clock): requests 50 ms; a miss = safe mode -->
+    <data_reader profile_name="rt_command_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>50000000</nanosec></period></deadline>
+          <liveliness>
+            <kind>AUTOMATIC</kind>
+            <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
+          </liveliness>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+    <!-- every lockstep topic: reliable; the deadline is a watchdog -->
+    <data_writer profile_name="lockstep_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>1</sec><nanosec>0</nanosec></period></deadline>
+          <liveliness>
+            <kind>AUTOMATIC</kind>
+            <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
+            <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
+          </liveliness>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+    <!-- every lockstep topic: reliable; requests 2 s -->
+    <data_reader profile_name="lockstep_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>2</sec><nanosec>0</nanosec></period></deadline>
+          <liveliness>
+            <kind>AUTOMATIC</kind>
+            <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
+          </liveliness>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+    <!-- loop timing, about 1 Hz: offers 2 s -->
+    <data_writer profile_name="timing_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>2</sec><nanosec>0</nanosec></period></deadline>
+          <liveliness>
+            <kind>AUTOMATIC</kind>
+            <lease_duration><sec>3</sec><nanosec>0</nanosec></lease_duration>
+            <announcement_period><sec>0</sec><nanosec>750000000</nanosec></announcement_period>
+          </liveliness>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+    <!-- loop timing: requests 4 s -->
+    <data_reader profile_name="timing_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>4</sec><nanosec>0</nanosec></period></deadline>
+          <liveliness>
+            <kind>AUTOMATIC</kind>
+            <lease_duration><sec>3</sec><nanosec>0</nanosec></lease_duration>
+          </liveliness>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+  </profiles>
+</dds>
