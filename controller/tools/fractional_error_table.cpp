@@ -25,15 +25,16 @@ using adcs::control::FractionalMethod;
 struct Method {
   std::string label;
   FractionalConfig config;
+  bool prewarp{false};  // frequency table only
 };
 
-std::string Describe(const FractionalConfig& c) {
+std::string Describe(const FractionalConfig& c, bool prewarp = false) {
   char text[96];
   if (c.method == FractionalMethod::kGrunwaldLetnikov) {
     std::snprintf(text, sizeof text, "GL, L dt = %g s", c.memory_s);
   } else {
     std::snprintf(text, sizeof text, "Oustaloup N=%d [%g, %g]%s", c.oustaloup_order,
-                  c.oustaloup_low_radps, c.oustaloup_high_radps, c.oustaloup_prewarp ? " pw" : "");
+                  c.oustaloup_low_radps, c.oustaloup_high_radps, prewarp ? " prewarped" : "");
   }
   return text;
 }
@@ -103,7 +104,8 @@ void PrintClosedForms(const std::vector<Method>& methods, const std::vector<doub
 }
 
 // Steady-state response H(e^{jωdt}) of each bounded form, from its coefficients.
-std::complex<double> Response(const FractionalConfig& c, double order, double dt, double w) {
+std::complex<double> Response(const Method& m, double order, double dt, double w) {
+  const FractionalConfig& c = m.config;
   const std::complex<double> q = std::exp(std::complex<double>(0, -w * dt));  // z^−1
   if (c.method == FractionalMethod::kGrunwaldLetnikov) {
     const auto weights = adcs::control::GrunwaldLetnikovWeights(
@@ -120,7 +122,7 @@ std::complex<double> Response(const FractionalConfig& c, double order, double dt
   std::complex<double> h = d.gain;
   for (std::size_t k = 0; k < d.zeros_radps.size(); ++k) {
     const auto s = adcs::control::TustinSection(d.zeros_radps[k], d.poles_radps[k], dt,
-                                                c.oustaloup_prewarp);
+                                                m.prewarp);
     h *= (s.b0 + s.b1 * q) / (1.0 + s.a1 * q);
   }
   return h;
@@ -133,7 +135,7 @@ void PrintFrequency(const std::vector<Method>& methods, const std::vector<double
       for (const Method& m : methods) {
         std::string cells;
         for (const double w : {1e-2, 1e-1, 1.0, 10.0, 100.0}) {
-          const auto h = Response(m.config, sign * b, dt, w);
+          const auto h = Response(m, sign * b, dt, w);
           const double gain_err = std::abs(h) / std::pow(w, sign * b) - 1.0;
           const double phase_err_deg =
               (std::arg(h) - sign * b * std::numbers::pi / 2) * 180 / std::numbers::pi;
@@ -179,7 +181,7 @@ int main(int argc, char** argv) {
   std::vector<double> windows_s{1.0, 10.0};
   int oustaloup_n = 5;
   double low_radps = 1e-3, high_radps = 1e3;
-  bool prewarp = false;
+  bool prewarp = false;  // Tustin prewarping of each corner: analysis only, see FRACTIONAL.md
   std::string table = "all";
   app.add_option("--dt", dt_s, "sample period [s]")->check(CLI::PositiveNumber);
   app.add_option("--t-end", t_end_s, "run length [s]")->check(CLI::PositiveNumber);
@@ -188,7 +190,8 @@ int main(int argc, char** argv) {
   app.add_option("--oustaloup-n", oustaloup_n, "Oustaloup order N (0: none)");
   app.add_option("--low", low_radps, "Oustaloup band low edge [rad/s]");
   app.add_option("--high", high_radps, "Oustaloup band high edge [rad/s]");
-  app.add_flag("--prewarp", prewarp, "prewarp the Oustaloup sections");
+  app.add_flag("--prewarp", prewarp,
+               "frequency table only: prewarp each Oustaloup corner (not offered by the library)");
   app.add_option("--table", table, "closed|frequency|caputo|all")
       ->check(CLI::IsMember({"closed", "frequency", "caputo", "all"}));
   CLI11_PARSE(app, argc, argv);
@@ -200,9 +203,9 @@ int main(int argc, char** argv) {
     methods.push_back({Describe(c), c});
   }
   if (oustaloup_n > 0) {
-    FractionalConfig c{FractionalMethod::kOustaloup, FractionalForm::kRiemannLiouville, 10.0,
-                       low_radps, high_radps, oustaloup_n, prewarp};
-    methods.push_back({Describe(c), c});
+    const FractionalConfig c{FractionalMethod::kOustaloup, FractionalForm::kRiemannLiouville,
+                             10.0, low_radps, high_radps, oustaloup_n};
+    methods.push_back({Describe(c, prewarp), c, prewarp});
   }
   if (table == "closed" || table == "all") {
     std::printf("| method | check | beta | dt [ms] | rel t=1 | t=10 | t=100 | t=200 | max abs | "

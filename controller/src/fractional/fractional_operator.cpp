@@ -3,7 +3,6 @@
 #include <cmath>
 #include <cstddef>
 #include <memory>
-#include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -47,7 +46,7 @@ std::size_t GrunwaldLetnikovSamples(const FractionalConfig& config, const double
   return samples < 1.0 ? 1 : static_cast<std::size_t>(samples);
 }
 
-void CheckOustaloup(const FractionalConfig& config, const double dt_s) {
+void CheckOustaloup(const FractionalConfig& config) {
   const double low = config.oustaloup_low_radps;
   const double high = config.oustaloup_high_radps;
   if (!std::isfinite(low) || low <= 0.0) {
@@ -60,11 +59,6 @@ void CheckOustaloup(const FractionalConfig& config, const double dt_s) {
   if (config.oustaloup_order < 1 || config.oustaloup_order > kMaxOustaloupOrder) {
     Fail("oustaloup_order must be in [1, " + Str(kMaxOustaloupOrder) + "], got " +
          Str(config.oustaloup_order));
-  }
-  const double nyquist_radps = std::numbers::pi / dt_s;
-  if (config.oustaloup_prewarp && high >= nyquist_radps) {
-    Fail("oustaloup_high_radps (" + Str(high) + ") must be below the Nyquist frequency pi/dt_s (" +
-         Str(nyquist_radps) + " rad/s) when oustaloup_prewarp is set");
   }
 }
 
@@ -89,10 +83,10 @@ std::unique_ptr<FractionalOperator> MakeFractionalOperator(const FractionalConfi
                                                          GrunwaldLetnikovSamples(config, dt_s));
       break;
     case FractionalMethod::kOustaloup:
-      CheckOustaloup(config, dt_s);
+      CheckOustaloup(config);
       op = std::make_unique<OustaloupFilter>(order, dt_s, config.oustaloup_low_radps,
-                                             config.oustaloup_high_radps, config.oustaloup_order,
-                                             config.oustaloup_prewarp);
+                                             config.oustaloup_high_radps,
+                                             config.oustaloup_order);
       break;
     default:
       Fail("unknown method " + Str(static_cast<int>(config.method)));

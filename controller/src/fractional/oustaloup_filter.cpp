@@ -3,12 +3,12 @@
 namespace adcs::control {
 
 OustaloupFilter::OustaloupFilter(const double order, const double dt_s, const double low_radps,
-                                 const double high_radps, const int n, const bool prewarp) {
+                                 const double high_radps, const int n) {
   const OustaloupDesign design = DesignOustaloup(order, low_radps, high_radps, n);
   gain_ = design.gain;
   for (std::size_t k = 0; k < design.zeros_radps.size(); ++k) {
     sections_.push_back(
-        TustinSection(design.zeros_radps[k], design.poles_radps[k], dt_s, prewarp));
+        TustinSection(design.zeros_radps[k], design.poles_radps[k], dt_s, /*prewarp=*/false));
   }
   state_.assign(sections_.size(), Eigen::Vector3d::Zero());
 }

@@ -13,8 +13,7 @@ namespace adcs::control {
 
 class OustaloupFilter final : public FractionalOperator {
  public:
-  OustaloupFilter(double order, double dt_s, double low_radps, double high_radps, int n,
-                  bool prewarp);
+  OustaloupFilter(double order, double dt_s, double low_radps, double high_radps, int n);
 
   /// 2N + 1 sections: 3 multiply-adds per section and axis, plus one gain multiply.
   Eigen::Vector3d Step(const Eigen::Vector3d& f) noexcept override;

@@ -31,9 +31,6 @@ struct FractionalConfig {
   double oustaloup_low_radps{1e-3};
   double oustaloup_high_radps{1e3};
   int oustaloup_order{5};
-  /// Oustaloup only: prewarp each section's corner frequency in the Tustin map, so that corners
-  /// land at their continuous frequency (needs oustaloup_high_radps below pi / dt_s).
-  bool oustaloup_prewarp{false};
 };
 
 /// Streams one sample at a time; Step never allocates.
