@@ -1,0 +1,17 @@
+# PD^beta-SMC with the power-rate reaching law, eq. (29), Table 3 gains.
+name: pd_beta_smc_modified
+law: pd_beta_smc_modified
+switching: sign
+boundary_layer: 0.1       # phi of sat(S/phi); the paper does not give it
+sign_convention: consistent  # see controller/SIGNS.md
+model_inertia_kgm2: [50.0, 75.0, 100.0]   # the controller's J0
+gains:
+  kp: 3.6797
+  kd: 34.0124    # outside Table 2's band [1, 20], as published
+  kmf: 0.7
+  beta: 0.1065
+  alpha: 0.5
+fractional:
+  method: grunwald_letnikov   # short-memory Grunwald-Letnikov (controller/FRACTIONAL.md)
+  form: riemann_liouville     # no initial-value term; 'caputo' for eq. (21) literally
+  memory_s: 10.0

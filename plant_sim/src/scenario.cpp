@@ -1,0 +1,104 @@
+#include "adcs/plant/scenario.h"
+
+#include <cmath>
+
+#include "adcs/config/yaml_reader.h"
+
+namespace adcs::plant {
+namespace {
+
+using config::YamlReader;
+
+PlantParams ReadPlant(const YamlReader& r) {
+  r.RejectUnknownKeys({"inertia_kgm2", "wheel_time_constant_s", "wheel_torque_limit_nm",
+                       "wheel_rotor_inertia_kgm2"});
+  PlantParams p;
+  const Eigen::Vector3d J = r.Vector3("inertia_kgm2");
+  if ((J.array() <= 0.0).any()) r.Fail("inertia_kgm2", "expected three positive numbers");
+  p.J0_B = J.asDiagonal();
+  p.wheel_time_constant_s = r.PositiveNumber("wheel_time_constant_s");
+  p.wheel_torque_limit_nm = r.PositiveNumber("wheel_torque_limit_nm");
+  p.wheel_rotor_inertia_kgm2 = r.PositiveNumber("wheel_rotor_inertia_kgm2");
+  return p;
+}
+
+QuatXyzw ReadUnitQuaternion(const YamlReader& r, std::string_view key) {
+  constexpr double kUnitNormTol = 1e-6;
+  const QuatXyzw q = r.Vector4(key);
+  if (std::abs(q.norm() - 1.0) > kUnitNormTol) {
+    r.Fail(key, "expected a unit quaternion [x, y, z, w] (scalar last), norm is " +
+                    std::to_string(q.norm()));
+  }
+  return q;
+}
+
+DisturbanceConfig ReadDisturbance(const YamlReader& r, double plant_step_s) {
+  r.RejectUnknownKeys({"enabled", "start_s", "end_s", "bound_nm", "hold_period_s", "seed"});
+  DisturbanceConfig d;
+  d.enabled = r.Boolean("enabled");
+  d.start_s = r.NonNegativeNumber("start_s", d.start_s);
+  d.end_s = r.NonNegativeNumber("end_s", d.end_s);
+  if (d.end_s < d.start_s) r.Fail("end_s", "expected end_s >= start_s");
+  d.bound_nm = r.Has("bound_nm") ? r.Vector3("bound_nm") : d.bound_nm;
+  if ((d.bound_nm.array() < 0.0).any()) r.Fail("bound_nm", "expected three numbers >= 0");
+  d.hold_period_s = r.PositiveNumber("hold_period_s", plant_step_s);
+  d.seed = static_cast<std::uint64_t>(r.Has("seed") ? r.Integer("seed") : 1);
+  return d;
+}
+
+bool IsWholeMultiple(double value, double unit) {
+  const double ratio = value / unit;
+  return ratio >= 1.0 - 1e-9 && std::abs(ratio - std::round(ratio)) < 1e-6;
+}
+
+}  // namespace
+
+int Scenario::StepsPerControlPeriod() const {
+  return static_cast<int>(std::lround(control_period_s / plant_step_s));
+}
+
+long Scenario::ControlPeriods() const { return std::lround(duration_s / control_period_s); }
+
+Scenario LoadScenario(const std::string& path) {
+  const YamlReader r = YamlReader::Load(path);
+  r.RejectUnknownKeys({"name", "duration_s", "plant_step_s", "control_period_s",
+                       "renormalize_quaternion", "plant", "initial", "reference", "disturbance",
+                       "inertia_step"});
+  Scenario s;
+  s.file = path;
+  s.name = r.String("name");
+  s.duration_s = r.PositiveNumber("duration_s");
+  s.plant_step_s = r.PositiveNumber("plant_step_s");
+  s.control_period_s = r.PositiveNumber("control_period_s");
+  if (!IsWholeMultiple(s.control_period_s, s.plant_step_s)) {
+    r.Fail("control_period_s", "expected a whole multiple of plant_step_s");
+  }
+  if (!IsWholeMultiple(s.duration_s, s.control_period_s)) {
+    r.Fail("duration_s", "expected a whole multiple of control_period_s");
+  }
+  s.renormalize_quaternion = r.Boolean("renormalize_quaternion", true);
+  s.plant = ReadPlant(r.Child("plant"));
+
+  const YamlReader initial = r.Child("initial");
+  initial.RejectUnknownKeys({"q_IB", "w_IB_B_radps", "h_w_B_nms"});
+  s.initial = PlantState(initial.Vector3("w_IB_B_radps"), ReadUnitQuaternion(initial, "q_IB"),
+                         initial.Has("h_w_B_nms") ? initial.Vector3("h_w_B_nms")
+                                                  : Eigen::Vector3d::Zero(),
+                         Eigen::Vector3d::Zero());
+
+  const YamlReader reference = r.Child("reference");
+  reference.RejectUnknownKeys({"q_IR", "w_IR_B_radps"});
+  s.q_IR = ReadUnitQuaternion(reference, "q_IR");
+  s.w_IR_B = reference.Vector3("w_IR_B_radps");
+
+  if (r.Has("disturbance")) s.disturbance = ReadDisturbance(r.Child("disturbance"), s.plant_step_s);
+  if (r.Has("inertia_step")) {
+    const YamlReader step = r.Child("inertia_step");
+    step.RejectUnknownKeys({"delta", "time_s"});
+    s.inertia_step.delta = step.NumberIn("delta", -0.9, 10.0);
+    s.inertia_step.time_s = step.NonNegativeNumber("time_s");
+  }
+  return s;
+}
+
+}  // namespace adcs::plant
