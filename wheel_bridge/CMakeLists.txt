@@ -1,0 +1,27 @@
+# wheel_bridge: the wheel CAN protocol, SocketCAN access, the bridge core, the wheel emulator.
+
+# The plant's wheel formulas (wheel_model.h), shared with the emulator and the bridge.
+add_library(adcs_wheel_formulas INTERFACE)
+if(TARGET adcs_plant)
+  target_link_libraries(adcs_wheel_formulas INTERFACE adcs_plant)
+else()
+  target_include_directories(adcs_wheel_formulas INTERFACE ${PROJECT_SOURCE_DIR}/plant_sim/include)
+endif()
+
+# Pure protocol: signal table, codecs, counters, CRC, DBC text. No bus.
+add_library(adcs_can_protocol STATIC
+  protocol/signal_codec.cpp
+  protocol/codec.cpp
+  protocol/counter_tracker.cpp
+  protocol/dbc.cpp)
+target_include_directories(adcs_can_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(adcs_can_protocol PUBLIC adcs_common PRIVATE fmt::fmt adcs_warnings)
+
+add_executable(dbc_gen tools/dbc_gen.cpp)
+target_link_libraries(dbc_gen PRIVATE adcs_can_protocol CLI11::CLI11 spdlog::spdlog adcs_warnings)
+
+foreach(part can profile core emulator bench fuzz)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()

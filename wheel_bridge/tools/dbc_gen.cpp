@@ -1,0 +1,31 @@
+// dbc_gen: writes the wheel protocol's DBC (generated from signal_table.h) to a file or stdout.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <cstring>
+#include <fstream>
+#include <iostream>
+
+#include "adcs/wheel/protocol/dbc.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Generate deploy/can/adcs_wheels.dbc from the wheel CAN signal table"};
+  std::string output{"-"};
+  app.add_option("-o,--output", output, "Output file, '-' for stdout")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  const std::string dbc = adcs::wheel::GenerateDbc();
+  if (output == "-") {
+    std::cout << dbc;
+    return 0;
+  }
+  std::ofstream file(output, std::ios::binary | std::ios::trunc);
+  file << dbc;
+  file.close();
+  if (!file) {
+    spdlog::error("dbc_gen: cannot write {}: {}", output, std::strerror(errno));
+    return 1;
+  }
+  spdlog::info("dbc_gen: wrote {} ({} bytes)", output, dbc.size());
+  return 0;
+}
