@@ -96,8 +96,8 @@ void PrintClosedForms(const std::vector<Method>& methods, const std::vector<doub
             }
           }
         }
-        std::printf("| %s | %s | %g | %g | %s %.2e | %.2e |\n", m.label.c_str(),
-                    check.name.c_str(), b, dt * 1e3, at.c_str(), max_abs, max_rel);
+        std::printf("| %s | %s | %g | %g | %s %.2e | %.2e |\n", m.label.c_str(), check.name.c_str(),
+                    b, dt * 1e3, at.c_str(), max_abs, max_rel);
       }
     }
   }
@@ -121,8 +121,7 @@ std::complex<double> Response(const Method& m, double order, double dt, double w
                                                 c.oustaloup_high_radps, c.oustaloup_order);
   std::complex<double> h = d.gain;
   for (std::size_t k = 0; k < d.zeros_radps.size(); ++k) {
-    const auto s = adcs::control::TustinSection(d.zeros_radps[k], d.poles_radps[k], dt,
-                                                m.prewarp);
+    const auto s = adcs::control::TustinSection(d.zeros_radps[k], d.poles_radps[k], dt, m.prewarp);
     h *= (s.b0 + s.b1 * q) / (1.0 + s.a1 * q);
   }
   return h;
@@ -203,23 +202,30 @@ int main(int argc, char** argv) {
     methods.push_back({Describe(c), c});
   }
   if (oustaloup_n > 0) {
-    const FractionalConfig c{FractionalMethod::kOustaloup, FractionalForm::kRiemannLiouville,
-                             10.0, low_radps, high_radps, oustaloup_n};
+    const FractionalConfig c{FractionalMethod::kOustaloup,
+                             FractionalForm::kRiemannLiouville,
+                             10.0,
+                             low_radps,
+                             high_radps,
+                             oustaloup_n};
     methods.push_back({Describe(c, prewarp), c, prewarp});
   }
   if (table == "closed" || table == "all") {
-    std::printf("| method | check | beta | dt [ms] | rel t=1 | t=10 | t=100 | t=200 | max abs | "
-                "max rel |\n|---|---|---|---|---|---|---|---|---|---|\n");
+    std::printf(
+        "| method | check | beta | dt [ms] | rel t=1 | t=10 | t=100 | t=200 | max abs | "
+        "max rel |\n|---|---|---|---|---|---|---|---|---|---|\n");
     PrintClosedForms(methods, orders, dt_s, t_end_s);
   }
   if (table == "frequency" || table == "all") {
-    std::printf("\n| method | order | dt [ms] | w=0.01 | 0.1 | 1 | 10 | 100 rad/s |\n"
-                "|---|---|---|---|---|---|---|---|\n");
+    std::printf(
+        "\n| method | order | dt [ms] | w=0.01 | 0.1 | 1 | 10 | 100 rad/s |\n"
+        "|---|---|---|---|---|---|---|---|\n");
     PrintFrequency(methods, orders, dt_s);
   }
   if (table == "caputo" || table == "all") {
-    std::printf("\n| method | beta | dt [ms] | Caputo D^b e^-t (exact tail) / RL, t=10 | t=100 | "
-                "t=200 |\n|---|---|---|---|---|---|\n");
+    std::printf(
+        "\n| method | beta | dt [ms] | Caputo D^b e^-t (exact tail) / RL, t=10 | t=100 | "
+        "t=200 |\n|---|---|---|---|---|---|\n");
     PrintCaputo(methods, orders, dt_s, t_end_s);
   }
   return 0;

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <functional>
+#include <ostream>
 #include <vector>
 
 #include "adcs/control/fractional/fractional_operator.h"
@@ -22,7 +23,8 @@ constexpr double kRoundingRelTol = 1e-11;
 using Signal = std::function<Eigen::Vector3d(double t)>;
 
 template <typename Op>
-std::vector<Eigen::Vector3d> RunOperator(Op& op, const Signal& f, const double dt, const int steps) {
+std::vector<Eigen::Vector3d> RunOperator(Op& op, const Signal& f, const double dt,
+                                         const int steps) {
   std::vector<Eigen::Vector3d> out;
   for (int k = 0; k < steps; ++k) {
     out.push_back(op.Step(f(k * dt)));
@@ -42,6 +44,9 @@ struct Case {
   double beta;
   double dt_s;
 };
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << "beta " << c.beta << ", dt " << c.dt_s << " s";
+}
 class GrunwaldLetnikovClosedFormTest : public testing::TestWithParam<Case> {};
 
 TEST_P(GrunwaldLetnikovClosedFormTest, FullMemoryMatchesClosedFormsToFirstOrder) {
@@ -51,16 +56,26 @@ TEST_P(GrunwaldLetnikovClosedFormTest, FullMemoryMatchesClosedFormsToFirstOrder)
   FullMemoryGrunwaldLetnikov derivative(b, dt);
   FullMemoryGrunwaldLetnikov integral(-b, dt);
   // WHEN fed (t, 1, 0) and (1, t, 0)
-  const auto d = RunOperator(derivative, [](double t) { return Eigen::Vector3d{t, 1.0, 0.0}; }, dt, 2000);
-  const auto i = RunOperator(integral, [](double t) { return Eigen::Vector3d{1.0, t, 0.0}; }, dt, 2000);
+  const auto d = RunOperator(
+      derivative,
+      [](double t) {
+        return Eigen::Vector3d{t, 1.0, 0.0};
+      },
+      dt, 2000);
+  const auto i = RunOperator(
+      integral,
+      [](double t) {
+        return Eigen::Vector3d{1.0, t, 0.0};
+      },
+      dt, 2000);
   // THEN from t = 100 dt on, each is within c dt / t of its closed form
   for (std::size_t k = 100; k < d.size(); ++k) {
     const double t = static_cast<double>(k) * dt;
     const double tol = kFirstOrderCoefficient * dt / t;
-    const double d_t = std::pow(t, 1 - b) / std::tgamma(2 - b);   // D^β t
-    const double d_1 = std::pow(t, -b) / std::tgamma(1 - b);      // RL D^β 1
-    const double i_1 = std::pow(t, b) / std::tgamma(1 + b);       // D^−β 1
-    const double i_t = std::pow(t, 1 + b) / std::tgamma(2 + b);   // D^−β t
+    const double d_t = std::pow(t, 1 - b) / std::tgamma(2 - b);  // D^β t
+    const double d_1 = std::pow(t, -b) / std::tgamma(1 - b);     // RL D^β 1
+    const double i_1 = std::pow(t, b) / std::tgamma(1 + b);      // D^−β 1
+    const double i_t = std::pow(t, 1 + b) / std::tgamma(2 + b);  // D^−β t
     ASSERT_NEAR(d[k][0], d_t, tol * d_t) << "D^b t at t = " << t;
     ASSERT_NEAR(d[k][1], d_1, tol * d_1) << "RL D^b 1 at t = " << t;
     ASSERT_NEAR(i[k][0], i_1, tol * i_1) << "D^-b 1 at t = " << t;
@@ -76,8 +91,8 @@ TEST_P(GrunwaldLetnikovClosedFormTest, ShortMemoryEqualsFullMemoryInsideTheWindo
   };
   for (const double order : {b, -b}) {
     // GIVEN a window of L = 1500 samples and the reference
-    auto bounded = MakeFractionalOperator(
-        ShortMemory(1500 * dt, FractionalForm::kRiemannLiouville), order, dt);
+    auto bounded = MakeFractionalOperator(ShortMemory(1500 * dt, FractionalForm::kRiemannLiouville),
+                                          order, dt);
     FullMemoryGrunwaldLetnikov reference(order, dt);
     // WHEN both run for L + 1 samples THEN they agree to rounding
     const auto y = RunOperator(*bounded, f, dt, 1501);
@@ -123,9 +138,9 @@ TEST_P(GrunwaldLetnikovClosedFormTest, ShortMemoryErrorStaysWithinTheTailBound) 
 }
 
 INSTANTIATE_TEST_SUITE_P(TableThreeAndMore, GrunwaldLetnikovClosedFormTest,
-                         testing::Values(Case{0.2587, 1e-3}, Case{0.1065, 1e-3},
-                                         Case{0.5, 1e-3}, Case{0.9, 1e-3}, Case{0.2587, 1e-2},
-                                         Case{0.1065, 1e-2}, Case{0.5, 1e-2}, Case{0.9, 1e-2}));
+                         testing::Values(Case{0.2587, 1e-3}, Case{0.1065, 1e-3}, Case{0.5, 1e-3},
+                                         Case{0.9, 1e-3}, Case{0.2587, 1e-2}, Case{0.1065, 1e-2},
+                                         Case{0.5, 1e-2}, Case{0.9, 1e-2}));
 
 TEST(GrunwaldLetnikovTest, ShortMemoryIntegralOfOneSaturatesAtTheWindowValue) {
   // GIVEN D^−β with β = 0.1065, dt = 10 ms, a 10 s window (L = 1000)
@@ -135,7 +150,8 @@ TEST(GrunwaldLetnikovTest, ShortMemoryIntegralOfOneSaturatesAtTheWindowValue) {
   auto op = MakeFractionalOperator(ShortMemory(kMemory_s, FractionalForm::kRiemannLiouville),
                                    -kBeta, kDt_s);
   // WHEN fed 1 for 30 s
-  const auto y = RunOperator(*op, [](double) { return Eigen::Vector3d::Ones(); }, kDt_s, 3001);
+  const auto y = RunOperator(
+      *op, [](double) { return Eigen::Vector3d::Ones(); }, kDt_s, 3001);
   // THEN from t = L dt on it stays at (L dt)^β / Γ(1+β) instead of growing as t^β / Γ(1+β)
   const double saturation = std::pow(kMemory_s, kBeta) / std::tgamma(1 + kBeta);
   EXPECT_NEAR(y[1000][0], saturation, kFirstOrderCoefficient * kDt_s / kMemory_s * saturation);
@@ -149,8 +165,8 @@ TEST(GrunwaldLetnikovTest, CaputoOfConstantIsZeroAndRiemannLiouvilleIsNot) {
     constexpr double kDt_s = 1e-3;
     // GIVEN both forms of D^β with the whole run inside the window
     auto caputo = MakeFractionalOperator(ShortMemory(5.0, FractionalForm::kCaputo), beta, kDt_s);
-    auto rl = MakeFractionalOperator(ShortMemory(5.0, FractionalForm::kRiemannLiouville), beta,
-                                     kDt_s);
+    auto rl =
+        MakeFractionalOperator(ShortMemory(5.0, FractionalForm::kRiemannLiouville), beta, kDt_s);
     // WHEN fed the constant 2.5 for 2 s
     const Signal constant = [](double) { return Eigen::Vector3d::Constant(2.5); };
     const auto c = RunOperator(*caputo, constant, kDt_s, 2001);
@@ -175,10 +191,10 @@ TEST(GrunwaldLetnikovTest, ShortMemoryCaputoFreezesTheInitialValueTerm) {
   constexpr double kDt_s = 1e-3;
   constexpr double kMemory_s = 1.0;
   const Signal f = [](double t) { return Eigen::Vector3d::Constant(std::exp(-t / 0.05)); };
-  auto caputo = MakeFractionalOperator(ShortMemory(kMemory_s, FractionalForm::kCaputo), kBeta,
-                                       kDt_s);
-  auto rl = MakeFractionalOperator(ShortMemory(kMemory_s, FractionalForm::kRiemannLiouville),
-                                   kBeta, kDt_s);
+  auto caputo =
+      MakeFractionalOperator(ShortMemory(kMemory_s, FractionalForm::kCaputo), kBeta, kDt_s);
+  auto rl = MakeFractionalOperator(ShortMemory(kMemory_s, FractionalForm::kRiemannLiouville), kBeta,
+                                   kDt_s);
   FullMemoryGrunwaldLetnikov full_caputo(kBeta, kDt_s, FractionalForm::kCaputo);
   // WHEN run for 5 s
   const auto c = RunOperator(*caputo, f, kDt_s, 5001);

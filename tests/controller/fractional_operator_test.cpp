@@ -111,7 +111,8 @@ TEST(FractionalOperatorTest, RejectsOrdersOutsideTheOpenUnitIntervals) {
 
 TEST(FractionalOperatorTest, RejectsBadSamplePeriod) {
   const FractionalConfig c;
-  EXPECT_EQ(MessageOf(c, 0.5, 0.0), "MakeFractionalOperator: dt_s must be finite and > 0 [s], got 0");
+  EXPECT_EQ(MessageOf(c, 0.5, 0.0),
+            "MakeFractionalOperator: dt_s must be finite and > 0 [s], got 0");
   EXPECT_EQ(MessageOf(c, 0.5, -0.01),
             "MakeFractionalOperator: dt_s must be finite and > 0 [s], got -0.01");
   EXPECT_EQ(MessageOf(c, 0.5, std::numeric_limits<double>::infinity()),
@@ -239,7 +240,8 @@ TEST(FractionalOperatorTest, TheAllocationCounterSeesAnAllocation) {
 TEST(FractionalOperatorTest, CaputoAndRiemannLiouvilleIntegralsAreTheSame) {
   for (const auto method : {FractionalMethod::kGrunwaldLetnikov, FractionalMethod::kOustaloup}) {
     // GIVEN the same integral D^-0.5 in both forms
-    auto rl = MakeFractionalOperator(Config(method, FractionalForm::kRiemannLiouville), -0.5, kDt_s);
+    auto rl =
+        MakeFractionalOperator(Config(method, FractionalForm::kRiemannLiouville), -0.5, kDt_s);
     auto caputo = MakeFractionalOperator(Config(method, FractionalForm::kCaputo), -0.5, kDt_s);
     // WHEN fed a signal with f(0) != 0 THEN the outputs are identical (no initial-value term)
     for (int k = 0; k < 800; ++k) {
@@ -251,8 +253,8 @@ TEST(FractionalOperatorTest, CaputoAndRiemannLiouvilleIntegralsAreTheSame) {
 TEST(FractionalOperatorTest, CaputoSubtractsTheFirstSampleSinceReset) {
   for (const auto method : {FractionalMethod::kGrunwaldLetnikov, FractionalMethod::kOustaloup}) {
     // GIVEN Caputo and RL derivatives of the same order
-    auto rl = MakeFractionalOperator(Config(method, FractionalForm::kRiemannLiouville), 0.2587,
-                                     kDt_s);
+    auto rl =
+        MakeFractionalOperator(Config(method, FractionalForm::kRiemannLiouville), 0.2587, kDt_s);
     auto caputo = MakeFractionalOperator(Config(method, FractionalForm::kCaputo), 0.2587, kDt_s);
     // WHEN the Caputo one gets f and the RL one f - f(0), also after a Reset with a new f(0)
     for (const double offset : {0.0, 7.0}) {

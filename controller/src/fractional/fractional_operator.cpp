@@ -40,8 +40,8 @@ std::size_t GrunwaldLetnikovSamples(const FractionalConfig& config, const double
   const double samples = std::round(config.memory_s / dt_s);
   if (samples > kMaxMemorySamples) {
     Fail("memory_s / dt_s = " + Str(samples) + " samples exceeds the limit " +
-         Str(kMaxMemorySamples) + " (memory_s " + Str(config.memory_s) + " s, dt_s " +
-         Str(dt_s) + " s)");
+         Str(kMaxMemorySamples) + " (memory_s " + Str(config.memory_s) + " s, dt_s " + Str(dt_s) +
+         " s)");
   }
   return samples < 1.0 ? 1 : static_cast<std::size_t>(samples);
 }
@@ -65,8 +65,7 @@ void CheckOustaloup(const FractionalConfig& config) {
 }  // namespace
 
 std::unique_ptr<FractionalOperator> MakeFractionalOperator(const FractionalConfig& config,
-                                                           const double order,
-                                                           const double dt_s) {
+                                                           const double order, const double dt_s) {
   if (!std::isfinite(order) || order <= -1.0 || order >= 1.0 || order == 0.0) {
     Fail("fractional order must be in (-1, 0) or (0, 1), got " + Str(order));
   }
@@ -85,8 +84,7 @@ std::unique_ptr<FractionalOperator> MakeFractionalOperator(const FractionalConfi
     case FractionalMethod::kOustaloup:
       CheckOustaloup(config);
       op = std::make_unique<OustaloupFilter>(order, dt_s, config.oustaloup_low_radps,
-                                             config.oustaloup_high_radps,
-                                             config.oustaloup_order);
+                                             config.oustaloup_high_radps, config.oustaloup_order);
       break;
     default:
       Fail("unknown method " + Str(static_cast<int>(config.method)));

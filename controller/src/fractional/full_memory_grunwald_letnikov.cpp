@@ -12,8 +12,9 @@ FullMemoryGrunwaldLetnikov::FullMemoryGrunwaldLetnikov(const double order, const
                                                        const FractionalForm form)
     : order_{order}, caputo_{form == FractionalForm::kCaputo && order > 0.0} {
   if (!std::isfinite(order) || order == 0.0) {
-    throw std::invalid_argument("FullMemoryGrunwaldLetnikov: order must be finite and non-zero, got " +
-                                std::to_string(order));
+    throw std::invalid_argument(
+        "FullMemoryGrunwaldLetnikov: order must be finite and non-zero, got " +
+        std::to_string(order));
   }
   if (!std::isfinite(dt_s) || dt_s <= 0.0) {
     throw std::invalid_argument("FullMemoryGrunwaldLetnikov: dt_s must be finite and > 0, got " +

@@ -4,8 +4,8 @@
 
 namespace adcs::control {
 
-OustaloupDesign DesignOustaloup(const double order, const double low_radps,
-                                const double high_radps, const int n) {
+OustaloupDesign DesignOustaloup(const double order, const double low_radps, const double high_radps,
+                                const int n) {
   OustaloupDesign design;
   const double ratio = high_radps / low_radps;
   const double pairs = 2.0 * n + 1.0;
