@@ -30,6 +30,10 @@ class RigidBodyPlant {
   /// The time derivative of the state for constant inputs.
   PlantState Derivative(const PlantState& x, const PlantInputs& u) const;
 
+  /// The same with J⁻¹ given (Step computes it once for its four stages).
+  PlantState Derivative(const PlantState& x, const PlantInputs& u,
+                        const Eigen::Matrix3d& J_inv_B) const;
+
   /// One classical RK4 step of dt_s [s] > 0 with the inputs held constant.
   PlantState Step(const PlantState& x, const PlantInputs& u, double dt_s) const;
 

@@ -1,0 +1,4 @@
+# adcs_test_alloc: replaces global operator new in a test binary to count allocations.
+add_library(adcs_test_alloc STATIC allocation_counter.cpp)
+target_include_directories(adcs_test_alloc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(adcs_test_alloc PRIVATE adcs_warnings)
