@@ -1,0 +1,137 @@
+#include "adcs/wheel/core/bridge_core.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "adcs/wheel/protocol/codec.h"
+
+namespace adcs::wheel {
+namespace {
+
+constexpr std::int64_t kPeriod_ns = 1'000'000;
+constexpr std::int64_t kDeadline_ns = 20'000'000;
+constexpr double kTorqueTol_Nm = 1e-4;
+constexpr double kSpeedTol_RadS = 2e-3;
+
+BridgeCoreConfig Config() {
+  BridgeCoreConfig c{};
+  c.command_period_ns = kPeriod_ns;
+  c.watchdog_deadline_ns = kDeadline_ns;
+  c.telemetry_timeout_ns = kDeadline_ns;
+  c.heartbeat_period_ns = 100 * kPeriod_ns;
+  return c;
+}
+
+TorqueCommandSet Cmd(std::uint64_t seq, double t0, double t1, double t2) {
+  return TorqueCommandSet{{t0, t1, t2}, 0, seq};
+}
+
+TorqueCommand DecodeTorque(const can_frame& f) {
+  const auto d = DecodeCommand(f);
+  EXPECT_TRUE(d.ok()) << ToString(d.status);
+  return std::get<TorqueCommand>(d.value);
+}
+
+TEST(BridgeCoreTest, ZeroTorqueUntilFirstCommandThenLimited) {
+  // GIVEN a torque-mode bridge WHEN no command arrived THEN failsafe zero frames + heartbeat
+  BridgeCore core(Config(), WheelProfile{}, 0);
+  CycleFrames f = core.Cycle(0);
+  ASSERT_EQ(f.count, 4);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(DecodeTorque(f.frames[static_cast<std::size_t>(k)]).torque_cmd_nm, 0.0);
+    EXPECT_TRUE(DecodeTorque(f.frames[static_cast<std::size_t>(k)]).failsafe);
+  }
+  const auto hb = DecodeCommand(f.frames[3]);
+  ASSERT_TRUE(hb.ok());
+  EXPECT_EQ(std::get<BridgeHeartbeat>(hb.value).state, BridgeState::kFailsafe);
+  // WHEN a command of (0.5, -2, 0.1) N m arrives THEN it is sent, -2 limited to -1 N m
+  EXPECT_EQ(core.OnCommand(Cmd(1, 0.5, -2.0, 0.1), kPeriod_ns), CommandVerdict::kAccepted);
+  f = core.Cycle(kPeriod_ns);
+  ASSERT_EQ(f.count, 3);
+  EXPECT_NEAR(DecodeTorque(f.frames[0]).torque_cmd_nm, 0.5, kTorqueTol_Nm);
+  EXPECT_NEAR(DecodeTorque(f.frames[1]).torque_cmd_nm, -1.0, kTorqueTol_Nm);
+  EXPECT_NEAR(DecodeTorque(f.frames[2]).torque_cmd_nm, 0.1, kTorqueTol_Nm);
+  EXPECT_FALSE(DecodeTorque(f.frames[0]).failsafe);
+  EXPECT_FALSE(core.status().failsafe);
+  EXPECT_TRUE(core.encoder().limited()[1]);
+}
+
+TEST(BridgeCoreTest, WatchdogZeroesWithinOneDeadlineAndRecovers) {
+  // GIVEN a valid command at t = 0
+  BridgeCore core(Config(), WheelProfile{}, 0);
+  core.OnCommand(Cmd(1, 0.3, 0.3, 0.3), 0);
+  // WHEN no further command arrives THEN frames carry 0.3 N m up to the deadline and zero
+  // with the failsafe bit from the first cycle after it
+  std::int64_t first_zero_ns = -1;
+  for (std::int64_t t = 0; t <= 2 * kDeadline_ns; t += kPeriod_ns) {
+    const CycleFrames f = core.Cycle(t);
+    const TorqueCommand c = DecodeTorque(f.frames[0]);
+    if (c.failsafe && first_zero_ns < 0) first_zero_ns = t;
+    if (first_zero_ns < 0) {
+      EXPECT_NEAR(c.torque_cmd_nm, 0.3, kTorqueTol_Nm) << t;
+    } else {
+      EXPECT_EQ(c.torque_cmd_nm, 0.0) << t;
+    }
+  }
+  EXPECT_GT(first_zero_ns, kDeadline_ns - kPeriod_ns);
+  EXPECT_LE(first_zero_ns, kDeadline_ns + kPeriod_ns);
+  EXPECT_EQ(core.status().watchdog_trips, 1U);
+  // WHEN commands return THEN normal frames again and one recovery
+  core.OnCommand(Cmd(2, -0.2, 0, 0), 3 * kDeadline_ns);
+  EXPECT_NEAR(DecodeTorque(core.Cycle(3 * kDeadline_ns).frames[0]).torque_cmd_nm, -0.2,
+              kTorqueTol_Nm);
+  EXPECT_EQ(core.status().watchdog_recoveries, 1U);
+}
+
+TEST(BridgeCoreTest, RejectsNonFiniteAndOldCommands) {
+  // GIVEN an accepted command seq 5 WHEN NaN, then seq 5 again, then seq 3 arrive
+  BridgeCore core(Config(), WheelProfile{}, 0);
+  ASSERT_EQ(core.OnCommand(Cmd(5, 0.1, 0.1, 0.1), 0), CommandVerdict::kAccepted);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(core.OnCommand(Cmd(6, nan, 0, 0), 0), CommandVerdict::kNotFinite);
+  EXPECT_EQ(core.OnCommand(Cmd(7, 0, std::numeric_limits<double>::infinity(), 0), 0),
+            CommandVerdict::kNotFinite);
+  EXPECT_EQ(core.OnCommand(Cmd(5, 0.9, 0.9, 0.9), 0), CommandVerdict::kNotNewer);
+  EXPECT_EQ(core.OnCommand(Cmd(3, 0.9, 0.9, 0.9), 0), CommandVerdict::kNotNewer);
+  // THEN they are counted, do not feed the watchdog, and the last valid torque is sent
+  EXPECT_EQ(core.status().commands_not_finite, 2U);
+  EXPECT_EQ(core.status().commands_not_newer, 2U);
+  EXPECT_NEAR(DecodeTorque(core.Cycle(kPeriod_ns).frames[0]).torque_cmd_nm, 0.1, kTorqueTol_Nm);
+  // AND the watchdog expires after the deadline of the last VALID command (t = 0)
+  core.OnCommand(Cmd(2, 0.5, 0.5, 0.5), kDeadline_ns);  // old seq: refused
+  EXPECT_TRUE(DecodeTorque(core.Cycle(kDeadline_ns + kPeriod_ns).frames[0]).failsafe);
+}
+
+TEST(BridgeCoreTest, SpeedModeStepsReferenceByTorqueDtOverInertia) {
+  // GIVEN a speed-mode profile and a wheel 0 measured at 50 rad/s
+  WheelProfile profile{};
+  profile.mode = WheelMode::kSpeed;
+  BridgeCore core(Config(), profile, 0);
+  ReceivedFrame rx{EncodeWheelMotion(WheelMotion{0, 50.0, 0.0}, 0), 0};
+  core.OnReceive(ReceiveStatus::kFrame, rx, 0);
+  // WHEN 0.5 N m is commanded for 10 cycles of 1 ms
+  core.OnCommand(Cmd(1, 0.5, 0.0, 0.0), 0);
+  SpeedCommand last{};
+  for (int i = 1; i <= 10; ++i) {
+    last = std::get<SpeedCommand>(DecodeCommand(core.Cycle(i * kPeriod_ns).frames[0]).value);
+  }
+  // THEN the reference is 50 + 10 · 0.5 · 1e-3 / I_w rad/s; wheel 1 (no telemetry) is held
+  const double expected = 50.0 + 10 * 0.5 * 1e-3 / profile.rotor_inertia_kgm2;
+  EXPECT_NEAR(last.speed_ref_rad_s, expected, kSpeedTol_RadS);
+  EXPECT_FALSE(last.failsafe);
+  const auto held = std::get<SpeedCommand>(DecodeCommand(core.Cycle(11 * kPeriod_ns).frames[1]).value);
+  EXPECT_TRUE(held.failsafe);
+}
+
+TEST(BridgeCoreTest, CountersRollPerId) {
+  // GIVEN consecutive cycles THEN each wheel's command counter increments by one
+  BridgeCore core(Config(), WheelProfile{}, 0);
+  const auto a = DecodeCommand(core.Cycle(0).frames[2]);
+  const auto b = DecodeCommand(core.Cycle(kPeriod_ns).frames[2]);
+  EXPECT_EQ(static_cast<std::uint8_t>(b.counter - a.counter), 1);
+}
+
+}  // namespace
+}  // namespace adcs::wheel

@@ -1,0 +1,76 @@
+// wheel_emulator: three simulated reaction wheels on a CAN interface, speaking a wheel profile.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <csignal>
+#include <cmath>
+
+#include "adcs/rt/cyclic_loop.h"
+#include "adcs/wheel/emulator/emulator_report.h"
+#include "adcs/wheel/profile/wheel_profile.h"
+
+namespace {
+std::atomic<adcs::rt::CyclicLoop*> g_loop{nullptr};
+void OnSignal(int) {
+  if (auto* loop = g_loop.load()) loop->RequestStop();
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"wheel_emulator: three simulated reaction wheels on SocketCAN (see "
+               "wheel_bridge/README-section.md)"};
+  std::string config_path{"deploy/wheels/emulator.yaml"};
+  std::string interface;
+  std::string profile_path;
+  double duration_s{0.0};
+  adcs::rt::RtOptions rt{};
+  rt.lock_memory = false;
+  app.add_option("-c,--config", config_path, "Emulator YAML")->capture_default_str();
+  app.add_option("-i,--interface", interface, "CAN interface (overrides the config)");
+  app.add_option("-p,--profile", profile_path, "Wheel profile YAML (overrides the config)");
+  app.add_option("-d,--duration", duration_s, "Run time [s]; 0 = until SIGINT/SIGTERM")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--priority", rt.fifo_priority, "SCHED_FIFO priority, 0 = SCHED_OTHER")
+      ->check(CLI::Range(0, 99))->capture_default_str();
+  app.add_option("--cpu", rt.cpu, "CPU to pin the loop to, -1 = none")->capture_default_str();
+  app.add_flag("--lock-memory", rt.lock_memory, "mlockall before the loop");
+  app.add_flag("--require-rt", rt.require_rt, "Fail instead of warning when RT set-up is refused");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    adcs::wheel::EmulatorConfig config = adcs::wheel::LoadEmulatorConfig(config_path);
+    if (!interface.empty()) config.interface = interface;
+    if (!profile_path.empty()) {
+      config.profile_path = profile_path;
+      config.profile = adcs::wheel::LoadWheelProfile(profile_path);
+    }
+    adcs::wheel::CanSocketOptions options{};
+    options.interface = config.interface;
+    options.filters = adcs::wheel::EmulatorFilters();
+    adcs::wheel::CanSocket socket(options);
+    adcs::wheel::WheelEmulator emulator(config);
+    spdlog::info("wheel_emulator: {} profile '{}' ({} mode), step {} s, motion every {} s, "
+                 "health every {} s", config.interface, config.profile.name,
+                 adcs::wheel::ToString(config.profile.mode), config.step_s,
+                 config.motion_period_s, config.health_period_s);
+
+    const auto cycles = static_cast<std::uint64_t>(std::llround(duration_s / config.step_s));
+    adcs::rt::CyclicLoop loop(std::llround(config.step_s * 1e9), rt);
+    g_loop = &loop;
+    std::signal(SIGINT, OnSignal);
+    std::signal(SIGTERM, OnSignal);
+    const adcs::rt::RtReport report = loop.Start([&](std::int64_t) {
+      emulator.Cycle(socket);
+      return cycles > 0 && emulator.counters().cycles >= cycles;
+    });
+    spdlog::info("wheel_emulator: loop running ({})", report.Describe());
+    loop.Join();
+    g_loop = nullptr;
+    spdlog::info("wheel_emulator: {}", adcs::wheel::DescribeRun(emulator, socket.counters()));
+    return 0;
+  } catch (const std::exception& e) {
+    spdlog::error("wheel_emulator: {}", e.what());
+    return 1;
+  }
+}
