@@ -1,5 +1,6 @@
 // ns per Step (one 3-vector sample) of the bounded fractional operators: short-memory
-// Grünwald–Letnikov with L = 1000 and 10000 samples, and Oustaloup with N = 5 (11 sections).
+// Grünwald–Letnikov with L = 1000 and 10000 samples, and Oustaloup with N = 5 and 7 (2N + 1
+// sections; N = 7 is the recommended preset).
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Core>
@@ -53,6 +54,6 @@ void BM_OustaloupStep(benchmark::State& state) {
   c.oustaloup_order = static_cast<int>(state.range(0));
   StepOperator(state, c);
 }
-BENCHMARK(BM_OustaloupStep)->ArgName("N")->Arg(5);
+BENCHMARK(BM_OustaloupStep)->ArgName("N")->Arg(5)->Arg(7);
 
 }  // namespace

@@ -96,6 +96,9 @@ void PrintClosedForms(const std::vector<Method>& methods, const std::vector<doub
             }
           }
         }
+        for (const double tp : {1.0, 10.0, 100.0, 200.0}) {
+          if (tp > t_end) at += " - |";
+        }
         std::printf("| %s | %s | %g | %g | %s %.2e | %.2e |\n", m.label.c_str(), check.name.c_str(),
                     b, dt * 1e3, at.c_str(), max_abs, max_rel);
       }

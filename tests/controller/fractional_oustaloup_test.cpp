@@ -138,6 +138,71 @@ INSTANTIATE_TEST_SUITE_P(TableThreeAndMore, OustaloupTest,
                                          Case{0.2587, 1e-2}, Case{-0.1065, 1e-2}, Case{0.5, 1e-2},
                                          Case{-0.9, 1e-2}));
 
+// The recommended preset (FRACTIONAL.md): band [1e−5, 1e3] rad/s, N = 7, at 1 kHz and 100 Hz.
+FractionalConfig Recommended(const FractionalForm form = FractionalForm::kRiemannLiouville) {
+  FractionalConfig c = Oustaloup(form);
+  c.oustaloup_low_radps = 1e-5;
+  c.oustaloup_order = 7;
+  return c;
+}
+// Over the paper's 200 s run, Table 3 orders: measured ≤ 0.09 % (FRACTIONAL.md); allowed:
+constexpr double kRecommendedRelTol = 0.003;
+
+class OustaloupRecommendedTest : public testing::TestWithParam<Case> {};
+
+TEST_P(OustaloupRecommendedTest, StaysOnTheClosedFormsOverTwoHundredSeconds) {
+  const double b = GetParam().order;
+  const double dt = GetParam().dt_s;
+  // GIVEN D^β and D^−β with the recommended preset
+  auto derivative = MakeFractionalOperator(Recommended(), b, dt);
+  auto integral = MakeFractionalOperator(Recommended(), -b, dt);
+  const auto steps = static_cast<int>(std::lround(200.0 / dt)) + 1;
+  for (int k = 0; k < steps; ++k) {
+    const double t = k * dt;
+    // WHEN fed t and 1 for 200 s
+    const Eigen::Vector3d d = derivative->Step(Eigen::Vector3d{t, 0.0, 0.0});
+    const Eigen::Vector3d i = integral->Step(Eigen::Vector3d{1.0, 0.0, 0.0});
+    // THEN at t = 10, 100 and 200 s both are on their closed forms
+    if (k != std::lround(10.0 / dt) && k != std::lround(100.0 / dt) && k != steps - 1) continue;
+    const double d_t = std::pow(t, 1 - b) / std::tgamma(2 - b);
+    const double i_1 = std::pow(t, b) / std::tgamma(1 + b);
+    EXPECT_NEAR(d[0], d_t, kRecommendedRelTol * d_t) << "D^b t at t = " << t;
+    EXPECT_NEAR(i[0], i_1, kRecommendedRelTol * i_1) << "D^-b 1 at t = " << t;
+  }
+}
+
+// D^β_C e^−t = −t^(1−β) E_{1,2−β}(−t) ~ t^(1−β) Σ_{k≥1} (−t)^−k / Γ(2−β−k) for large t; the
+// leading term −t^−β/Γ(1−β) is the slowly decaying initial-value term. Four terms: the next
+// one is below 1e−4 relative for t ≥ 10 s.
+double CaputoOfExpAsymptotic(const double t, const double b) {
+  double sum = 0.0;
+  for (int k = 1; k <= 4; ++k) {
+    sum += std::pow(-t, -k) / std::tgamma(2.0 - b - k);
+  }
+  return std::pow(t, 1.0 - b) * sum;
+}
+
+TEST_P(OustaloupRecommendedTest, CaputoInitialValueTermDecaysInsteadOfFreezing) {
+  const double b = GetParam().order;
+  const double dt = GetParam().dt_s;
+  // GIVEN Caputo D^β with the recommended preset, fed e^−t (f(0) = 1, then gone)
+  auto caputo = MakeFractionalOperator(Recommended(FractionalForm::kCaputo), b, dt);
+  const auto steps = static_cast<int>(std::lround(200.0 / dt)) + 1;
+  for (int k = 0; k < steps; ++k) {
+    const double t = k * dt;
+    const double y = caputo->Step(Eigen::Vector3d::Constant(std::exp(-t)))[0];
+    // WHEN t = 10, 100, 200 s THEN it follows the decaying asymptote (a short window would
+    // freeze it at its value at t = L dt instead: see GrunwaldLetnikovTest)
+    if (k != std::lround(10.0 / dt) && k != std::lround(100.0 / dt) && k != steps - 1) continue;
+    const double exact = CaputoOfExpAsymptotic(t, b);
+    EXPECT_NEAR(y, exact, kRecommendedRelTol * std::abs(exact)) << "t = " << t;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(TableThree, OustaloupRecommendedTest,
+                         testing::Values(Case{0.2587, 1e-3}, Case{0.1065, 1e-3},
+                                         Case{0.2587, 1e-2}, Case{0.1065, 1e-2}));
+
 TEST(OustaloupDesignTest, FollowsFomconOustapp) {
   // GIVEN order 0.5, band [0.01, 100], N = 2 (5 pairs)
   const OustaloupDesign d = DesignOustaloup(0.5, 0.01, 100.0, 2);
