@@ -43,8 +43,8 @@ class LatestSlot {
       std::atomic_thread_fence(std::memory_order_acquire);
       if (version_.load(std::memory_order_relaxed) == before) break;
     }
-    T value;
-    std::memcpy(&value, words.data(), sizeof(T));
+    T value{};
+    std::memcpy(static_cast<void*>(&value), words.data(), sizeof(T));
     return value;
   }
 

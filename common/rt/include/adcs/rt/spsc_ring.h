@@ -13,11 +13,11 @@
 
 namespace adcs::rt {
 
-/// Capacity must be a power of two. T must be trivially copyable.
+/// Capacity must be a power of two. T must be copy-assignable without allocating (fixed-size values).
 template <typename T, std::size_t Capacity>
 class SpscRing {
   static_assert((Capacity & (Capacity - 1)) == 0, "Capacity must be a power of two");
-  static_assert(std::is_trivially_copyable_v<T>);
+  static_assert(std::is_copy_assignable_v<T> && std::is_default_constructible_v<T>);
 
  public:
   /// Producer side. False (and one more drop counted) when the ring is full.

@@ -1,0 +1,43 @@
+#pragma once
+/// @file
+/// The command-line options every rig process shares (DDS, RT, logging), declared once.
+
+#include <CLI/CLI.hpp>
+
+#include <cstdint>
+#include <string>
+
+#include "adcs/dds/participant.h"
+#include "adcs/rt/rt_setup.h"
+
+namespace adcs::dds {
+
+/// Clock modes of the rig: paced by the wall clock, or one control period per answered step.
+enum class ClockMode { kRealtime, kLockstep };
+
+struct RigOptions {
+  /// Empty: $ADCS_QOS_PROFILE, else deploy/qos/adcs_qos.xml above the executable.
+  std::string qos_file;
+  ParticipantOptions participant;
+  std::uint32_t satellite_id{1};
+  ClockMode clock{ClockMode::kRealtime};
+  /// Sensor and control rate [Hz], 50..1000 (the QoS deadlines are sized for this range).
+  double rate_hz{100.0};
+  /// How long to wait for the peer process to appear [s].
+  double discovery_timeout_s{10.0};
+  rt::RtOptions rt;
+  std::string log_level{"info"};
+};
+
+/// Adds --qos, --transport, --domain, --satellite, --clock, --rate-hz, --discovery-timeout,
+/// --priority, --cpu, --no-mlock, --require-rt, --log-level to app.
+void AddRigOptions(CLI::App& app, RigOptions& options);
+
+/// Applies --log-level, resolves and loads the QoS file (throws with a clear message when it
+/// is missing or cannot be parsed). Returns the path loaded.
+std::string SetUpRig(const RigOptions& options);
+
+/// The control period [ns] for rate_hz (integer ns, as the loop counts it).
+std::int64_t PeriodNs(double rate_hz);
+
+}  // namespace adcs::dds

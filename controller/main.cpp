@@ -1,0 +1,34 @@
+// controller: the attitude law as a separate process, closing the loop over Fast DDS.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "adcs/rt/stop_signal.h"
+#include "controller_node.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"controller: the sliding-mode attitude law in a real-time loop over Fast DDS"};
+  adcs::controller::ControllerOptions options;
+  adcs::dds::AddRigOptions(app, options.rig);
+  app.add_option("-c,--controller", options.controller_file, "controller preset YAML")
+      ->capture_default_str();
+  app.add_option("-s,--scenario", options.scenario_file, "scenario YAML (its reference only)")
+      ->capture_default_str();
+  app.add_option("--stats", options.stats_file, "write counters and loop timing (JSON) here");
+  app.add_option("--duration", options.duration_s, "stop after this long [s]; 0 = until signal")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  CLI11_PARSE(app, argc, argv);
+
+  adcs::rt::InstallStopHandlers();
+  try {
+    adcs::dds::SetUpRig(options.rig);
+    adcs::controller::ControllerNode node(options);
+    node.Run();
+    return 0;
+  } catch (const adcs::controller::DiscoveryTimeout& e) {
+    spdlog::error("controller: discovery timeout: {}", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    spdlog::error("controller: {}", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,231 @@
+#include "controller_node.h"
+
+#include <spdlog/spdlog.h>
+
+#include <fstream>
+#include <thread>
+
+#include "adcs/control/controller_config.h"
+#include "adcs/plant/scenario.h"
+#include "adcs/rt/clock.h"
+#include "adcs/rt/stop_signal.h"
+
+namespace adcs::controller {
+namespace {
+
+bool Lockstep(const ControllerOptions& o) { return o.rig.clock == dds::ClockMode::kLockstep; }
+
+control::ControlInput InputOf(const MeasuredAttitude& a, const MeasuredRate& r,
+                              const MeasuredWheels& w) {
+  control::ControlInput in;
+  in.q_IB = QuatXyzw(a.values[0], a.values[1], a.values[2], a.values[3]);
+  in.w_IB_B = Eigen::Vector3d(r.values[0], r.values[1], r.values[2]);
+  in.h_w_B = Eigen::Vector3d(w.values[0], w.values[1], w.values[2]);
+  return in;
+}
+
+nlohmann::json FaultJson(dds::FaultCounters& f) {
+  nlohmann::json j;
+  for (auto fault : {dds::SampleFault::kWrongSatellite, dds::SampleFault::kNonFinite,
+                     dds::SampleFault::kNotUnitQuaternion, dds::SampleFault::kStaleSequence}) {
+    j[std::string(dds::Describe(fault))] = f.count(fault);
+  }
+  return j;
+}
+
+}  // namespace
+
+ControllerNode::ControllerNode(const ControllerOptions& options) : options_(options) {
+  const control::ControllerConfig preset = control::LoadControllerConfig(options.controller_file);
+  const plant::Scenario scenario = plant::LoadScenario(options.scenario_file);
+  const double period_s = static_cast<double>(dds::PeriodNs(options.rig.rate_hz)) * 1e-9;
+  law_ = control::MakeLaw(preset, {scenario.q_IR, scenario.w_IR_B}, period_s);
+  spdlog::info("controller: law {} ({}), {:.1f} Hz, clock {}", preset.name, law_->name(),
+               options.rig.rate_hz, Lockstep(options) ? "lockstep" : "realtime");
+
+  participant_ = std::make_unique<dds::Participant>(
+      dds::ParticipantOptions{options.rig.participant.domain_id, options.rig.participant.profile,
+                              "controller"});
+  command_writer_ = std::make_unique<dds::Writer<adcs::msg::WheelTorqueCommandPubSubType>>(
+      *participant_, idl::kWheelTorqueCommandTopic,
+      Lockstep(options) ? "lockstep_writer" : "rt_command_writer");
+  command_.satellite_id(options.rig.satellite_id);
+  SensorInputs::OnAccepted on_accepted;
+  if (Lockstep(options)) on_accepted = [this] { LockstepStep(); };
+  inputs_ = std::make_unique<SensorInputs>(
+      *participant_, Lockstep(options) ? "lockstep_reader" : "rt_sensor_reader",
+      options.rig.satellite_id, std::move(on_accepted));
+}
+
+ControllerNode::~ControllerNode() {
+  if (loop_) loop_->RequestStop();
+  loop_.reset();
+  inputs_.reset();  // no listener may call LockstepStep past this point
+}
+
+void ControllerNode::Publish(const control::ControlOutput& out, const MeasuredAttitude& answered,
+                             bool safe) noexcept {
+  command_.stamp().seq(command_.stamp().seq() + 1);
+  command_.stamp().mono_ns(rt::NowNs());
+  command_.stamp().real_ns(rt::RealNowNs());
+  command_.answers().seq(answered.seq);
+  command_.answers().mono_ns(answered.source_mono_ns);
+  command_.answers().real_ns(answered.source_real_ns);
+  for (int i = 0; i < 3; ++i) {
+    command_.wheel_torque_cmd_nm()[static_cast<std::size_t>(i)] = safe ? 0.0 : out.wheel_torque_cmd_nm(i);
+    command_.sliding_variable()[static_cast<std::size_t>(i)] = safe ? 0.0 : out.sliding_variable(i);
+  }
+  command_.safe_mode(safe);
+  command_writer_->Write(command_);
+  commands_.fetch_add(1, std::memory_order_relaxed);
+  if (safe) safe_commands_.fetch_add(1, std::memory_order_relaxed);
+}
+
+bool ControllerNode::Cycle(std::int64_t now_ns) noexcept {
+  const auto a = inputs_->attitude().Load();
+  const auto r = inputs_->rate().Load();
+  const auto w = inputs_->wheels().Load();
+  // A DDS deadline miss marks everything received before it as untrustworthy.
+  if (const std::uint64_t misses = inputs_->deadline_misses(); misses != misses_seen_) {
+    misses_seen_ = misses;
+    miss_time_ns_ = now_ns;
+  }
+  const std::int64_t max_age_ns = inputs_->deadline_ns();
+  const auto fresh = [&](const auto& m) {
+    return m && now_ns - m->rx_mono_ns <= max_age_ns && m->rx_mono_ns > miss_time_ns_;
+  };
+  const bool ok = fresh(a) && fresh(r) && fresh(w);
+  if (ok) {
+    if (safe_) {
+      if (controlled_once_) safe_exits_.fetch_add(1, std::memory_order_relaxed);
+      law_->Reset();  // the memory from before the outage does not describe the present
+      safe_ = false;
+      in_safe_mode_.store(false, std::memory_order_relaxed);
+    }
+    controlled_once_ = true;
+    Publish(law_->Update(InputOf(*a, *r, *w)), *a, false);
+  } else {
+    if (!safe_) {
+      safe_ = true;
+      safe_episodes_.fetch_add(1, std::memory_order_relaxed);
+      in_safe_mode_.store(true, std::memory_order_relaxed);
+    }
+    Publish({}, a.value_or(MeasuredAttitude{}), true);
+  }
+  return rt::StopRequested().load(std::memory_order_relaxed);
+}
+
+void ControllerNode::LockstepStep() {
+  const std::lock_guard<std::mutex> lock(lockstep_mutex_);
+  const auto a = inputs_->attitude().Load();
+  const auto r = inputs_->rate().Load();
+  const auto w = inputs_->wheels().Load();
+  if (!a || !r || !w) return;
+  if (a->seq != r->seq || a->seq != w->seq) return;  // set not complete yet
+  if (a->seq == last_answered_seq_) return;
+  last_answered_seq_ = a->seq;
+  if (a->seq == 1) law_->Reset();  // a (re)started plant begins at t = 0
+  Publish(law_->Update(InputOf(*a, *r, *w)), *a, false);
+}
+
+void ControllerNode::WaitForPlant() {
+  const auto end = std::chrono::steady_clock::now() +
+                   std::chrono::duration<double>(options_.rig.discovery_timeout_s);
+  while (!inputs_->AllMatched() || command_writer_->matched() == 0) {
+    if (rt::StopRequested().load()) return;
+    if (std::chrono::steady_clock::now() > end) {
+      throw DiscoveryTimeout("no plant_sim appeared on DDS domain " +
+                             std::to_string(options_.rig.participant.domain_id) + " within " +
+                             std::to_string(options_.rig.discovery_timeout_s) +
+                             " s (matched writers: " + inputs_->MatchSummary() +
+                             "; command readers: " +
+                             std::to_string(command_writer_->matched()) + ")");
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  spdlog::info("controller: plant matched ({})", inputs_->MatchSummary());
+}
+
+void ControllerNode::Supervise() {
+  const auto start = std::chrono::steady_clock::now();
+  auto next_report = start + std::chrono::seconds(1);
+  std::uint64_t episodes_logged = 0;
+  std::uint64_t exits_logged = 0;
+  const auto expired = [&] {
+    return options_.duration_s > 0.0 &&
+           std::chrono::steady_clock::now() - start > std::chrono::duration<double>(options_.duration_s);
+  };
+  while (!rt::StopRequested().load() && !expired() && !(loop_ && loop_->finished())) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (loop_) timing_->Drain(loop_->records());
+    // Safe-mode transitions: one line per episode, from the counters (never from the loop).
+    if (const auto e = safe_episodes_.load(); e != episodes_logged) {
+      spdlog::warn("controller: SAFE MODE (zero wheel torque): inputs missing, late or invalid "
+                   "(episode {}; deadline misses {}, rejected samples {})", e,
+                   inputs_->deadline_misses(), inputs_->rejected());
+      episodes_logged = e;
+    }
+    if (const auto x = safe_exits_.load(); x != exits_logged) {
+      spdlog::info("controller: fresh valid data again, control resumed (after episode {})", x);
+      exits_logged = x;
+    }
+    if (std::chrono::steady_clock::now() >= next_report) {
+      next_report += std::chrono::seconds(1);
+      if (loop_) timing_->Report(inputs_->deadline_misses());
+      inputs_->attitude_faults().ReportChanges();
+      inputs_->rate_faults().ReportChanges();
+      inputs_->wheel_faults().ReportChanges();
+    }
+  }
+}
+
+void ControllerNode::Run() {
+  WaitForPlant();
+  if (!Lockstep(options_)) {
+    const std::int64_t period_ns = dds::PeriodNs(options_.rig.rate_hz);
+    timing_ = std::make_unique<dds::TimingReporter>(*participant_, "controller",
+                                                    options_.rig.satellite_id, period_ns, 1 << 20);
+    loop_ = std::make_unique<rt::CyclicLoop>(period_ns, options_.rig.rt);
+    rt_report_ = loop_->Start([this](std::int64_t now_ns) { return Cycle(now_ns); });
+    timing_->SetRtReport(rt_report_);
+    spdlog::info("controller: loop thread {} ({}), memory {}", rt_report_.Describe(),
+                 options_.rig.rt.cpu >= 0 ? "pinned" : "not pinned",
+                 rt_report_.memory_locked ? "locked" : "not locked");
+  } else {
+    rt_report_.memory_locked = options_.rig.rt.lock_memory && rt::LockMemory(options_.rig.rt.require_rt);
+  }
+  Supervise();
+  if (loop_) {
+    loop_->RequestStop();
+    loop_->Join();
+    timing_->Drain(loop_->records());
+  }
+  spdlog::info("controller: stopped after {} commands ({} in safe mode, {} safe episodes, "
+               "{} rejected samples, {} deadline misses)", commands_.load(), safe_commands_.load(),
+               safe_episodes_.load(), inputs_->rejected(), inputs_->deadline_misses());
+  if (!options_.stats_file.empty()) {
+    std::ofstream out(options_.stats_file);
+    out << Stats().dump(2) << "\n";
+    if (!out) throw std::runtime_error("cannot write stats to '" + options_.stats_file + "'");
+  }
+}
+
+nlohmann::json ControllerNode::Stats() const {
+  nlohmann::json j;
+  j["process"] = "controller";
+  j["clock"] = Lockstep(options_) ? "lockstep" : "realtime";
+  j["rate_hz"] = options_.rig.rate_hz;
+  j["commands"] = commands_.load();
+  j["safe_mode_commands"] = safe_commands_.load();
+  j["safe_mode_episodes"] = safe_episodes_.load();
+  j["deadline_misses"] = inputs_->deadline_misses();
+  j["rejected"] = {{"attitude", FaultJson(inputs_->attitude_faults())},
+                   {"body_rate", FaultJson(inputs_->rate_faults())},
+                   {"wheel_telemetry", FaultJson(inputs_->wheel_faults())}};
+  j["sched"] = rt_report_.Describe();
+  j["memory_locked"] = rt_report_.memory_locked;
+  if (timing_ && loop_) j["timing"] = timing_->RunJson(loop_->records().dropped());
+  return j;
+}
+
+}  // namespace adcs::controller

@@ -1,0 +1,89 @@
+#pragma once
+/// @file
+/// The controller process: reads attitude, body rate and wheel momentum, runs the law of
+/// adcs_control, publishes the wheel torque command.
+/// - realtime: a SCHED_FIFO periodic loop (adcs/rt/cyclic_loop.h) reads the newest samples
+///   without waiting; when any input is missing, late (older than the reader's requested
+///   deadline) or followed by a DDS deadline miss, it commands zero torque (safe mode) until
+///   fresh valid data returns, then resets the law's memory and resumes.
+/// - lockstep: the law runs once for each complete measurement set (same seq on the three
+///   topics), on the DDS listener thread, and answers it; no deadline logic.
+/// Bad samples never reach the law (SensorInputs rejects and counts them).
+
+#include <nlohmann/json.hpp>
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "adcs/control/attitude_law.h"
+#include "adcs/dds/endpoints.h"
+#include "adcs/dds/rig_options.h"
+#include "adcs/dds/timing_reporter.h"
+#include "adcs/rt/cyclic_loop.h"
+#include "sensor_inputs.h"
+
+namespace adcs::controller {
+
+struct ControllerOptions {
+  dds::RigOptions rig;
+  /// Controller preset YAML (deploy/controllers/*.yaml).
+  std::string controller_file{"deploy/controllers/pd_smc.yaml"};
+  /// Scenario YAML: only its reference (q_IR, w_IR_B) is read.
+  std::string scenario_file{"deploy/scenarios/nominal.yaml"};
+  /// Write counters and timing here at exit ("" = none).
+  std::string stats_file;
+  /// Stop after this long [s]; 0 = run until SIGINT/SIGTERM.
+  double duration_s{0.0};
+};
+
+/// Thrown when the plant does not appear within the discovery timeout.
+struct DiscoveryTimeout : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+class ControllerNode {
+ public:
+  /// Loads the preset and the scenario's reference, builds the law and the DDS entities.
+  /// Throws config::ConfigError / std::runtime_error with a clear message.
+  explicit ControllerNode(const ControllerOptions& options);
+  ~ControllerNode();
+
+  /// Waits for the plant, runs until stopped, writes the stats file. Throws DiscoveryTimeout.
+  void Run();
+
+ private:
+  bool Cycle(std::int64_t now_ns) noexcept;  // one realtime period, on the RT thread
+  void LockstepStep();                       // on a listener thread
+  void Publish(const control::ControlOutput& out, const MeasuredAttitude& answered, bool safe) noexcept;
+  void WaitForPlant();
+  void Supervise();  // non-RT: drain timing, log at most once a second
+  nlohmann::json Stats() const;
+
+  ControllerOptions options_;
+  std::unique_ptr<control::AttitudeLaw> law_;
+  std::unique_ptr<dds::Participant> participant_;
+  std::unique_ptr<dds::Writer<adcs::msg::WheelTorqueCommandPubSubType>> command_writer_;
+  std::unique_ptr<SensorInputs> inputs_;
+  std::unique_ptr<dds::TimingReporter> timing_;
+  std::unique_ptr<rt::CyclicLoop> loop_;
+  adcs::msg::WheelTorqueCommand command_;  // preallocated, written by one thread only
+  std::mutex lockstep_mutex_;              // listener threads only, never the RT loop
+  std::uint64_t last_answered_seq_{0};
+  // RT-loop state.
+  bool safe_{true};
+  bool controlled_once_{false};
+  std::uint64_t misses_seen_{0};
+  std::int64_t miss_time_ns_{0};
+  // Counters read by the supervisor.
+  std::atomic<std::uint64_t> commands_{0};
+  std::atomic<std::uint64_t> safe_commands_{0};
+  std::atomic<std::uint64_t> safe_episodes_{0};
+  std::atomic<std::uint64_t> safe_exits_{0};
+  std::atomic<bool> in_safe_mode_{true};
+  rt::RtReport rt_report_;
+};
+
+}  // namespace adcs::controller

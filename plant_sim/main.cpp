@@ -1,0 +1,39 @@
+// plant_sim: the satellite and its wheels as a separate process over Fast DDS.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "adcs/rt/stop_signal.h"
+#include "plant_node.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"plant_sim: the satellite plant of a scenario, closing the loop over Fast DDS"};
+  adcs::plant_node::PlantOptions options;
+  adcs::dds::AddRigOptions(app, options.rig);
+  app.add_option("-s,--scenario", options.scenario_file, "scenario YAML")->capture_default_str();
+  app.add_option("-o,--out", options.out_dir, "folder for trajectory.csv, metrics.json, "
+                 "plant_stats.json")->capture_default_str();
+  app.add_option("--csv-every", options.csv_every_s, "CSV row spacing [s]; 0 = every plant step")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_option("--duration", options.duration_s, "override the scenario's duration [s]; 0 = keep")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_option("--answer-timeout", options.answer_timeout_s,
+                 "lockstep: give up when a step is not answered within this [s]")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  CLI11_PARSE(app, argc, argv);
+
+  adcs::rt::InstallStopHandlers();
+  try {
+    adcs::dds::SetUpRig(options.rig);
+    adcs::plant_node::PlantNode node(options);
+    return node.Run() ? 0 : 130;
+  } catch (const adcs::plant_node::DiscoveryTimeout& e) {
+    spdlog::error("plant_sim: discovery timeout: {}", e.what());
+    return 2;
+  } catch (const adcs::plant_node::PeerLost& e) {
+    spdlog::error("plant_sim: controller lost: {}", e.what());
+    return 3;
+  } catch (const std::exception& e) {
+    spdlog::error("plant_sim: {}", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,47 @@
+#include "command_input.h"
+
+namespace adcs::plant_node {
+
+CommandInput::CommandInput(dds::Participant& participant, const std::string& reader_profile,
+                           std::uint32_t satellite_id)
+    : satellite_id_(satellite_id),
+      reader_(participant, idl::kWheelTorqueCommandTopic, reader_profile,
+              [this](const adcs::msg::WheelTorqueCommand& s, const dds::fdds::SampleInfo& info,
+                     std::int64_t rx_ns) {
+                dds::SampleFault fault = dds::CheckContent(s, satellite_id_);
+                if (fault == dds::SampleFault::kNone) {
+                  fault = gate_.Accept(s.stamp().seq(), info.publication_handle);
+                }
+                if (fault != dds::SampleFault::kNone) {
+                  faults_.Count(fault);
+                  return;
+                }
+                ReceivedCommand c;
+                c.seq = s.stamp().seq();
+                c.answers_seq = s.answers().seq();
+                c.answers_mono_ns = s.answers().mono_ns();
+                c.rx_mono_ns = rx_ns;
+                c.wheel_torque_cmd_nm = s.wheel_torque_cmd_nm();
+                c.sliding_variable = s.sliding_variable();
+                c.safe_mode = s.safe_mode();
+                {
+                  const std::lock_guard<std::mutex> lock(mutex_);
+                  slot_.Store(c);
+                }
+                arrived_.notify_one();
+              }) {}
+
+std::optional<ReceivedCommand> CommandInput::WaitForAnswer(std::uint64_t seq,
+                                                           std::chrono::milliseconds timeout,
+                                                           const std::atomic<bool>& stop) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  std::unique_lock<std::mutex> lock(mutex_);
+  for (;;) {
+    if (const auto c = slot_.Load(); c && c->answers_seq == seq) return c;
+    if (stop.load() || std::chrono::steady_clock::now() >= end) return std::nullopt;
+    // Short waits so a stop request is seen promptly.
+    arrived_.wait_for(lock, std::chrono::milliseconds(20));
+  }
+}
+
+}  // namespace adcs::plant_node

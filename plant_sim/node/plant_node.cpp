@@ -1,0 +1,252 @@
+#include "plant_node.h"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "adcs/plant/wheel_model.h"
+#include "adcs/rt/clock.h"
+#include "adcs/rt/stop_signal.h"
+
+namespace adcs::plant_node {
+namespace {
+
+bool Lockstep(const PlantOptions& o) { return o.rig.clock == dds::ClockMode::kLockstep; }
+
+Eigen::Vector3d ToVector(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
+
+void WriteJson(const std::string& path, const nlohmann::json& j) {
+  std::ofstream out(path);
+  out << j.dump(2) << "\n";
+  if (!out) throw std::runtime_error("cannot write '" + path + "'");
+}
+
+}  // namespace
+
+PlantNode::PlantNode(const PlantOptions& options) : options_(options) {
+  scenario_ = plant::LoadScenario(options.scenario_file);
+  const std::int64_t period_ns = dds::PeriodNs(options.rig.rate_hz);
+  scenario_.control_period_s = static_cast<double>(period_ns) * 1e-9;
+  if (options.duration_s > 0.0) scenario_.duration_s = options.duration_s;
+  const double ratio = scenario_.control_period_s / scenario_.plant_step_s;
+  if (std::abs(ratio - std::round(ratio)) > 1e-9 || ratio < 1.0) {
+    throw std::runtime_error("rate " + std::to_string(options.rig.rate_hz) +
+                             " Hz: the control period is not a whole number of plant steps of " +
+                             std::to_string(scenario_.plant_step_s) + " s");
+  }
+  steps_per_period_ = scenario_.StepsPerControlPeriod();
+  total_steps_ = scenario_.ControlPeriods() * steps_per_period_;
+
+  std::filesystem::create_directories(options.out_dir);
+  plant_ = std::make_unique<plant::ScenarioPlant>(scenario_);
+  metrics_ = std::make_unique<plant::MetricsAccumulator>(scenario_);
+  csv_ = std::make_unique<plant::TrajectoryCsvWriter>(options.out_dir + "/trajectory.csv",
+                                                      scenario_.plant_step_s, options.csv_every_s);
+  trajectory_ring_ = std::make_unique<rt::SpscRing<plant::TrajectorySample, 16384>>();
+  round_trip_ring_ = std::make_unique<rt::SpscRing<std::int64_t, 4096>>();
+  round_trips_ns_.reserve(static_cast<std::size_t>(scenario_.ControlPeriods()));
+
+  participant_ = std::make_unique<dds::Participant>(dds::ParticipantOptions{
+      options.rig.participant.domain_id, options.rig.participant.profile, "plant_sim"});
+  sensors_ = std::make_unique<SensorOutput>(*participant_,
+                                            Lockstep(options) ? "lockstep_writer" : "rt_sensor_writer",
+                                            options.rig.satellite_id, scenario_.plant);
+  commands_ = std::make_unique<CommandInput>(
+      *participant_, Lockstep(options) ? "lockstep_reader" : "rt_command_reader",
+      options.rig.satellite_id);
+  spdlog::info("plant_sim: scenario {} ({} s, plant step {} s, {:.1f} Hz sensors/control, "
+               "clock {})", scenario_.name, scenario_.duration_s, scenario_.plant_step_s,
+               options.rig.rate_hz, Lockstep(options) ? "lockstep" : "realtime");
+}
+
+PlantNode::~PlantNode() {
+  if (loop_) loop_->RequestStop();
+  loop_.reset();
+}
+
+void PlantNode::WaitForController() {
+  const auto end = std::chrono::steady_clock::now() +
+                   std::chrono::duration<double>(options_.rig.discovery_timeout_s);
+  while (!sensors_->AllMatched() || commands_->matched() == 0) {
+    if (rt::StopRequested().load()) return;
+    if (std::chrono::steady_clock::now() > end) {
+      throw DiscoveryTimeout(fmt::format(
+          "no controller appeared on DDS domain {} within {:.1f} s (sensor readers matched: {}, "
+          "command writers matched: {})", options_.rig.participant.domain_id,
+          options_.rig.discovery_timeout_s, sensors_->AllMatched() ? "all" : "not all",
+          commands_->matched()));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  spdlog::info("plant_sim: controller matched");
+}
+
+void PlantNode::Record(const plant::TrajectorySample& s) {
+  metrics_->Add(s);
+  csv_->Add(s);
+  ++recorded_;
+}
+
+bool PlantNode::Run() {
+  WaitForController();
+  if (rt::StopRequested().load()) return false;
+  const auto start = std::chrono::steady_clock::now();
+  const bool completed = Lockstep(options_) ? RunLockstep() : RunRealtime();
+  const std::chrono::duration<double> wall = std::chrono::steady_clock::now() - start;
+  Finish(completed, wall.count());
+  return completed;
+}
+
+bool PlantNode::RunLockstep() {
+  rt_report_.memory_locked = options_.rig.rt.lock_memory && rt::LockMemory(options_.rig.rt.require_rt);
+  const auto timeout = std::chrono::milliseconds(
+      static_cast<long>(std::llround(options_.answer_timeout_s * 1000.0)));
+  const long periods = scenario_.ControlPeriods();
+  for (long k = 0; k < periods; ++k) {
+    const auto seq = static_cast<std::uint64_t>(k + 1);
+    sensors_->Publish(seq, plant_->time_s(), plant_->state(), flags_);
+    const auto answer = commands_->WaitForAnswer(seq, timeout, rt::StopRequested());
+    if (!answer) {
+      if (rt::StopRequested().load()) return false;
+      throw PeerLost(fmt::format("the controller did not answer step {} (t = {:.3f} s) within "
+                                 "{:.1f} s", k, plant_->time_s(), options_.answer_timeout_s));
+    }
+    round_trips_ns_.push_back(answer->rx_mono_ns - answer->answers_mono_ns);
+    commands_used_.fetch_add(1, std::memory_order_relaxed);
+    flags_.commands_rx = commands_used_.load();
+    const Eigen::Vector3d cmd = ToVector(answer->wheel_torque_cmd_nm);
+    const Eigen::Vector3d s = ToVector(answer->sliding_variable);
+    for (int j = 0; j < steps_per_period_; ++j) {
+      Record(plant::SampleBeforeStep(*plant_, cmd, s));
+      plant_->Advance(cmd);
+    }
+  }
+  return true;
+}
+
+bool PlantNode::Cycle(std::int64_t now_ns) noexcept {
+  const long step = plant_->step_count();
+  if (step % steps_per_period_ == 0) {
+    sensors_->Publish(static_cast<std::uint64_t>(step / steps_per_period_ + 1), plant_->time_s(),
+                      plant_->state(), flags_);
+  }
+  if (const std::uint64_t misses = commands_->deadline_misses(); misses != misses_seen_) {
+    misses_seen_ = misses;
+    miss_time_ns_ = now_ns;
+  }
+  const auto cmd = commands_->latest().Load();
+  const bool fresh = cmd && now_ns - cmd->rx_mono_ns <= commands_->deadline_ns() &&
+                     cmd->rx_mono_ns > miss_time_ns_;
+  if (fresh) {
+    if (cmd->seq != last_cmd_seq_) {
+      last_cmd_seq_ = cmd->seq;
+      commands_used_.fetch_add(1, std::memory_order_relaxed);
+      if (cmd->answers_seq != 0) round_trip_ring_->TryPush(cmd->rx_mono_ns - cmd->answers_mono_ns);
+    }
+    held_cmd_nm_ = ToVector(cmd->wheel_torque_cmd_nm);
+    held_s_ = ToVector(cmd->sliding_variable);
+    had_command_ = true;
+    safe_ = false;
+  } else {
+    if (had_command_ && !safe_) safe_episodes_.fetch_add(1, std::memory_order_relaxed);
+    safe_ = had_command_;
+    held_cmd_nm_.setZero();  // no fresh command: zero wheel torque
+    held_s_.setZero();
+    if (had_command_) safe_steps_.fetch_add(1, std::memory_order_relaxed);
+  }
+  flags_.safe = !fresh;
+  flags_.commands_rx = commands_used_.load(std::memory_order_relaxed);
+  for (int i = 0; i < 3; ++i) {
+    flags_.saturated[static_cast<std::size_t>(i)] =
+        std::abs(held_cmd_nm_(i)) > scenario_.plant.wheel_torque_limit_nm;
+  }
+  trajectory_ring_->TryPush(plant::SampleBeforeStep(*plant_, held_cmd_nm_, held_s_));
+  plant_->Advance(held_cmd_nm_);
+  return plant_->step_count() >= total_steps_ || rt::StopRequested().load(std::memory_order_relaxed);
+}
+
+bool PlantNode::RunRealtime() {
+  const auto plant_step_ns = static_cast<std::int64_t>(std::llround(scenario_.plant_step_s * 1e9));
+  timing_ = std::make_unique<dds::TimingReporter>(*participant_, "plant_sim",
+                                                  options_.rig.satellite_id, plant_step_ns,
+                                                  static_cast<std::size_t>(total_steps_));
+  loop_ = std::make_unique<rt::CyclicLoop>(plant_step_ns, options_.rig.rt);
+  rt_report_ = loop_->Start([this](std::int64_t now_ns) { return Cycle(now_ns); });
+  timing_->SetRtReport(rt_report_);
+  spdlog::info("plant_sim: loop thread {}, memory {}", rt_report_.Describe(),
+               rt_report_.memory_locked ? "locked" : "not locked");
+  auto next_report = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+  std::uint64_t episodes_logged = 0;
+  const auto drain = [this] {
+    while (const auto s = trajectory_ring_->TryPop()) Record(*s);
+    while (const auto rtt = round_trip_ring_->TryPop()) round_trips_ns_.push_back(*rtt);
+    timing_->Drain(loop_->records());
+  };
+  while (!loop_->finished()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    drain();
+    if (const auto e = safe_episodes_.load(); e != episodes_logged) {
+      spdlog::warn("plant_sim: ZERO WHEEL TORQUE: torque commands missed their deadline "
+                   "(episode {}, t = {:.2f} s)", e, plant_->time_s());
+      episodes_logged = e;
+    }
+    if (std::chrono::steady_clock::now() >= next_report) {
+      next_report += std::chrono::seconds(1);
+      timing_->Report(commands_->deadline_misses());
+      commands_->faults().ReportChanges();
+    }
+  }
+  loop_->Join();
+  drain();
+  if (trajectory_ring_->dropped() != 0) {
+    spdlog::error("plant_sim: {} trajectory samples were dropped (writer thread behind); the "
+                  "metrics miss them", trajectory_ring_->dropped());
+  }
+  return plant_->step_count() >= total_steps_;
+}
+
+void PlantNode::Finish(bool completed, double wall_s) {
+  const plant::Metrics metrics = metrics_->Finish(plant_->state(), wall_s);
+  nlohmann::json report = plant::ToJson(metrics);
+  report["scenario"] = {{"name", scenario_.name}, {"file", options_.scenario_file}};
+  report["rig"] = {{"clock", Lockstep(options_) ? "lockstep" : "realtime"},
+                   {"rate_hz", options_.rig.rate_hz},
+                   {"transport", options_.rig.participant.profile},
+                   {"completed", completed}};
+  WriteJson(options_.out_dir + "/metrics.json", report);
+
+  std::vector<std::int64_t> rtt = round_trips_ns_;
+  const rt::Percentiles p = rt::Summarize(rtt);
+  nlohmann::json stats;
+  stats["process"] = "plant_sim";
+  stats["completed"] = completed;
+  stats["plant_steps"] = plant_->step_count();
+  stats["recorded_steps"] = recorded_;
+  stats["control_steps"] = plant_->step_count() / steps_per_period_;
+  stats["wall_time_s"] = wall_s;
+  stats["control_steps_per_s"] =
+      wall_s > 0.0 ? static_cast<double>(plant_->step_count() / steps_per_period_) / wall_s : 0.0;
+  stats["commands_used"] = commands_used_.load();
+  stats["zero_torque_episodes"] = safe_episodes_.load();
+  stats["zero_torque_steps"] = safe_steps_.load();
+  stats["command_deadline_misses"] = commands_->deadline_misses();
+  stats["sensor_offered_deadline_misses"] = sensors_->deadline_misses();
+  stats["rejected_commands"] = commands_->faults().total();
+  stats["loop_round_trip_ns"] = {{"p50", p.p50_ns}, {"p99", p.p99_ns}, {"p999", p.p999_ns},
+                                 {"max", p.max_ns}, {"count", p.count}};
+  stats["sched"] = rt_report_.Describe();
+  stats["memory_locked"] = rt_report_.memory_locked;
+  if (timing_ && loop_) stats["timing"] = timing_->RunJson(loop_->records().dropped());
+  WriteJson(options_.out_dir + "/plant_stats.json", stats);
+  spdlog::info("plant_sim: {} at t = {:.3f} s after {:.2f} s wall; final attitude error {:.3g} "
+               "deg; {} zero-torque episode(s); round trip p50 {:.1f} us",
+               completed ? "finished" : "stopped", plant_->time_s(), wall_s,
+               metrics.final_attitude_error_deg, safe_episodes_.load(),
+               static_cast<double>(p.p50_ns) * 1e-3);
+}
+
+}  // namespace adcs::plant_node

@@ -1,0 +1,109 @@
+#pragma once
+/// @file
+/// The plant_sim process: the scenario's plant (adcs_plant's ScenarioPlant) advanced at the
+/// plant step, publishing attitude, body rate and wheel telemetry at the sensor rate and
+/// applying the newest torque command with a zero-order hold.
+/// - realtime: an RT loop at the plant step, paced by CLOCK_MONOTONIC. A command older than
+///   the reader's requested deadline (or followed by a DDS deadline miss), or none at all, is
+///   replaced by zero torque (fail safe), logged once per episode and counted.
+/// - lockstep: one control period is integrated only when the command answering that period's
+///   measurement has arrived, which reproduces the offline simulator exactly. A controller
+///   that does not answer within the timeout ends the run with an error.
+/// The truth trajectory (CSV) and metrics (JSON) are those of the offline tool.
+
+#include <nlohmann/json.hpp>
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "adcs/dds/rig_options.h"
+#include "adcs/dds/timing_reporter.h"
+#include "adcs/plant/metrics.h"
+#include "adcs/plant/scenario.h"
+#include "adcs/plant/scenario_plant.h"
+#include "adcs/plant/trajectory_csv.h"
+#include "adcs/rt/cyclic_loop.h"
+#include "command_input.h"
+#include "sensor_output.h"
+
+namespace adcs::plant_node {
+
+struct PlantOptions {
+  dds::RigOptions rig;
+  std::string scenario_file{"deploy/scenarios/nominal.yaml"};
+  /// Folder for trajectory.csv, metrics.json, plant_stats.json (created if missing).
+  std::string out_dir{"."};
+  /// CSV row spacing [s]; 0 = every plant step.
+  double csv_every_s{0.1};
+  /// Override the scenario's duration [s]; 0 = keep it.
+  double duration_s{0.0};
+  /// Lockstep: how long to wait for the answer to one step before giving up [s].
+  double answer_timeout_s{5.0};
+};
+
+/// The peer never appeared (exit code 2) or stopped answering in lockstep (exit code 3).
+struct DiscoveryTimeout : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+struct PeerLost : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+class PlantNode {
+ public:
+  /// Loads the scenario (the control period becomes 1 / rate_hz; it must be a whole number of
+  /// plant steps), opens the outputs, builds the DDS entities. Throws with a clear message.
+  explicit PlantNode(const PlantOptions& options);
+  ~PlantNode();
+
+  /// Waits for the controller, runs the scenario, writes the outputs. Returns true when the
+  /// scenario ran to its end (false: stopped by a signal). Throws DiscoveryTimeout, PeerLost.
+  bool Run();
+
+ private:
+  struct StepRecord {  // one plant step, RT loop → writer thread
+    plant::TrajectorySample sample;
+  };
+
+  bool RunRealtime();
+  bool RunLockstep();
+  bool Cycle(std::int64_t now_ns) noexcept;  // one plant step on the RT thread
+  void Record(const plant::TrajectorySample& s);
+  void WaitForController();
+  void Finish(bool completed, double wall_s);
+
+  PlantOptions options_;
+  plant::Scenario scenario_;
+  int steps_per_period_{1};
+  long total_steps_{0};
+  std::unique_ptr<plant::ScenarioPlant> plant_;
+  std::unique_ptr<plant::MetricsAccumulator> metrics_;
+  std::unique_ptr<plant::TrajectoryCsvWriter> csv_;
+  std::unique_ptr<dds::Participant> participant_;
+  std::unique_ptr<SensorOutput> sensors_;
+  std::unique_ptr<CommandInput> commands_;
+  std::unique_ptr<dds::TimingReporter> timing_;
+  std::unique_ptr<rt::CyclicLoop> loop_;
+  std::unique_ptr<rt::SpscRing<plant::TrajectorySample, 16384>> trajectory_ring_;
+  std::unique_ptr<rt::SpscRing<std::int64_t, 4096>> round_trip_ring_;
+  std::vector<std::int64_t> round_trips_ns_;
+  rt::RtReport rt_report_;
+  // RT-loop state.
+  Eigen::Vector3d held_cmd_nm_{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d held_s_{Eigen::Vector3d::Zero()};
+  std::uint64_t last_cmd_seq_{0};
+  bool had_command_{false};
+  bool safe_{false};
+  std::uint64_t misses_seen_{0};
+  std::int64_t miss_time_ns_{0};
+  WheelFlags flags_;
+  std::atomic<std::uint64_t> safe_episodes_{0};
+  std::atomic<std::uint64_t> safe_steps_{0};
+  std::atomic<std::uint64_t> commands_used_{0};
+  std::uint64_t recorded_{0};
+};
+
+}  // namespace adcs::plant_node

@@ -1,0 +1,66 @@
+#include "sensor_output.h"
+
+#include <cmath>
+#include <limits>
+
+#include "adcs/plant/wheel_model.h"
+#include "adcs/rt/clock.h"
+
+namespace adcs::plant_node {
+
+SensorOutput::SensorOutput(dds::Participant& participant, const std::string& writer_profile,
+                           std::uint32_t satellite_id, const plant::PlantParams& params)
+    : params_(params),
+      attitude_writer_(participant, idl::kAttitudeTopic, writer_profile),
+      rate_writer_(participant, idl::kBodyRateTopic, writer_profile),
+      wheel_writer_(participant, idl::kWheelTelemetryTopic, writer_profile) {
+  attitude_.satellite_id(satellite_id);
+  rate_.satellite_id(satellite_id);
+  wheels_.satellite_id(satellite_id);
+}
+
+std::int64_t SensorOutput::Publish(std::uint64_t seq, double t_s, const plant::PlantState& state,
+                                   const WheelFlags& flags) noexcept {
+  const std::int64_t mono_ns = rt::NowNs();
+  const std::int64_t real_ns = rt::RealNowNs();
+  for (auto* stamp : {&attitude_.stamp(), &rate_.stamp(), &wheels_.stamp()}) {
+    stamp->seq(seq);
+    stamp->mono_ns(mono_ns);
+    stamp->real_ns(real_ns);
+  }
+  attitude_.sim_time_s(t_s);
+  rate_.sim_time_s(t_s);
+  wheels_.sim_time_s(t_s);
+  for (std::size_t i = 0; i < 4; ++i) attitude_.q_IB()[i] = state.q_IB()(static_cast<Eigen::Index>(i));
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto k = static_cast<Eigen::Index>(i);
+    rate_.w_IB_B()[i] = state.w_IB_B()(k);
+    auto& w = wheels_.wheels()[i];
+    w.momentum_nms(state.h_w_B()(k));
+    w.speed_radps(plant::WheelSpeed(state.h_w_B()(k), params_.wheel_rotor_inertia_kgm2));
+    w.applied_torque_nm(state.hdot_w_B()(k));
+    w.temperature_c(std::numeric_limits<double>::quiet_NaN());  // not modelled
+    w.status(adcs::msg::WHEEL_STATUS_ENABLED |
+             (flags.saturated[i] ? adcs::msg::WHEEL_STATUS_SATURATED : 0U) |
+             (flags.safe ? adcs::msg::WHEEL_STATUS_SAFE : 0U));
+    w.faults(flags.safe ? adcs::msg::WHEEL_FAULT_TIMEOUT : 0U);
+    w.commands_rx(flags.commands_rx);
+    w.telemetry_tx(seq);
+    w.errors(0);
+  }
+  wheel_writer_.Write(wheels_);
+  rate_writer_.Write(rate_);
+  attitude_writer_.Write(attitude_);
+  return mono_ns;
+}
+
+bool SensorOutput::AllMatched() const {
+  return attitude_writer_.matched() > 0 && rate_writer_.matched() > 0 && wheel_writer_.matched() > 0;
+}
+
+std::uint64_t SensorOutput::deadline_misses() const {
+  return attitude_writer_.offered_deadline_misses() + rate_writer_.offered_deadline_misses() +
+         wheel_writer_.offered_deadline_misses();
+}
+
+}  // namespace adcs::plant_node
