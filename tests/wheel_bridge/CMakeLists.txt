@@ -12,3 +12,18 @@ adcs_add_gtest(wheel_bridge_core_test LABEL unit
           bridge_core_test.cpp wheel_profile_test.cpp
   LIBS adcs_wheel_bridge_core)
 target_compile_definitions(wheel_bridge_core_test PRIVATE ADCS_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
+
+# vcan tests: one binary, one with-vcan.sh run (one user-mode Linux boot where the host kernel
+# has no CAN). Not discovered per test: that would boot once per test case.
+add_executable(wheel_bridge_vcan_test
+  vcan_peer.cpp can_socket_vcan_test.cpp bridge_core_vcan_test.cpp emulator_vcan_test.cpp)
+target_link_libraries(wheel_bridge_vcan_test PRIVATE adcs_wheel_bridge_core adcs_wheel_emulator
+  adcs_rt GTest::gtest_main adcs_warnings)
+target_compile_definitions(wheel_bridge_vcan_test PRIVATE
+  ADCS_WHEEL_EMULATOR="$<TARGET_FILE:wheel_emulator>"
+  ADCS_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
+add_dependencies(wheel_bridge_vcan_test wheel_emulator)
+add_test(NAME vcan.wheel_bridge
+  COMMAND ${PROJECT_SOURCE_DIR}/deploy/vcan/with-vcan.sh $<TARGET_FILE:wheel_bridge_vcan_test>
+          --gtest_color=no)
+set_tests_properties(vcan.wheel_bridge PROPERTIES LABELS vcan TIMEOUT 600 RESOURCE_LOCK vcan0)

@@ -1,0 +1,217 @@
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <thread>
+
+#include "adcs/rt/clock.h"
+#include "adcs/wheel/core/bridge_core.h"
+#include "adcs/wheel/protocol/codec.h"
+#include "adcs/wheel/protocol/signal_table.h"
+#include "vcan_peer.h"
+
+namespace adcs::wheel {
+namespace {
+
+constexpr std::int64_t kPeriod_ns = 1'000'000;
+
+// An emulator config file: 1 ms step and motion frames, health every 10 ms, plus `faults`.
+std::string WriteEmulatorConfig(const std::string& profile, const std::string& faults) {
+  const std::string path = test::TempPath(".yaml");
+  std::ofstream(path) << "wheel_emulator:\n"
+                         "  interface: vcan0\n"
+                         "  profile: " ADCS_DEPLOY_DIR "/wheels/" << profile << "\n"
+                         "  step_s: 0.001\n"
+                         "  motion_period_s: 0.001\n"
+                         "  health_period_s: 0.01\n"
+                         "  command_timeout_s: 0.05\n"
+                      << "faults: " << faults << "\n";
+  return path;
+}
+
+// Starts wheel_emulator for duration_s (SCHED_OTHER: the guest may have one CPU).
+std::unique_ptr<test::Child> StartEmulator(const std::string& config, double duration_s,
+                                           const std::string& log) {
+  auto child = std::make_unique<test::Child>(std::vector<std::string>{ADCS_WHEEL_EMULATOR, "--config", config, "--priority", "0", "--duration",
+                     std::to_string(duration_s)},
+      log);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  return child;
+}
+
+CanSocketOptions BridgeSocket() {
+  CanSocketOptions o{};
+  o.filters = {can_filter{kWheelMotionMsg.base_id, 0x7E0U}};
+  return o;
+}
+
+// Runs the bridge core in real time at 1 kHz for `cycles`, commanding `torque` after `seq`.
+void RunBridge(BridgeCore& core, CanSocket& socket, int cycles, double torque_nm,
+               bool command = true) {
+  std::int64_t next = rt::NowNs();
+  static std::uint64_t seq = 1;
+  for (int i = 0; i < cycles; ++i) {
+    rt::SleepUntil(next);
+    const std::int64_t now = rt::NowNs();
+    if (command) core.OnCommand(TorqueCommandSet{{torque_nm, -torque_nm, 0.0}, now, seq++}, now);
+    core.RunCycle(socket, now);
+    next += kPeriod_ns;
+  }
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+TEST(WheelEmulatorVcanTest, TelemetryOnTheBusMatchesTheTable) {
+  // GIVEN wheel_emulator running on vcan0 and candump -L listening
+  test::Candump dump(test::TempPath(".log"));
+  const std::string log = test::TempPath(".txt");
+  const auto emulator = StartEmulator(WriteEmulatorConfig("torque_mode.yaml", "{}"), 0.5, log);
+  // WHEN it runs 0.5 s on its own
+  EXPECT_EQ(emulator->Wait(), 0) << ReadFile(log);
+  const auto frames = dump.Finish();
+  // THEN candump saw motion and health frames of all three wheels with valid CRCs, in-range
+  // values and counters +1 per id; the wheels report their watchdog (no commands) and 25 °C
+  std::map<canid_t, std::vector<can_frame>> by_id;
+  for (const auto& d : frames) by_id[d.frame.can_id].push_back(d.frame);
+  for (int k = 0; k < kWheelCount; ++k) {
+    for (const MessageSpec* msg : {&kWheelMotionMsg, &kWheelHealthMsg}) {
+      const auto& list = by_id[msg->base_id + static_cast<canid_t>(k)];
+      ASSERT_GT(list.size(), msg == &kWheelMotionMsg ? 100U : 10U) << msg->name << k;
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        const auto d = DecodeTelemetry(list[i]);
+        ASSERT_TRUE(d.ok()) << msg->name << k << " frame " << i << ": " << ToString(d.status);
+        if (i > 0) {
+          EXPECT_EQ(static_cast<std::uint8_t>(list[i].data[6] - list[i - 1].data[6]), 1);
+        }
+      }
+      if (msg == &kWheelHealthMsg) {
+        const auto h = std::get<WheelHealth>(DecodeTelemetry(list.back()).value);
+        EXPECT_TRUE(h.status.watchdog_tripped);
+        EXPECT_TRUE(h.status.enabled);
+        EXPECT_EQ(h.temperature_degc, 25);
+      }
+    }
+  }
+}
+
+TEST(WheelEmulatorVcanTest, BridgeAndEmulatorCloseTheTorqueLoop) {
+  // GIVEN the emulator (torque mode, τw = 0.1 s) and a bridge core on vcan0
+  const std::string log = test::TempPath(".txt");
+  const auto emulator = StartEmulator(WriteEmulatorConfig("torque_mode.yaml", "{}"), 5.0, log);
+  CanSocket socket(BridgeSocket());
+  BridgeCore core(BridgeCoreConfig{}, WheelProfile{}, rt::NowNs());
+  // WHEN the bridge commands (+0.5, -0.5, 0) N m for 800 cycles
+  RunBridge(core, socket, 800, 0.5);
+  // THEN the wheels' measured torque has risen towards the command with the right signs, the
+  // speeds integrate it, and nothing was rejected (functional bounds: timing inside user-mode
+  // Linux is not meaningful)
+  const auto& w = core.telemetry().wheels;
+  ASSERT_TRUE(w[0].fresh && w[1].fresh && w[2].fresh);
+  EXPECT_GT(w[0].torque_nm, 0.2);
+  EXPECT_LE(w[0].torque_nm, 0.5 + 1e-4);
+  EXPECT_LT(w[1].torque_nm, -0.2);
+  EXPECT_NEAR(w[2].torque_nm, 0.0, 1e-4);
+  EXPECT_GT(w[0].speed_rad_s, 0.0);
+  EXPECT_LT(w[1].speed_rad_s, 0.0);
+  EXPECT_NEAR(w[0].momentum_nms, WheelProfile{}.rotor_inertia_kgm2 * w[0].speed_rad_s, 1e-9);
+  EXPECT_FALSE(w[0].status.watchdog_tripped);
+  EXPECT_EQ(core.telemetry().rejected_total(), 0U);
+  // WHEN the commands stop THEN the bridge's failsafe zeros reach the wheels and their torque
+  // decays towards zero
+  RunBridge(core, socket, 600, 0.0, /*command=*/false);
+  EXPECT_TRUE(core.status().failsafe);
+  EXPECT_LT(std::abs(core.telemetry().wheels[0].torque_nm), 0.1);
+  EXPECT_EQ(emulator->Stop(SIGTERM), 0) << ReadFile(log);
+  EXPECT_NE(ReadFile(log).find("rejected_bad_crc=0"), std::string::npos) << ReadFile(log);
+}
+
+TEST(WheelEmulatorVcanTest, SpeedModeWheelFollowsTorqueAsSpeedSteps) {
+  // GIVEN a speed-mode emulator and bridge (Δω = T·dt / I_w per cycle)
+  const std::string log = test::TempPath(".txt");
+  const auto emulator = StartEmulator(WriteEmulatorConfig("speed_mode.yaml", "{}"), 5.0, log);
+  CanSocket socket(BridgeSocket());
+  WheelProfile profile{};
+  profile.mode = WheelMode::kSpeed;
+  BridgeCore core(BridgeCoreConfig{}, profile, rt::NowNs());
+  // WHEN the bridge commands (+0.3, -0.3, 0) N m for 1000 cycles
+  RunBridge(core, socket, 1000, 0.3);
+  // THEN the wheels accelerate in the commanded directions and their torque has the sign of
+  // the command; the speed references moved by T·dt/I_w per cycle
+  const auto& w = core.telemetry().wheels;
+  EXPECT_GT(w[0].speed_rad_s, 100.0);
+  EXPECT_LT(w[1].speed_rad_s, -100.0);
+  EXPECT_GT(w[0].torque_nm, 0.05);
+  EXPECT_LT(w[1].torque_nm, -0.05);
+  EXPECT_TRUE(w[0].status.speed_mode);
+  EXPECT_GT(core.encoder().speed_refs()[0], w[0].speed_rad_s);
+  EXPECT_EQ(emulator->Stop(SIGTERM), 0) << ReadFile(log);
+  EXPECT_NE(ReadFile(log).find("wrong_mode=0"), std::string::npos) << ReadFile(log);
+}
+
+TEST(WheelEmulatorVcanTest, InjectedFaultsAreSeenByTheBridge) {
+  // GIVEN an emulator injecting drop (wheel 0), delay (wheel 0), bad CRC and repeat (wheel 2),
+  // a stuck wheel 1, and silence of all wheels from 1.2 s
+  const std::string faults =
+      "{drop: {wheel: 0, every_n: 10}, delay: {wheel: 0, every_n: 25, delay_s: 0.005}, "
+      "bad_crc: {wheel: 2, every_n: 20}, repeat: {wheel: 2, every_n: 30}, "
+      "stuck: {wheel: 1}, silence: {start_s: 1.2}}";
+  const std::string log = test::TempPath(".txt");
+  const auto emulator = StartEmulator(WriteEmulatorConfig("torque_mode.yaml", faults), 5.0, log);
+  CanSocket socket(BridgeSocket());
+  BridgeCoreConfig config{};
+  config.telemetry_timeout_ns = 100'000'000;
+  BridgeCore core(config, WheelProfile{}, rt::NowNs());
+  // WHEN the bridge runs while the wheels talk
+  RunBridge(core, socket, 700, 0.2);
+  // THEN lost frames, bad CRCs, repeated and stale counters are counted and dropped, and the
+  // stuck wheel reports Stuck and Fault with zero speed
+  const WheelTelemetrySet& t = core.telemetry();
+  EXPECT_GT(t.wheels[0].lost_frames, 0U);
+  EXPECT_GT(t.rejected_count(FrameStatus::kStaleCounter), 0U);
+  EXPECT_GT(t.rejected_count(FrameStatus::kBadCrc), 0U);
+  EXPECT_GT(t.rejected_count(FrameStatus::kRepeatedCounter), 0U);
+  EXPECT_TRUE(t.wheels[1].status.stuck);
+  EXPECT_TRUE(t.wheels[1].status.fault);
+  EXPECT_EQ(t.wheels[1].speed_rad_s, 0.0);
+  EXPECT_EQ(t.wheels[1].lost_frames, 0U);
+  // WHEN the silence starts THEN every wheel times out and is no longer fresh
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  RunBridge(core, socket, 300, 0.2);
+  for (int k = 0; k < kWheelCount; ++k) {
+    EXPECT_FALSE(t.wheels[static_cast<std::size_t>(k)].fresh) << k;
+    EXPECT_GE(t.wheels[static_cast<std::size_t>(k)].timeouts, 1U) << k;
+  }
+  EXPECT_EQ(emulator->Stop(SIGTERM), 0) << ReadFile(log);
+}
+
+TEST(WheelEmulatorVcanTest, EmulatorCountsBadCommandFrames) {
+  // GIVEN a running emulator WHEN cansend gives wheel 0 a command with a bad CRC and one of
+  // the wrong length
+  const std::string log = test::TempPath(".txt");
+  const auto emulator = StartEmulator(WriteEmulatorConfig("torque_mode.yaml", "{}"), 5.0, log);
+  can_frame bad = EncodeTorqueCommand(TorqueCommand{0, 0.5, false}, 0);
+  bad.data[7] ^= 1;
+  can_frame short_frame = EncodeTorqueCommand(TorqueCommand{0, 0.5, false}, 1);
+  short_frame.len = 4;
+  ASSERT_EQ(test::CanSend(bad), 0);
+  ASSERT_EQ(test::CanSend(short_frame), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  // THEN wheel 0's health frames report 2 rejected commands, and the emulator's summary too
+  CanSocket socket(BridgeSocket());
+  BridgeCore core(BridgeCoreConfig{}, WheelProfile{}, rt::NowNs());
+  RunBridge(core, socket, 50, 0.0, /*command=*/false);
+  EXPECT_EQ(core.telemetry().wheels[0].wheel_rx_errors, 2);
+  EXPECT_EQ(emulator->Stop(SIGTERM), 0);
+  const std::string summary = ReadFile(log);
+  EXPECT_NE(summary.find("rejected_bad_crc=1"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("rejected_wrong_length=1"), std::string::npos) << summary;
+}
+
+}  // namespace
+}  // namespace adcs::wheel
