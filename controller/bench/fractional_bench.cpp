@@ -1,6 +1,6 @@
 // ns per Step (one 3-vector sample) of the bounded fractional operators: short-memory
-// Grünwald–Letnikov with L = 1000 and 10000 samples, and Oustaloup with N = 5 and 7 (2N + 1
-// sections; N = 7 is the recommended preset).
+// Grünwald–Letnikov with L = 1000, 10000 and 20000 samples, and Oustaloup with N = 5 and 7
+// (2N + 1 sections; N = 7 is the recommended preset).
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Core>
@@ -21,7 +21,7 @@ void StepOperator(benchmark::State& state, const FractionalConfig& config) {
   auto op = adcs::control::MakeFractionalOperator(config, kBeta, kDt_s);
   // Fill the window first so every measured Step does the full sum.
   Eigen::Vector3d f{0.1, -0.2, 0.3};
-  for (int k = 0; k < 20000; ++k) {
+  for (int k = 0; k < 30000; ++k) {
     benchmark::DoNotOptimize(op->Step(f));
   }
   for (auto _ : state) {
@@ -37,7 +37,7 @@ void BM_GrunwaldLetnikovStep(benchmark::State& state) {
   c.memory_s = static_cast<double>(state.range(0)) * kDt_s;  // L samples
   StepOperator(state, c);
 }
-BENCHMARK(BM_GrunwaldLetnikovStep)->ArgName("L")->Arg(1000)->Arg(10000);
+BENCHMARK(BM_GrunwaldLetnikovStep)->ArgName("L")->Arg(1000)->Arg(10000)->Arg(20000);
 
 void BM_CaputoGrunwaldLetnikovStep(benchmark::State& state) {
   FractionalConfig c;
