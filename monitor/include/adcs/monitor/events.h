@@ -1,0 +1,56 @@
+#pragma once
+/// @file
+/// What a DDS listener thread hands to the monitor's statistics thread for each sample: plain
+/// values copied out of the sample (no strings, no allocation), through one SPSC ring per topic.
+
+#include <array>
+#include <cstdint>
+
+namespace adcs::monitor {
+
+/// The monitored topics, in display order.
+enum class Topic : std::uint8_t { kAttitude, kBodyRate, kTorqueCommand, kWheelTelemetry, kLoopTiming, kCount };
+inline constexpr std::size_t kTopicCount = static_cast<std::size_t>(Topic::kCount);
+/// The four sample streams (every topic but loop timing, which is per process).
+inline constexpr std::size_t kStreamCount = 4;
+
+/// The topic's short name for tables and file columns ("attitude", ...).
+const char* TopicLabel(Topic topic) noexcept;
+
+/// One received sample of any topic. Times [ns]; mono = CLOCK_MONOTONIC, real = CLOCK_REALTIME.
+struct SampleEvent {
+  std::uint64_t seq{0};
+  std::int64_t src_mono_ns{0};
+  std::int64_t src_real_ns{0};
+  /// When the monitor's listener took the sample.
+  std::int64_t rx_mono_ns{0};
+  std::int64_t rx_real_ns{0};
+  std::uint32_t satellite_id{0};
+  /// Torque command only: the stamp of the attitude sample it answers (seq 0 = none).
+  std::uint64_t answers_seq{0};
+  std::int64_t answers_mono_ns{0};
+  std::int64_t answers_real_ns{0};
+  bool safe_mode{false};
+  /// Wheel telemetry only: sum over the wheels of commands received by the wheel.
+  std::uint64_t wheel_commands_rx{0};
+};
+
+/// One received LoopTiming sample (the process name truncated to 32 characters).
+struct LoopTimingEvent {
+  SampleEvent sample{};
+  std::array<char, 33> process{};
+  std::int64_t period_ns{0};
+  std::int32_t sched_policy{0};
+  std::int32_t sched_priority{0};
+  std::uint64_t cycles{0};
+  std::uint64_t overruns{0};
+  std::uint64_t deadline_misses{0};
+  std::int64_t wake_p50_ns{0};
+  std::int64_t wake_p99_ns{0};
+  std::int64_t wake_max_ns{0};
+  std::int64_t exec_p50_ns{0};
+  std::int64_t exec_p99_ns{0};
+  std::int64_t exec_max_ns{0};
+};
+
+}  // namespace adcs::monitor

@@ -1,0 +1,64 @@
+#pragma once
+/// @file
+/// The monitor's DDS side: its own participant and one best-effort reader per rig topic
+/// (profiles in monitor/qos/monitor_qos.xml). Each reader's listener thread only copies the
+/// sample's stamps into a SampleEvent and pushes it into that topic's SPSC ring (full ring:
+/// dropped and counted); all statistics run on the consumer's thread. Nothing here can make
+/// a writer wait.
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "adcs/dds/endpoints.h"
+#include "adcs/idl/topics.h"
+#include "adcs/monitor/events.h"
+#include "adcs/rt/spsc_ring.h"
+
+namespace adcs::monitor {
+
+struct MonitorNodeOptions {
+  dds::ParticipantOptions participant{};
+  /// Reader profile of the four periodic topics: monitor_realtime_reader or
+  /// monitor_lockstep_reader (the loop-timing topic always uses monitor_timing_reader).
+  std::string stream_profile{"monitor_realtime_reader"};
+};
+
+class MonitorNode {
+ public:
+  /// 4 s of samples at 1 kHz; the consumer drains every few ms.
+  static constexpr std::size_t kRingCapacity = 4096;
+  using SampleRing = rt::SpscRing<SampleEvent, kRingCapacity>;
+  using TimingRing = rt::SpscRing<LoopTimingEvent, 256>;
+
+  /// Both QoS files must already be loaded. Throws std::runtime_error naming the failing step.
+  explicit MonitorNode(const MonitorNodeOptions& options);
+  ~MonitorNode();
+  MonitorNode(const MonitorNode&) = delete;
+  MonitorNode& operator=(const MonitorNode&) = delete;
+
+  /// Consumer ends (one thread only). kLoopTiming has no sample ring: use timing_ring().
+  SampleRing& ring(Topic topic) noexcept { return *rings_[static_cast<std::size_t>(topic)]; }
+  TimingRing& timing_ring() noexcept { return *timing_ring_; }
+
+  /// Requested-deadline misses so far on a topic's reader.
+  std::uint64_t deadline_misses(Topic topic) const noexcept;
+  /// Writers matched on a topic's reader.
+  int matched(Topic topic) const noexcept;
+  /// Samples dropped because a ring was full (the consumer was behind).
+  std::uint64_t ring_dropped() const noexcept;
+
+ private:
+  struct Readers;
+  std::array<std::unique_ptr<SampleRing>, kStreamCount> rings_;
+  std::unique_ptr<TimingRing> timing_ring_;
+  dds::Participant participant_;
+  std::unique_ptr<Readers> readers_;
+};
+
+/// The monitor's QoS file: monitor/qos/monitor_qos.xml found by walking up from the executable
+/// (like dds::ResolveQosFile), unless `option` is set. Throws when not found.
+std::string ResolveMonitorQosFile(const std::string& option);
+
+}  // namespace adcs::monitor

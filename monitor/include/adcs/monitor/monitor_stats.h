@@ -1,0 +1,57 @@
+#pragma once
+/// @file
+/// Everything the monitor computes, owned by its one statistics thread: per-topic stream
+/// statistics, per-process loop timing, and the end-to-end chain. Fixed memory after
+/// construction (streaming histograms; raw samples only up to raw_limit per topic).
+
+#include <array>
+#include <cstdint>
+
+#include "adcs/monitor/end_to_end.h"
+#include "adcs/monitor/events.h"
+#include "adcs/monitor/process_stats.h"
+#include "adcs/monitor/topic_stats.h"
+
+namespace adcs::monitor {
+
+struct MonitorStatsOptions {
+  /// The rig's sensor/control rate [Hz] (the nominal period of the four streams' jitter).
+  double rate_hz{100.0};
+  /// Only samples of this satellite are observed; others are counted.
+  std::uint32_t satellite_id{1};
+  AgeClock age_clock{AgeClock::kMonotonic};
+  /// Raw samples kept per topic (0 = none).
+  std::size_t raw_limit{0};
+};
+
+class MonitorStats {
+ public:
+  explicit MonitorStats(const MonitorStatsOptions& options);
+
+  /// A sample of one of the four streams (kLoopTiming is ignored here: use the overload).
+  void Observe(Topic topic, const SampleEvent& event) noexcept;
+  void Observe(const LoopTimingEvent& event) noexcept;
+
+  /// A stream's statistics; t must be one of the four streams (not kLoopTiming).
+  const TopicStats& topic(Topic t) const noexcept { return topics_[static_cast<std::size_t>(t)]; }
+  TopicStats& topic(Topic t) noexcept { return topics_[static_cast<std::size_t>(t)]; }
+  const ProcessStats& processes() const noexcept { return processes_; }
+  const EndToEnd& end_to_end() const noexcept { return end_to_end_; }
+  const MonitorStatsOptions& options() const noexcept { return options_; }
+  /// Bytes held by all statistics: constant after construction.
+  std::size_t MemoryBytes() const noexcept;
+  /// LoopTiming samples of another satellite (ignored).
+  std::uint64_t timing_wrong_satellite() const noexcept { return timing_wrong_satellite_; }
+
+ private:
+  MonitorStatsOptions options_;
+  std::array<TopicStats, kStreamCount> topics_;
+  ProcessStats processes_;
+  EndToEnd end_to_end_;
+  std::uint64_t timing_wrong_satellite_{0};
+};
+
+/// The nominal period [ns] of a rate [Hz]; 0 for a rate <= 0.
+std::int64_t PeriodOf(double rate_hz) noexcept;
+
+}  // namespace adcs::monitor

@@ -1,0 +1,43 @@
+#pragma once
+/// @file
+/// The monitor's summary as JSON (written on exit as monitor_summary.json) and the rows of its
+/// CSV logs. Times in the JSON are [ns] unless a key says otherwise (`_hz`, `_fraction`).
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <cstdio>
+#include <string>
+
+#include "adcs/monitor/monitor_stats.h"
+
+namespace adcs::monitor {
+
+/// What the statistics do not know: the reader side's counters.
+struct ReaderCounters {
+  std::array<std::uint64_t, kTopicCount> deadline_misses{};
+  std::array<int, kTopicCount> matched{};
+  std::uint64_t ring_dropped{0};
+};
+
+nlohmann::json ToJson(const Distribution& d);
+/// The whole summary: per topic, per process, end to end, and the run's settings.
+nlohmann::json SummaryJson(const MonitorStats& stats, const ReaderCounters& readers,
+                           double duration_s);
+
+/// monitor_histograms.csv: one row per non-empty bucket of every histogram:
+/// `metric,lower_ns,upper_ns,count` (the overflow bucket as lower = kMaxTrackedNs + 1, upper -1).
+void WriteHistogramsCsv(const MonitorStats& stats, const std::string& path);
+/// monitor_raw.csv: the raw samples kept (`topic,seq,rx_mono_ns,age_ns,interarrival_ns`).
+void WriteRawCsv(const MonitorStats& stats, const std::string& path);
+
+/// monitor_topics.csv, one row per topic per second (the live summary's numbers).
+const char* TopicsCsvHeader();
+void WriteTopicsCsvRows(std::FILE* file, double t_s, const MonitorStats& stats,
+                        const ReaderCounters& readers,
+                        const std::array<double, kStreamCount>& window_rates_hz);
+/// monitor_loop_timing.csv, one row per LoopTiming sample.
+const char* LoopTimingCsvHeader();
+void WriteLoopTimingCsvRow(std::FILE* file, double t_s, const LoopTimingEvent& e);
+
+}  // namespace adcs::monitor

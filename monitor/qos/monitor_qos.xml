@@ -1,0 +1,62 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!--
+  The monitor's own reader QoS (loaded after deploy/qos/adcs_qos.xml, whose participant profiles
+  it uses). The monitor must never slow the rig down:
+   - BEST_EFFORT readers: a reliable writer never waits for the monitor's acknowledgements
+     (a best-effort reader matches both best-effort and reliable writers);
+   - KEEP_LAST 32: the listener takes every sample as it arrives; the depth only absorbs a
+     listener that was briefly descheduled, so a lost sample is the rig's, not the monitor's;
+   - requested deadlines equal to the rig readers' (offered <= requested, or no match):
+     realtime 50 ms (writers offer 25 ms), lockstep 2 s (writers offer 1 s), loop timing 4 s
+     (writers offer 2 s). A miss is reported by on_requested_deadline_missed and counted;
+   - liveliness AUTOMATIC with a 3 s lease (writers offer 1 s or 3 s).
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <data_reader profile_name="monitor_realtime_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>50000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>3</sec><nanosec>0</nanosec></lease_duration>
+        </liveliness>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+    <data_reader profile_name="monitor_lockstep_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>2</sec><nanosec>0</nanosec></period></deadline>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>3</sec><nanosec>0</nanosec></lease_duration>
+        </liveliness>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+    <data_reader profile_name="monitor_timing_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>4</sec><nanosec>0</nanosec></period></deadline>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>3</sec><nanosec>0</nanosec></lease_duration>
+        </liveliness>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+  </profiles>
+</dds>

@@ -1,0 +1,62 @@
+// monitor: watches every topic of the rig and reports rates, jitter, sample age, losses,
+// deadline misses, loop timing and end-to-end latency; live once a second, files on exit.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "adcs/dds/qos_file.h"
+#include "adcs/monitor/monitor_runner.h"
+#include "adcs/rt/stop_signal.h"
+
+int main(int argc, char** argv) {
+  using namespace adcs::monitor;
+  CLI::App app{"adcs-hil monitor: per-topic rate, jitter, age, losses and deadline misses, "
+               "per-process loop timing, end-to-end latency. Never slows the rig (best-effort "
+               "readers, own threads)."};
+  std::string qos, monitor_qos, clock{"realtime"}, age_clock{"monotonic"}, log_level{"info"};
+  MonitorNodeOptions node_options;
+  node_options.participant.name = "monitor";
+  MonitorStatsOptions stats_options;
+  RunnerOptions runner;
+  bool quiet = false, plain = false;
+  app.add_option("--qos", qos, "rig QoS profile file (default $ADCS_QOS_PROFILE or deploy/qos/adcs_qos.xml)");
+  app.add_option("--monitor-qos", monitor_qos, "monitor reader QoS file (default monitor/qos/monitor_qos.xml)");
+  app.add_option("--transport", node_options.participant.profile, "participant profile: adcs_udp_loopback, adcs_shm, adcs_udp")
+      ->capture_default_str();
+  app.add_option("--domain", node_options.participant.domain_id, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
+  app.add_option("--satellite", stats_options.satellite_id, "satellite id to watch")->capture_default_str();
+  app.add_option("--clock", clock, "rig clock mode (picks the requested deadlines)")
+      ->check(CLI::IsMember({"realtime", "lockstep"}))->capture_default_str();
+  app.add_option("--rate-hz", stats_options.rate_hz, "nominal sensor/control rate [Hz] (jitter reference)")
+      ->check(CLI::Range(1.0, 10000.0))->capture_default_str();
+  app.add_option("--age-clock", age_clock, "monotonic: one host; realtime: across hosts with synchronised clocks")
+      ->check(CLI::IsMember({"monotonic", "realtime"}))->capture_default_str();
+  app.add_option("--duration", runner.duration_s, "stop after this many seconds (0 = until SIGINT/SIGTERM) [s]")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--raw-limit", stats_options.raw_limit, "raw samples kept per topic for monitor_raw.csv (0 = none)")
+      ->capture_default_str();
+  app.add_option("--out", runner.out_dir, "folder for monitor_summary.json and the CSV logs")->capture_default_str();
+  app.add_flag("--quiet", quiet, "no live summary");
+  app.add_flag("--plain", plain, "live summary as plain lines even on a terminal");
+  app.add_option("--log-level", log_level, "spdlog level")->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  spdlog::set_level(spdlog::level::from_str(log_level));
+  stats_options.age_clock = age_clock == "realtime" ? AgeClock::kRealtime : AgeClock::kMonotonic;
+  node_options.stream_profile = clock == "lockstep" ? "monitor_lockstep_reader" : "monitor_realtime_reader";
+  runner.screen = quiet ? ScreenMode::kQuiet : plain ? ScreenMode::kPlain : ScreenMode::kAuto;
+  try {
+    adcs::dds::LoadQosFile(adcs::dds::ResolveQosFile(qos));
+    adcs::dds::LoadQosFile(ResolveMonitorQosFile(monitor_qos));
+    adcs::rt::InstallStopHandlers();
+    MonitorNode node(node_options);
+    MonitorRunner monitor(node, stats_options, runner);
+    spdlog::info("monitor: domain {}, transport {}, satellite {}, {} clock, age on {}",
+                 node_options.participant.domain_id, node_options.participant.profile,
+                 stats_options.satellite_id, clock, Describe(stats_options.age_clock));
+    monitor.Run(adcs::rt::StopRequested());
+  } catch (const std::exception& e) {
+    spdlog::error("monitor: {}", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,160 @@
+#include "adcs/monitor/monitor_node.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <stdexcept>
+
+#include "adcs/rt/clock.h"
+
+namespace adcs::monitor {
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+
+template <typename Sample>
+SampleEvent StampsOf(const Sample& s, std::int64_t rx_mono_ns) noexcept {
+  SampleEvent e;
+  e.seq = s.stamp().seq();
+  e.src_mono_ns = s.stamp().mono_ns();
+  e.src_real_ns = s.stamp().real_ns();
+  e.rx_mono_ns = rx_mono_ns;
+  e.rx_real_ns = rt::RealNowNs();
+  e.satellite_id = s.satellite_id();
+  return e;
+}
+
+SampleEvent ToEvent(const adcs::msg::Attitude& s, std::int64_t rx) noexcept { return StampsOf(s, rx); }
+SampleEvent ToEvent(const adcs::msg::BodyRate& s, std::int64_t rx) noexcept { return StampsOf(s, rx); }
+
+SampleEvent ToEvent(const adcs::msg::WheelTorqueCommand& s, std::int64_t rx) noexcept {
+  SampleEvent e = StampsOf(s, rx);
+  e.answers_seq = s.answers().seq();
+  e.answers_mono_ns = s.answers().mono_ns();
+  e.answers_real_ns = s.answers().real_ns();
+  e.safe_mode = s.safe_mode();
+  return e;
+}
+
+SampleEvent ToEvent(const adcs::msg::WheelTelemetry& s, std::int64_t rx) noexcept {
+  SampleEvent e = StampsOf(s, rx);
+  for (const auto& wheel : s.wheels()) e.wheel_commands_rx += wheel.commands_rx();
+  return e;
+}
+
+LoopTimingEvent ToTimingEvent(const adcs::msg::LoopTiming& s, std::int64_t rx) noexcept {
+  LoopTimingEvent e;
+  e.sample = StampsOf(s, rx);
+  const std::size_t n = std::min(s.process().size(), e.process.size() - 1);
+  std::copy_n(s.process().c_str(), n, e.process.begin());
+  e.process[n] = '\0';
+  e.period_ns = s.period_ns();
+  e.sched_policy = s.sched_policy();
+  e.sched_priority = s.sched_priority();
+  e.cycles = s.cycles();
+  e.overruns = s.overruns();
+  e.deadline_misses = s.deadline_misses();
+  e.wake_p50_ns = s.wake_latency_p50_ns();
+  e.wake_p99_ns = s.wake_latency_p99_ns();
+  e.wake_max_ns = s.wake_latency_max_ns();
+  e.exec_p50_ns = s.exec_p50_ns();
+  e.exec_p99_ns = s.exec_p99_ns();
+  e.exec_max_ns = s.exec_max_ns();
+  return e;
+}
+
+// The listener's whole job: copy the stamps, push, return.
+template <typename Sample>
+auto Push(MonitorNode::SampleRing& ring) {
+  return [&ring](const Sample& s, const fdds::SampleInfo&, std::int64_t rx) {
+    ring.TryPush(ToEvent(s, rx));
+  };
+}
+
+}  // namespace
+
+struct MonitorNode::Readers {
+  template <typename PubSubT>
+  using R = dds::Reader<PubSubT>;
+
+  Readers(dds::Participant& p, const std::string& stream, std::array<std::unique_ptr<SampleRing>, kStreamCount>& rings,
+          TimingRing& timing)
+      : attitude(p, idl::kAttitudeTopic, stream, Push<adcs::msg::Attitude>(*rings[0])),
+        body_rate(p, idl::kBodyRateTopic, stream, Push<adcs::msg::BodyRate>(*rings[1])),
+        command(p, idl::kWheelTorqueCommandTopic, stream,
+                Push<adcs::msg::WheelTorqueCommand>(*rings[2])),
+        telemetry(p, idl::kWheelTelemetryTopic, stream, Push<adcs::msg::WheelTelemetry>(*rings[3])),
+        timing_reader(p, idl::kLoopTimingTopic, "monitor_timing_reader",
+                      [&timing](const adcs::msg::LoopTiming& s, const fdds::SampleInfo&,
+                                std::int64_t rx) { timing.TryPush(ToTimingEvent(s, rx)); }) {}
+
+  R<adcs::msg::AttitudePubSubType> attitude;
+  R<adcs::msg::BodyRatePubSubType> body_rate;
+  R<adcs::msg::WheelTorqueCommandPubSubType> command;
+  R<adcs::msg::WheelTelemetryPubSubType> telemetry;
+  R<adcs::msg::LoopTimingPubSubType> timing_reader;
+};
+
+namespace {
+std::array<std::unique_ptr<MonitorNode::SampleRing>, kStreamCount> MakeRings() {
+  std::array<std::unique_ptr<MonitorNode::SampleRing>, kStreamCount> rings;
+  for (auto& r : rings) r = std::make_unique<MonitorNode::SampleRing>();
+  return rings;
+}
+}  // namespace
+
+MonitorNode::MonitorNode(const MonitorNodeOptions& options)
+    : rings_(MakeRings()),
+      timing_ring_(std::make_unique<TimingRing>()),
+      participant_(options.participant),
+      readers_(std::make_unique<Readers>(participant_, options.stream_profile, rings_, *timing_ring_)) {}
+
+MonitorNode::~MonitorNode() = default;
+
+std::uint64_t MonitorNode::deadline_misses(Topic topic) const noexcept {
+  switch (topic) {
+    case Topic::kAttitude: return readers_->attitude.deadline_misses();
+    case Topic::kBodyRate: return readers_->body_rate.deadline_misses();
+    case Topic::kTorqueCommand: return readers_->command.deadline_misses();
+    case Topic::kWheelTelemetry: return readers_->telemetry.deadline_misses();
+    case Topic::kLoopTiming: return readers_->timing_reader.deadline_misses();
+    case Topic::kCount: break;
+  }
+  return 0;
+}
+
+int MonitorNode::matched(Topic topic) const noexcept {
+  switch (topic) {
+    case Topic::kAttitude: return readers_->attitude.matched();
+    case Topic::kBodyRate: return readers_->body_rate.matched();
+    case Topic::kTorqueCommand: return readers_->command.matched();
+    case Topic::kWheelTelemetry: return readers_->telemetry.matched();
+    case Topic::kLoopTiming: return readers_->timing_reader.matched();
+    case Topic::kCount: break;
+  }
+  return 0;
+}
+
+std::uint64_t MonitorNode::ring_dropped() const noexcept {
+  std::uint64_t total = timing_ring_->dropped();
+  for (const auto& r : rings_) total += r->dropped();
+  return total;
+}
+
+std::string ResolveMonitorQosFile(const std::string& option) {
+  namespace fs = std::filesystem;
+  if (!option.empty()) return option;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    for (fs::path dir = exe.parent_path(); !dir.empty() && dir != dir.root_path();
+         dir = dir.parent_path()) {
+      const fs::path candidate = dir / "monitor" / "qos" / "monitor_qos.xml";
+      if (fs::exists(candidate)) return candidate.string();
+    }
+  }
+  throw std::runtime_error(
+      "no monitor QoS file: pass --monitor-qos <file> (default monitor/qos/monitor_qos.xml "
+      "above the executable)");
+}
+
+}  // namespace adcs::monitor

@@ -1,0 +1,54 @@
+#include "adcs/monitor/monitor_stats.h"
+
+#include <cmath>
+
+namespace adcs::monitor {
+
+std::int64_t PeriodOf(double rate_hz) noexcept {
+  return rate_hz > 0.0 ? static_cast<std::int64_t>(std::llround(1e9 / rate_hz)) : 0;
+}
+
+namespace {
+TopicStats Make(double rate_hz, const MonitorStatsOptions& o) {
+  return TopicStats(PeriodOf(rate_hz), o.age_clock, o.raw_limit);
+}
+}  // namespace
+
+MonitorStats::MonitorStats(const MonitorStatsOptions& options)
+    : options_(options),
+      topics_{Make(options.rate_hz, options), Make(options.rate_hz, options),
+              Make(options.rate_hz, options), Make(options.rate_hz, options)} {}
+
+void MonitorStats::Observe(Topic t, const SampleEvent& event) noexcept {
+  if (static_cast<std::size_t>(t) >= kStreamCount) return;
+  TopicStats& stats = topic(t);
+  if (event.satellite_id != options_.satellite_id) {
+    stats.CountWrongSatellite();
+    return;
+  }
+  stats.Observe(event);
+  switch (t) {
+    case Topic::kAttitude: end_to_end_.ObserveAttitude(event); break;
+    case Topic::kTorqueCommand: end_to_end_.ObserveCommand(event); break;
+    case Topic::kWheelTelemetry: end_to_end_.ObserveTelemetry(event); break;
+    default: break;
+  }
+}
+
+void MonitorStats::Observe(const LoopTimingEvent& event) noexcept {
+  // Loop timing is keyed by process too, each process with its own sequence: its statistics
+  // are kept per process.
+  if (event.sample.satellite_id != options_.satellite_id) {
+    ++timing_wrong_satellite_;
+    return;
+  }
+  processes_.Observe(event, options_.age_clock);
+}
+
+std::size_t MonitorStats::MemoryBytes() const noexcept {
+  std::size_t bytes = sizeof(MonitorStats);
+  for (const auto& t : topics_) bytes += t.MemoryBytes() - sizeof(TopicStats);
+  return bytes;
+}
+
+}  // namespace adcs::monitor

@@ -1,0 +1,80 @@
+#include "adcs/monitor/pattern_source.h"
+
+#include <optional>
+
+#include "adcs/rt/clock.h"
+
+namespace adcs::monitor {
+
+struct PatternSource::Writers {
+  Writers(dds::Participant& p, const PatternOptions& o)
+      : attitude(p, idl::kAttitudeTopic, o.sensor_profile),
+        body_rate(p, idl::kBodyRateTopic, o.sensor_profile),
+        telemetry(p, idl::kWheelTelemetryTopic, o.sensor_profile) {
+    if (o.with_commands) command.emplace(p, idl::kWheelTorqueCommandTopic, o.command_profile);
+  }
+  dds::Writer<adcs::msg::AttitudePubSubType> attitude;
+  dds::Writer<adcs::msg::BodyRatePubSubType> body_rate;
+  dds::Writer<adcs::msg::WheelTelemetryPubSubType> telemetry;
+  std::optional<dds::Writer<adcs::msg::WheelTorqueCommandPubSubType>> command;
+  adcs::msg::Attitude attitude_sample;
+  adcs::msg::BodyRate rate_sample;
+  adcs::msg::WheelTelemetry telemetry_sample;
+  adcs::msg::WheelTorqueCommand command_sample;
+};
+
+PatternSource::PatternSource(dds::Participant& participant, const PatternOptions& options)
+    : options_(options), writers_(std::make_unique<Writers>(participant, options)) {
+  writers_->attitude_sample.q_IB({0.0, 0.0, 0.0, 1.0});
+}
+
+PatternSource::~PatternSource() = default;
+
+bool PatternSource::WaitForReaders(int readers, std::chrono::milliseconds timeout) const {
+  Writers& w = *writers_;
+  return w.attitude.WaitForMatch(readers, timeout) && w.body_rate.WaitForMatch(readers, timeout) &&
+         w.telemetry.WaitForMatch(readers, timeout) &&
+         (!w.command || w.command->WaitForMatch(readers, timeout));
+}
+
+bool PatternSource::Step() noexcept {
+  ++seq_;
+  if (options_.drop_every > 0 && seq_ % options_.drop_every == 0) {
+    ++dropped_;
+    return false;
+  }
+  adcs::msg::SourceStamp stamp;
+  stamp.seq(seq_);
+  stamp.mono_ns(rt::NowNs() - options_.stamp_delay_ns);
+  stamp.real_ns(rt::RealNowNs() - options_.stamp_delay_ns);
+  Writers& w = *writers_;
+  w.attitude_sample.satellite_id(options_.satellite_id);
+  w.attitude_sample.stamp(stamp);
+  w.attitude.Write(w.attitude_sample);
+  w.rate_sample.satellite_id(options_.satellite_id);
+  w.rate_sample.stamp(stamp);
+  w.body_rate.Write(w.rate_sample);
+  if (w.command) {
+    // A controller's answer to the attitude just written, made now (its own stamp).
+    adcs::msg::SourceStamp made;
+    made.seq(seq_);
+    made.mono_ns(rt::NowNs());
+    made.real_ns(rt::RealNowNs());
+    w.command_sample.satellite_id(options_.satellite_id);
+    w.command_sample.stamp(made);
+    w.command_sample.answers(stamp);
+    w.command->Write(w.command_sample);
+  }
+  // The wheels' answer: made after the command, with the same seq.
+  adcs::msg::SourceStamp answered = stamp;
+  answered.mono_ns(rt::NowNs() - options_.stamp_delay_ns);
+  answered.real_ns(rt::RealNowNs() - options_.stamp_delay_ns);
+  w.telemetry_sample.satellite_id(options_.satellite_id);
+  w.telemetry_sample.stamp(answered);
+  for (auto& wheel : w.telemetry_sample.wheels()) wheel.commands_rx(seq_);
+  w.telemetry.Write(w.telemetry_sample);
+  ++written_;
+  return true;
+}
+
+}  // namespace adcs::monitor

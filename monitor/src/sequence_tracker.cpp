@@ -1,0 +1,37 @@
+#include "adcs/monitor/sequence_tracker.h"
+
+namespace adcs::monitor {
+
+SequenceTracker::Verdict SequenceTracker::Observe(std::uint64_t seq) noexcept {
+  if (seq == 0) {
+    ++invalid_;
+    return Verdict::kInvalid;
+  }
+  if (last_ == 0) {
+    last_ = seq;
+    ++received_;
+    return Verdict::kFirst;
+  }
+  if (seq > last_) {
+    const std::uint64_t gap = seq - last_ - 1;
+    lost_ += gap;
+    last_ = seq;
+    ++received_;
+    return gap == 0 ? Verdict::kInOrder : Verdict::kGap;
+  }
+  if (seq == 1) {
+    ++restarts_;
+    last_ = seq;
+    ++received_;
+    return Verdict::kRestart;
+  }
+  ++old_;
+  return Verdict::kDuplicateOrOld;
+}
+
+double SequenceTracker::loss_fraction() const noexcept {
+  const std::uint64_t expected = received_ + lost_;
+  return expected == 0 ? 0.0 : static_cast<double>(lost_) / static_cast<double>(expected);
+}
+
+}  // namespace adcs::monitor
