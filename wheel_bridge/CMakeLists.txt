@@ -13,14 +13,15 @@ add_library(adcs_can_protocol STATIC
   protocol/signal_codec.cpp
   protocol/codec.cpp
   protocol/counter_tracker.cpp
-  protocol/dbc.cpp)
+  protocol/dbc.cpp
+  protocol/bus_load.cpp)
 target_include_directories(adcs_can_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(adcs_can_protocol PUBLIC adcs_common PRIVATE fmt::fmt adcs_warnings)
 
 add_executable(dbc_gen tools/dbc_gen.cpp)
 target_link_libraries(dbc_gen PRIVATE adcs_can_protocol CLI11::CLI11 spdlog::spdlog adcs_warnings)
 
-foreach(part can profile core emulator bench fuzz)
+foreach(part can profile core emulator bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()

@@ -2,7 +2,7 @@
 # deploy/vcan/with-vcan.sh (host vcan0, or a user-mode Linux guest), one boot per binary.
 
 adcs_add_gtest(wheel_protocol_test LABEL unit
-  SOURCES crc8_test.cpp codec_test.cpp counter_tracker_test.cpp dbc_test.cpp
+  SOURCES crc8_test.cpp codec_test.cpp counter_tracker_test.cpp dbc_test.cpp bus_load_test.cpp
   LIBS adcs_can_protocol)
 target_compile_definitions(wheel_protocol_test PRIVATE
   ADCS_WHEELS_DBC_PATH="${PROJECT_SOURCE_DIR}/deploy/can/adcs_wheels.dbc")
@@ -27,3 +27,12 @@ add_test(NAME vcan.wheel_bridge
   COMMAND ${PROJECT_SOURCE_DIR}/deploy/vcan/with-vcan.sh $<TARGET_FILE:wheel_bridge_vcan_test>
           --gtest_color=no)
 set_tests_properties(vcan.wheel_bridge PROPERTIES LABELS vcan TIMEOUT 600 RESOURCE_LOCK vcan0)
+
+# libFuzzer run of the frame decoders (deploy/can/fuzz.sh), where clang++ exists.
+find_program(ADCS_CLANGXX clang++)
+if(ADCS_CLANGXX)
+  add_test(NAME unit.wheel_frame_decoder_fuzz
+    COMMAND ${PROJECT_SOURCE_DIR}/deploy/can/fuzz.sh ${CMAKE_BINARY_DIR}/fuzz
+            -runs=200000 -max_total_time=20)
+  set_tests_properties(unit.wheel_frame_decoder_fuzz PROPERTIES LABELS unit TIMEOUT 300)
+endif()
