@@ -3,6 +3,7 @@
 // to the Caputo initial-value term. The numbers in controller/FRACTIONAL.md come from it.
 #include <CLI/CLI.hpp>
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <cstdio>
