@@ -72,4 +72,23 @@ std::string GenerateDbc() {
   return out;
 }
 
+std::string GenerateMarkdownTable() {
+  std::string out;
+  auto it = std::back_inserter(out);
+  out += "| Message | Id (wheel k) | Sender | Period | Signal | Bits | Type | Scale | Range | Unit | Meaning |\n";
+  out += "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const MessageSpec* msg : kMessages) {
+    const std::string id = msg->instances == 1 ? fmt::format("0x{:03X}", msg->base_id)
+                                               : fmt::format("0x{:03X} + k", msg->base_id);
+    for (const SignalSpec& s : msg->signals) {
+      fmt::format_to(it, "| {} | {} | {} | {} ms | {} | {}..{} | {}{} | {} | [{}, {}] | {} | {} |\n",
+                     msg->name, id, msg->sender == Sender::kBridge ? "bridge" : "wheel k",
+                     msg->cycle_time_ms, s.name, s.start_bit, s.start_bit + s.length_bits - 1,
+                     s.is_signed ? "int" : "uint", s.length_bits, s.scale, s.min, s.max,
+                     s.unit.empty() ? "-" : s.unit, s.comment);
+    }
+  }
+  return out;
+}
+
 }  // namespace adcs::wheel

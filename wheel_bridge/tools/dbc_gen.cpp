@@ -12,9 +12,11 @@ int main(int argc, char** argv) {
   CLI::App app{"Generate deploy/can/adcs_wheels.dbc from the wheel CAN signal table"};
   std::string output{"-"};
   app.add_option("-o,--output", output, "Output file, '-' for stdout")->capture_default_str();
+  bool markdown{false};
+  app.add_flag("--markdown", markdown, "Write the signal table as Markdown instead of DBC");
   CLI11_PARSE(app, argc, argv);
 
-  const std::string dbc = adcs::wheel::GenerateDbc();
+  const std::string dbc = markdown ? adcs::wheel::GenerateMarkdownTable() : adcs::wheel::GenerateDbc();
   if (output == "-") {
     std::cout << dbc;
     return 0;

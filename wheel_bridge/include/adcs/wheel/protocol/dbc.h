@@ -12,4 +12,7 @@ namespace adcs::wheel {
 /// at base id + k) with its SG_ lines, comments and GenMsgCycleTime attributes. Deterministic.
 std::string GenerateDbc();
 
+/// The same table as Markdown (one row per signal), for the README.
+std::string GenerateMarkdownTable();
+
 }  // namespace adcs::wheel
