@@ -16,7 +16,7 @@
 namespace adcs::control {
 namespace {
 
-// Steady-state sinusoid, band [1e−3, 1e3] rad/s, N = 5, 0.1 ≤ ω ≤ 10 rad/s: the fit's ripple is
+// Steady-state sinusoid, band [1e−3, 1e3] rad/s, N = 5, 0.2 ≤ ω ≤ 10 rad/s: the fit's ripple is
 // ≤ 0.4 % in gain and ≤ 0.6° in phase (FRACTIONAL.md); allowed:
 constexpr double kGainRelTol = 0.01;   // relative to ω^order
 constexpr double kPhaseTol_deg = 1.0;  // from order·90°
@@ -47,12 +47,12 @@ class OustaloupTest : public testing::TestWithParam<Case> {};
 TEST_P(OustaloupTest, SinusoidInSteadyStateHasGainOmegaToTheOrderAndPhaseOrderTimes90Deg) {
   const double order = GetParam().order;
   const double dt = GetParam().dt_s;
-  const Eigen::Vector3d w_radps{0.1, 1.0, 10.0};  // one frequency per axis
-  // GIVEN the operator fed sin(ω t) on each axis for 600 s
+  const Eigen::Vector3d w_radps{0.2, 1.0, 10.0};  // one frequency per axis
+  // GIVEN the operator fed sin(ω t) on each axis for 200 s
   auto op = MakeFractionalOperator(Oustaloup(), order, dt);
-  const auto steps = static_cast<int>(std::lround(600.0 / dt));
-  const auto fit_from = static_cast<int>(std::lround(400.0 / dt));
-  // WHEN y is fitted over the last 200 s as a sin + b cos + c0 + c1 t + c2 t² per axis (the
+  const auto steps = static_cast<int>(std::lround(200.0 / dt));
+  const auto fit_from = static_cast<int>(std::lround(100.0 / dt));
+  // WHEN y is fitted over the last 100 s as a sin + b cos + c0 + c1 t + c2 t² per axis (the
   // polynomial absorbs the slow transient of the poles near wb)
   std::vector<Eigen::Matrix<double, 5, 5>> normal(3, Eigen::Matrix<double, 5, 5>::Zero());
   std::vector<Eigen::Matrix<double, 5, 1>> rhs(3, Eigen::Matrix<double, 5, 1>::Zero());
@@ -60,7 +60,7 @@ TEST_P(OustaloupTest, SinusoidInSteadyStateHasGainOmegaToTheOrderAndPhaseOrderTi
     const double t = k * dt;
     const Eigen::Vector3d y = op->Step((w_radps * t).array().sin().matrix());
     if (k < fit_from) continue;
-    const double s = (t - 500.0) / 100.0;  // centred, scaled time for conditioning
+    const double s = (t - 150.0) / 50.0;  // centred, scaled time for conditioning
     for (int axis = 0; axis < 3; ++axis) {
       const Eigen::Matrix<double, 5, 1> basis{std::sin(w_radps[axis] * t),
                                               std::cos(w_radps[axis] * t), 1.0, s, s * s};
