@@ -1,0 +1,107 @@
+// adcs_paper_report: the paper's Table 4 / Section 4.2 numbers regenerated next to the
+// published ones, with Table 3's and the tuned gains, plus the time series for the figures.
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <fstream>
+#include <spdlog/spdlog.h>
+
+#include "adcs/tuning/paper_table.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using adcs::tuning::ReportRun;
+
+struct Options {
+  std::vector<std::string> presets{"pd_smc", "pd_smc_sat", "pd_smc_modified",
+                                   "pd_smc_modified_sat", "pd_beta_smc", "pd_beta_smc_sat",
+                                   "pd_beta_smc_modified", "pd_beta_smc_modified_sat"};
+  std::vector<std::string> scenarios;
+  std::string table3_dir{"deploy/controllers"}, tuned_dir{"deploy/controllers/tuned"};
+  std::string tuning_scenario{"deploy/tuning/tuning_nominal_20ms.yaml"};
+  std::string paper{"deploy/report/paper_values.yaml"}, out{"reports/paper"};
+  double csv_every_s{0.1};
+  int threads{0};
+};
+
+void WriteFile(const fs::path& path, const std::string& text) {
+  std::ofstream f(path);
+  f << text;
+  if (!f) throw std::runtime_error("cannot write '" + path.string() + "'");
+}
+
+// The main runs (every preset × scenario × gain set, with CSV) and the ranking runs.
+std::vector<ReportRun> BuildRuns(const Options& o) {
+  std::vector<ReportRun> runs;
+  const std::vector<std::pair<std::string, std::string>> sets = {{"Table 3", o.table3_dir},
+                                                                 {"tuned", o.tuned_dir}};
+  for (const auto& preset : o.presets) {
+    for (const auto& scenario : o.scenarios) {
+      for (const auto& [label, dir] : sets) {
+        const fs::path file = fs::path(dir) / (preset + ".yaml");
+        if (!fs::exists(file)) {
+          spdlog::warn("no preset {}: {} gains of {} skipped", file.string(), label, preset);
+          continue;
+        }
+        const std::string tag = label == "tuned" ? "tuned" : "table3";
+        const std::string stem = tag + "_" + preset + "_" + fs::path(scenario).stem().string();
+        runs.push_back({label, file.string(), scenario,
+                        (fs::path(o.out) / "csv" / (stem + ".csv")).string(), o.csv_every_s});
+      }
+      if (!o.tuning_scenario.empty() && scenario == o.scenarios.front()) {
+        for (const auto& [label, dir] : sets) {
+          const fs::path file = fs::path(dir) / (preset + ".yaml");
+          if (fs::exists(file)) runs.push_back({label, file.string(), o.tuning_scenario, "", 0.0});
+        }
+      }
+    }
+  }
+  return runs;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"adcs_paper_report: Table 4 and Section 4.2 regenerated beside the paper's numbers"};
+  Options o;
+  o.scenarios = {"deploy/scenarios/nominal.yaml", "deploy/scenarios/disturbance.yaml",
+                 "deploy/scenarios/disturbance_hold100ms.yaml", "deploy/scenarios/inertia40.yaml",
+                 "deploy/scenarios/inertia60.yaml", "deploy/scenarios/inertia40_t0.yaml",
+                 "deploy/scenarios/inertia60_t0.yaml"};
+  app.add_option("--presets", o.presets, "preset names (files <dir>/<name>.yaml)")
+      ->capture_default_str();
+  app.add_option("--scenarios", o.scenarios, "scenario files; the first is the paper's case 1")
+      ->capture_default_str();
+  app.add_option("--table3-dir", o.table3_dir, "Table 3 presets")->capture_default_str();
+  app.add_option("--tuned-dir", o.tuned_dir, "tuned presets")->capture_default_str();
+  app.add_option("--tuning-scenario", o.tuning_scenario, "for the ranking check; '' = none")
+      ->capture_default_str();
+  app.add_option("--paper", o.paper, "the paper's numbers")->capture_default_str();
+  app.add_option("-o,--out", o.out, "output folder")->capture_default_str();
+  app.add_option("--csv-every", o.csv_every_s, "CSV row spacing [s]")->capture_default_str();
+  app.add_option("--threads", o.threads, "0 = all cores")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  try {
+    const auto paper = adcs::tuning::LoadPaperValues(o.paper);
+    fs::create_directories(fs::path(o.out) / "csv");
+    fs::create_directories(fs::path(o.out) / "figures");
+    const auto runs = BuildRuns(o);
+    spdlog::info("{} runs on {} threads", runs.size(), o.threads);
+    const auto rows = adcs::tuning::RunReport(runs, o.threads);
+    std::string table = "# adcs-hil against the paper\n\n" +
+                        adcs::tuning::RenderMarkdown(rows, paper);
+    if (!o.tuning_scenario.empty()) {
+      const std::string tuning_name = adcs::plant::LoadScenario(o.tuning_scenario).name;
+      table += "\n" + adcs::tuning::RenderRanking(rows, tuning_name, paper.scenario);
+    }
+    WriteFile(fs::path(o.out) / "table.md", table);
+    WriteFile(fs::path(o.out) / "index.md", adcs::tuning::RenderFigureIndex(rows, "figures"));
+    WriteFile(fs::path(o.out) / "figures.tsv",
+              adcs::tuning::RenderFigureManifest(rows, (fs::path(o.out) / "figures").string()));
+    spdlog::info("wrote {}/table.md, index.md, figures.tsv", o.out);
+    return 0;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+}

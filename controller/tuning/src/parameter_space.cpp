@@ -1,0 +1,102 @@
+#include "adcs/tuning/parameter_space.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace adcs::tuning {
+namespace {
+
+// Table 2 (paper) with the choices documented in parameter_space.h.
+constexpr double kKpMax = 10.0;
+constexpr double kKdMin = 0.1;
+constexpr double kKdMinFractionalModified = 1.0;
+constexpr double kKdMax = 20.0;
+constexpr double kGainMax = 2.5;
+constexpr double kFractionalGainMin = 0.5;
+constexpr double kBetaMin = 0.5;
+constexpr double kBetaMax = 0.99;
+constexpr double kAlphaMin = 0.05;
+constexpr double kAlphaMax = 0.95;
+
+}  // namespace
+
+ParameterSpace ParameterSpace::TableTwo(control::LawKind law, std::optional<double> fixed_kd) {
+  using control::LawKind;
+  if (fixed_kd && !(*fixed_kd > 0.0)) {
+    throw std::invalid_argument("fixed K_D must be positive, got " + std::to_string(*fixed_kd));
+  }
+  ParameterSpace s;
+  s.law_ = law;
+  s.fixed_kd_ = fixed_kd;
+  s.bands_.push_back({"kp", 0.0, kKpMax});
+  if (!fixed_kd) {
+    const double kd_min = law == LawKind::kPdBetaSmcModified ? kKdMinFractionalModified : kKdMin;
+    s.bands_.push_back({"kd", kd_min, kKdMax});
+  }
+  const double k_min = control::IsFractional(law) ? kFractionalGainMin : 0.0;
+  s.bands_.push_back({"k", k_min, kGainMax});
+  if (control::IsFractional(law)) s.bands_.push_back({"beta", kBetaMin, kBetaMax});
+  if (control::IsPowerRate(law)) s.bands_.push_back({"alpha", kAlphaMin, kAlphaMax});
+  return s;
+}
+
+std::vector<double> ParameterSpace::lower() const {
+  std::vector<double> v;
+  for (const auto& b : bands_) v.push_back(b.lower);
+  return v;
+}
+
+std::vector<double> ParameterSpace::upper() const {
+  std::vector<double> v;
+  for (const auto& b : bands_) v.push_back(b.upper);
+  return v;
+}
+
+control::LawGains ParameterSpace::ToGains(const std::vector<double>& x,
+                                          const control::LawGains& base) const {
+  if (x.size() != bands_.size()) {
+    throw std::invalid_argument("search vector has " + std::to_string(x.size()) +
+                                " entries, the space has " + std::to_string(bands_.size()));
+  }
+  control::LawGains g = base;
+  if (fixed_kd_) g.kd = *fixed_kd_;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const std::string& n = bands_[i].name;
+    if (n == "kp") g.kp = x[i];
+    else if (n == "kd") g.kd = x[i];
+    else if (n == "k") g.k = x[i];
+    else if (n == "beta") g.beta = x[i];
+    else g.alpha = x[i];
+  }
+  return g;
+}
+
+std::vector<double> ParameterSpace::FromGains(const control::LawGains& g) const {
+  std::vector<double> x;
+  for (const auto& b : bands_) {
+    if (b.name == "kp") x.push_back(g.kp);
+    else if (b.name == "kd") x.push_back(g.kd);
+    else if (b.name == "k") x.push_back(g.k);
+    else if (b.name == "beta") x.push_back(g.beta);
+    else x.push_back(g.alpha);
+  }
+  return x;
+}
+
+bool ParameterSpace::Contains(const std::vector<double>& x) const {
+  if (x.size() != bands_.size()) return false;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (!(x[i] >= bands_[i].lower && x[i] <= bands_[i].upper)) return false;
+  }
+  return true;
+}
+
+NormalisedGains Normalise(control::LawKind law, const control::LawGains& g) {
+  NormalisedGains n;
+  n.kp_over_kd = g.kp / g.kd;
+  n.effective_reaching_gain =
+      control::IsPowerRate(law) ? g.k * std::pow(g.kd, g.alpha - 1.0) : g.k;
+  return n;
+}
+
+}  // namespace adcs::tuning
