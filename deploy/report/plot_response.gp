@@ -6,6 +6,8 @@
 set datafile separator ','
 set terminal pngcairo size 1100,820 font 'DejaVu Sans,11' noenhanced
 set key outside right top
+set lmargin at screen 0.09
+set rmargin at screen 0.82   # both panels share one x scale
 set grid
 set xrange [0:*]
 set xlabel 'time t [s]'

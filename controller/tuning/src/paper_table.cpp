@@ -162,6 +162,7 @@ std::string RenderMarkdown(const std::vector<ReportRow>& rows, const PaperValues
       "Final error [deg]"};
   md << Row(head2) << Rule(head2.size());
   for (const ReportRow& r : rows) {
+    if (r.run.csv_path.empty()) continue;  // the ranking check's tuning-step runs
     const plant::Metrics& m = r.metrics;
     md << Row({LawLabel(r.config.law), SwitchingLabel(r.config), r.scenario.name,
                r.run.gain_set, Num(m.settling_time_2pct_s, 2), Num(m.settling_time_5pct_s, 2),
