@@ -134,12 +134,10 @@ void ControllerNode::WaitForPlant() {
   while (!inputs_->AllMatched() || command_writer_->matched() == 0) {
     if (rt::StopRequested().load()) return;
     if (std::chrono::steady_clock::now() > end) {
-      throw DiscoveryTimeout("no plant_sim appeared on DDS domain " +
-                             std::to_string(options_.rig.participant.domain_id) + " within " +
-                             std::to_string(options_.rig.discovery_timeout_s) +
-                             " s (matched writers: " + inputs_->MatchSummary() +
-                             "; command readers: " +
-                             std::to_string(command_writer_->matched()) + ")");
+      throw DiscoveryTimeout(fmt::format(
+          "no plant_sim appeared on DDS domain {} within {:.1f} s (matched writers: {}; "
+          "command readers: {})", options_.rig.participant.domain_id,
+          options_.rig.discovery_timeout_s, inputs_->MatchSummary(), command_writer_->matched()));
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }

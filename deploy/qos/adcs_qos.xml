@@ -10,12 +10,15 @@
     adcs_shm           shared memory only (one host).
     adcs_udp           UDPv4 on every interface, multicast discovery (across hosts).
 
-  Endpoint profiles: every periodic topic has a deadline; the writer offers half of what the
-  reader requests (offered <= requested, or the endpoints do not match). The reader's 50 ms is
-  5 periods at 100 Hz and 50 at 1 kHz: above the 12-29 ms stalls cyclictest shows on the VM, so
-  an idle machine sees no misses, and still short next to the attitude dynamics (seconds).
-  Fast DDS 2.9 reports spurious misses when the deadline is close to the period, hence the
-  margin. Supported control rates: 50 Hz to 1 kHz (a writer at < 40 Hz would miss 25 ms).
+  Endpoint profiles: every periodic topic has a deadline; the writer offers less than the
+  reader requests (offered <= requested, or the endpoints do not match). Chosen from
+  measurement on the 2-core VM (deploy/RIG.md): with parallel builds running, the plant loop
+  saw wake-up stalls up to 18 ms and cyclictest shows 12-29 ms maxima; a 25 ms writer deadline
+  at 100 Hz reported misses, so the writer offers 40 ms (4 periods at 100 Hz) and the reader
+  requests 50 ms (5 periods at 100 Hz, 50 at 1 kHz): above the stalls, so an idle machine sees
+  no misses, and still short next to the attitude dynamics (seconds). Fast DDS 2.9 also
+  reports spurious misses when the deadline is close to the period: another reason for margin.
+  Supported control rates: 50 Hz to 1 kHz (a writer below 25 Hz would miss 40 ms).
   Real-time streams: KEEP_LAST 1, best effort (the newest sample is the only one that
   matters). Lockstep: reliable (every step must arrive). Liveliness: AUTOMATIC with a lease.
 -->
@@ -63,7 +66,7 @@
       </rtps>
     </participant>
 
-    <!-- attitude, body rate, wheel telemetry (realtime clock): offers 25 ms -->
+    <!-- attitude, body rate, wheel telemetry (realtime clock): offers 40 ms -->
     <data_writer profile_name="rt_sensor_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
@@ -71,7 +74,7 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <deadline><period><sec>0</sec><nanosec>25000000</nanosec></period></deadline>
+        <deadline><period><sec>0</sec><nanosec>40000000</nanosec></period></deadline>
           <liveliness>
             <kind>AUTOMATIC</kind>
             <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
@@ -97,7 +100,7 @@
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
-    <!-- wheel torque command (realtime clock): offers 25 ms -->
+    <!-- wheel torque command (realtime clock): offers 40 ms -->
     <data_writer profile_name="rt_command_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
@@ -105,7 +108,7 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <deadline><period><sec>0</sec><nanosec>25000000</nanosec></period></deadline>
+        <deadline><period><sec>0</sec><nanosec>40000000</nanosec></period></deadline>
           <liveliness>
             <kind>AUTOMATIC</kind>
             <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>

@@ -210,15 +210,6 @@ bool PlantNode::RunRealtime() {
 }
 
 void PlantNode::Finish(bool completed, double wall_s) {
-  const plant::Metrics metrics = metrics_->Finish(plant_->state(), wall_s);
-  nlohmann::json report = plant::ToJson(metrics);
-  report["scenario"] = {{"name", scenario_.name}, {"file", options_.scenario_file}};
-  report["rig"] = {{"clock", Lockstep(options_) ? "lockstep" : "realtime"},
-                   {"rate_hz", options_.rig.rate_hz},
-                   {"transport", options_.rig.participant.profile},
-                   {"completed", completed}};
-  WriteJson(options_.out_dir + "/metrics.json", report);
-
   std::vector<std::int64_t> rtt = round_trips_ns_;
   const rt::Percentiles p = rt::Summarize(rtt);
   nlohmann::json stats;
@@ -241,6 +232,22 @@ void PlantNode::Finish(bool completed, double wall_s) {
   stats["sched"] = rt_report_.Describe();
   stats["memory_locked"] = rt_report_.memory_locked;
   if (timing_ && loop_) stats["timing"] = timing_->RunJson(loop_->records().dropped());
+  // Leave the DDS domain before the (slow) output writing, so the controller sees the plant
+  // go away at once instead of a silent, still-matched plant.
+  loop_.reset();
+  timing_.reset();
+  commands_.reset();
+  sensors_.reset();
+  participant_.reset();
+
+  const plant::Metrics metrics = metrics_->Finish(plant_->state(), wall_s);
+  nlohmann::json report = plant::ToJson(metrics);
+  report["scenario"] = {{"name", scenario_.name}, {"file", options_.scenario_file}};
+  report["rig"] = {{"clock", Lockstep(options_) ? "lockstep" : "realtime"},
+                   {"rate_hz", options_.rig.rate_hz},
+                   {"transport", options_.rig.participant.profile},
+                   {"completed", completed}};
+  WriteJson(options_.out_dir + "/metrics.json", report);
   WriteJson(options_.out_dir + "/plant_stats.json", stats);
   spdlog::info("plant_sim: {} at t = {:.3f} s after {:.2f} s wall; final attitude error {:.3g} "
                "deg; {} zero-torque episode(s); round trip p50 {:.1f} us",

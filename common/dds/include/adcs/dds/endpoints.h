@@ -99,9 +99,14 @@ class Reader {
   Reader& operator=(const Reader&) = delete;
 
   int matched() const noexcept { return listener_.matched.load(std::memory_order_relaxed); }
-  /// Requested-deadline misses reported by Fast DDS so far.
+  /// Requested-deadline misses reported by Fast DDS while a writer was matched.
   std::uint64_t deadline_misses() const noexcept {
     return listener_.deadline_misses.load(std::memory_order_relaxed);
+  }
+  /// Misses reported with no writer matched (the peer is gone): not lateness, but the loop
+  /// still sees the data age and fails safe.
+  std::uint64_t unmatched_misses() const noexcept {
+    return listener_.unmatched_misses.load(std::memory_order_relaxed);
   }
   /// Writers currently alive (liveliness).
   int alive_writers() const noexcept { return listener_.alive.load(std::memory_order_relaxed); }
@@ -128,7 +133,12 @@ class Reader {
     }
     void on_requested_deadline_missed(fdds::DataReader*,
                                       const fdds::RequestedDeadlineMissedStatus&) override {
-      deadline_misses.fetch_add(1, std::memory_order_relaxed);
+      // A miss with no matched writer means the peer is gone (or never came), not late.
+      if (matched.load(std::memory_order_relaxed) > 0) {
+        deadline_misses.fetch_add(1, std::memory_order_relaxed);
+      } else {
+        unmatched_misses.fetch_add(1, std::memory_order_relaxed);
+      }
     }
     void on_liveliness_changed(fdds::DataReader*,
                                const fdds::LivelinessChangedStatus& status) override {
@@ -138,6 +148,7 @@ class Reader {
     Sample sample;
     std::atomic<int> matched{0};
     std::atomic<std::uint64_t> deadline_misses{0};
+    std::atomic<std::uint64_t> unmatched_misses{0};
     std::atomic<int> alive{0};
   };
 

@@ -1,0 +1,17 @@
+# The distributed rig with real processes and real Fast DDS (label rig). Each test uses its own
+# DDS domain (100..119) on UDPv4 loopback, so ctest -j does not mix them.
+if(NOT ADCS_BUILD_RIG)
+  return()
+endif()
+add_library(adcs_rig_test_support STATIC child_process.cpp fake_plant.cpp)
+target_include_directories(adcs_rig_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(adcs_rig_test_support PUBLIC adcs_dds nlohmann_json::nlohmann_json
+                      PRIVATE adcs_warnings)
+target_compile_definitions(adcs_rig_test_support PUBLIC ADCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           ADCS_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
+
+adcs_add_gtest(adcs_rig_tests LABEL rig TIMEOUT 240
+  SOURCES lockstep_test.cpp realtime_test.cpp bad_input_test.cpp failure_test.cpp
+          restart_test.cpp
+  LIBS adcs_rig_test_support adcs_offline)
+add_dependencies(adcs_rig_tests plant_sim controller)

@@ -1,0 +1,47 @@
+// A shortened nominal case in realtime: converges, with no deadline misses on an idle machine.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "child_process.h"
+
+namespace adcs::rigtest {
+namespace {
+
+// Offline at 100 Hz the error is 3.2 deg at 40 s (120 deg at t = 0); the realtime loop adds
+// about one control period of delay, which changes this little.
+constexpr double kMaxFinalErrorAt40s_deg = 5.0;
+
+TEST(RealtimeTest, ShortNominalCaseConvergesWithoutDeadlineMisses) {
+  // GIVEN the nominal scenario cut to 40 s, 100 Hz, SCHED_FIFO where allowed
+  const std::string dir = FreshDir("realtime");
+  ChildProcess hil({SourcePath("deploy/hil"), "run", "--scenario",
+                    SourcePath("deploy/scenarios/nominal.yaml"), "--controller",
+                    SourcePath("deploy/controllers/pd_smc.yaml"), "--clock", "realtime",
+                    "--rate-hz", "100", "--duration", "40", "--domain", "107", "--out", dir,
+                    "--build-dir", ADCS_BIN_DIR},
+                   dir + "/hil.log");
+  // WHEN it runs to the end
+  ASSERT_EQ(hil.Wait(std::chrono::seconds(120)), 0) << hil.Log();
+  const std::string out = hil.Log();
+  const auto at = out.rfind("run folder: ");
+  ASSERT_NE(at, std::string::npos);
+  const std::string run = out.substr(at + 12, out.find('\n', at) - at - 12);
+
+  // THEN the attitude converged
+  const auto metrics = nlohmann::json::parse(ReadFile(run + "/metrics.json"))["values"];
+  EXPECT_LT(metrics["final_attitude_error_deg"].get<double>(), kMaxFinalErrorAt40s_deg);
+  // and the plant never lost the command stream nor missed a sensor deadline.
+  const auto plant = nlohmann::json::parse(ReadFile(run + "/plant_stats.json"));
+  EXPECT_EQ(plant["completed"], true);
+  EXPECT_EQ(plant["zero_torque_episodes"], 0) << plant.dump(2);
+  EXPECT_EQ(plant["command_deadline_misses"], 0) << plant.dump(2);
+  EXPECT_EQ(plant["sensor_offered_deadline_misses"], 0) << plant.dump(2);
+  EXPECT_EQ(plant["recorded_steps"], 40000);
+  const auto controller = nlohmann::json::parse(ReadFile(run + "/controller_stats.json"));
+  EXPECT_GE(controller["commands"].get<int>(), 3900);
+  EXPECT_EQ(controller["deadline_misses"], 0) << controller.dump(2);
+}
+
+}  // namespace
+}  // namespace adcs::rigtest
