@@ -47,11 +47,22 @@ std::size_t Drain(MonitorNode& node, MonitorStats& stats, std::FILE* timing_csv,
 ReaderCounters CountersOf(const MonitorNode& node) {
   ReaderCounters c;
   for (std::size_t i = 0; i < kTopicCount; ++i) {
-    c.deadline_misses[i] = node.deadline_misses(static_cast<Topic>(i));
+    c.deadline_misses_total[i] = node.deadline_misses(static_cast<Topic>(i));
+    c.deadline_misses[i] = c.deadline_misses_total[i];
     c.matched[i] = node.matched(static_cast<Topic>(i));
   }
   c.ring_dropped = node.ring_dropped();
   return c;
+}
+
+ReaderCounters MatchedDeadlineMisses::Update(ReaderCounters raw) noexcept {
+  for (std::size_t i = 0; i < kTopicCount; ++i) {
+    const std::uint64_t delta = raw.deadline_misses_total[i] - last_total_[i];
+    if (raw.matched[i] > 0) matched_[i] += delta;
+    last_total_[i] = raw.deadline_misses_total[i];
+    raw.deadline_misses[i] = matched_[i];
+  }
+  return raw;
 }
 
 MonitorRunner::MonitorRunner(MonitorNode& node, const MonitorStatsOptions& stats,
@@ -79,7 +90,7 @@ void MonitorRunner::Tick(std::int64_t now_ns) {
   for (std::size_t i = 0; i < kStreamCount; ++i) {
     rates[i] = stats_.topic(static_cast<Topic>(i)).TakeWindowRate(now_ns);
   }
-  const ReaderCounters counters = CountersOf(node_);
+  const ReaderCounters counters = misses_.Update(CountersOf(node_));
   const double t_s = static_cast<double>(now_ns - start_ns_) / 1e9;
   WriteTopicsCsvRows(topics_csv_, t_s, stats_, counters, rates);
   std::fflush(topics_csv_);
@@ -114,7 +125,7 @@ nlohmann::json MonitorRunner::Run(const std::atomic<bool>& stop) {
   }
   Drain(node_, stats_, timing_csv_, start_ns_);
   const double duration_s = static_cast<double>(rt::NowNs() - start_ns_) / 1e9;
-  const nlohmann::json summary = SummaryJson(stats_, CountersOf(node_), duration_s);
+  const nlohmann::json summary = SummaryJson(stats_, misses_.Update(CountersOf(node_)), duration_s);
   std::ofstream(options_.out_dir + "/monitor_summary.json") << summary.dump(2) << '\n';
   WriteHistogramsCsv(stats_, options_.out_dir + "/monitor_histograms.csv");
   if (stats_.options().raw_limit > 0) WriteRawCsv(stats_, options_.out_dir + "/monitor_raw.csv");

@@ -65,6 +65,7 @@ nlohmann::json SummaryJson(const MonitorStats& stats, const ReaderCounters& read
         {"invalid_seq", q.invalid()},
         {"wrong_satellite", s.wrong_satellite()},
         {"deadline_misses", readers.deadline_misses[Index(t)]},
+        {"deadline_misses_total", readers.deadline_misses_total[Index(t)]},
         {"matched_writers", readers.matched[Index(t)]},
         {"rate_hz", s.rate_hz()},
         {"nominal_period_ns", s.nominal_period_ns()},
@@ -95,6 +96,7 @@ nlohmann::json SummaryJson(const MonitorStats& stats, const ReaderCounters& read
   }
   j["processes"] = processes;
   j["loop_timing_topic"] = {{"deadline_misses", readers.deadline_misses[Index(Topic::kLoopTiming)]},
+                            {"deadline_misses_total", readers.deadline_misses_total[Index(Topic::kLoopTiming)]},
                             {"matched_writers", readers.matched[Index(Topic::kLoopTiming)]},
                             {"wrong_satellite", stats.timing_wrong_satellite()},
                             {"processes_ignored", stats.processes().ignored()}};

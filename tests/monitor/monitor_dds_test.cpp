@@ -212,5 +212,22 @@ TEST_F(MonitorDdsTest, RunnerWritesSummaryAndCsvLogs) {
   }
 }
 
+TEST(MatchedDeadlineMissesTest, MissesAfterTheWriterLeftAreNotCounted) {
+  // GIVEN ticks: 2 misses with a writer matched, then 5 more while it is gone, then 1 back
+  MatchedDeadlineMisses misses;
+  ReaderCounters raw;
+  const auto tick = [&](std::uint64_t total, int matched) {
+    raw.deadline_misses_total[0] = total;
+    raw.matched[0] = matched;
+    return misses.Update(raw).deadline_misses[0];
+  };
+  EXPECT_EQ(tick(0, 1), 0U);
+  EXPECT_EQ(tick(2, 1), 2U);
+  // WHEN the writer left THEN its absence adds nothing
+  EXPECT_EQ(tick(7, 0), 2U);
+  // AND misses with a writer matched again count again
+  EXPECT_EQ(tick(8, 1), 3U);
+}
+
 }  // namespace
 }  // namespace adcs::monitor

@@ -34,8 +34,21 @@ struct RunnerOptions {
 std::size_t Drain(MonitorNode& node, MonitorStats& stats, std::FILE* timing_csv,
                   std::int64_t start_mono_ns);
 
-/// The reader counters of the node, for reports.
+/// The reader counters of the node, for reports (deadline_misses = deadline_misses_total).
 ReaderCounters CountersOf(const MonitorNode& node);
+
+/// Keeps the deadline misses that happened while a writer was matched: each tick adds the
+/// misses since the previous tick when the topic's reader still has a matched writer.
+class MatchedDeadlineMisses {
+ public:
+  /// Call once a second with the node's raw counters; returns them with deadline_misses set
+  /// to the matched-only counts.
+  ReaderCounters Update(ReaderCounters raw) noexcept;
+
+ private:
+  std::array<std::uint64_t, kTopicCount> last_total_{};
+  std::array<std::uint64_t, kTopicCount> matched_{};
+};
 
 class MonitorRunner {
  public:
@@ -61,6 +74,7 @@ class MonitorRunner {
   std::FILE* topics_csv_{nullptr};
   std::FILE* timing_csv_{nullptr};
   std::int64_t start_ns_{0};
+  MatchedDeadlineMisses misses_;
 };
 
 }  // namespace adcs::monitor

@@ -15,7 +15,11 @@ namespace adcs::monitor {
 
 /// What the statistics do not know: the reader side's counters.
 struct ReaderCounters {
+  /// Requested-deadline misses during the 1 s ticks through which a writer stayed matched
+  /// (the runner's count; a writer that left does not keep adding misses).
   std::array<std::uint64_t, kTopicCount> deadline_misses{};
+  /// Every miss Fast DDS reported, also after the writers left.
+  std::array<std::uint64_t, kTopicCount> deadline_misses_total{};
   std::array<int, kTopicCount> matched{};
   std::uint64_t ring_dropped{0};
 };

@@ -1,0 +1,42 @@
+# Timing plots of one rig run from the monitor (rig_timing.py writes the data):
+#   timing_age.png    P(sample age >= x) per topic (log-log)
+#   timing_jitter.png P(|inter-arrival - period| >= x) per topic
+#   timing_e2e.png    P(hop latency >= x) for the end-to-end hops
+#   timing_loops.png  each process's wake-up latency p50/p99/max per ~1 s window over time
+# gnuplot -e "datadir='report/data'" rig_timing.gp   (run in the report folder)
+load datadir.'/lists.gp'
+set terminal pngcairo size 1100,700 font ",10" noenhanced
+set logscale xy
+set format y "%g"
+set grid
+set key top right
+set ylabel "fraction of samples >= x"
+topics = "attitude body_rate torque_cmd wheel_tlm"
+ok(f) = system("test -s ".f." && echo 1 || echo 0") eq "1"
+files(kind) = ""
+set output "timing_age.png"
+set title "Sample age = receive time - source stamp"
+set xlabel "age x [µs]"
+plot for [t in topics] (ok(datadir."/".t.".age.ccdf") ? datadir."/".t.".age.ccdf" : "/dev/null") u 1:2 w steps lw 2 t t
+set output "timing_jitter.png"
+set title "Inter-arrival jitter = |inter-arrival - nominal period|"
+set xlabel "jitter x [µs]"
+plot for [t in topics] (ok(datadir."/".t.".jitter.ccdf") ? datadir."/".t.".jitter.ccdf" : "/dev/null") u 1:2 w steps lw 2 t t
+set output "timing_e2e.png"
+set title "End to end: sensor sample -> torque command -> wheels -> telemetry"
+set xlabel "latency x [µs]"
+hops = "sensor_to_command_made sensor_to_command_seen command_to_telemetry sensor_to_telemetry"
+plot for [h in hops] (ok(datadir."/e2e.".h.".ccdf") ? datadir."/e2e.".h.".ccdf" : "/dev/null") u 1:2 w steps lw 2 t h
+set output "timing_loops.png"
+unset logscale x
+set logscale y
+set title "Loop wake-up latency per ~1 s window (adcs/loop_timing)"
+set xlabel "time since the monitor started [s]"
+set ylabel "wake-up latency [µs]"
+if (words(processes) > 0) {
+  plot for [p in processes] datadir."/loop_".p.".dat" u 1:3 w lp pt 7 t p." p99", \
+       for [p in processes] datadir."/loop_".p.".dat" u 1:4 w lp pt 5 dt 2 t p." max"
+} else {
+  set label 1 "no loop-timing samples" at graph 0.4, graph 0.5
+  plot 1/0 notitle
+}
