@@ -26,3 +26,8 @@ foreach(part can profile core emulator bench)
     add_subdirectory(${part})
   endif()
 endforeach()
+
+# The DDS process (needs Fast DDS and the rig's topic types).
+if(ADCS_BUILD_RIG AND TARGET adcs_dds)
+  add_subdirectory(node)
+endif()

@@ -23,6 +23,14 @@ target_compile_definitions(wheel_bridge_vcan_test PRIVATE
   ADCS_WHEEL_EMULATOR="$<TARGET_FILE:wheel_emulator>"
   ADCS_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
 add_dependencies(wheel_bridge_vcan_test wheel_emulator)
+# With the rig: the wheel_bridge process over real Fast DDS, in the same binary (same boot).
+if(TARGET wheel_bridge)
+  target_sources(wheel_bridge_vcan_test PRIVATE bridge_process_vcan_test.cpp)
+  target_link_libraries(wheel_bridge_vcan_test PRIVATE adcs_dds nlohmann_json::nlohmann_json)
+  target_compile_definitions(wheel_bridge_vcan_test PRIVATE
+    ADCS_WHEEL_BRIDGE="$<TARGET_FILE:wheel_bridge>")
+  add_dependencies(wheel_bridge_vcan_test wheel_bridge)
+endif()
 add_test(NAME vcan.wheel_bridge
   COMMAND ${PROJECT_SOURCE_DIR}/deploy/vcan/with-vcan.sh $<TARGET_FILE:wheel_bridge_vcan_test>
           --gtest_color=no)

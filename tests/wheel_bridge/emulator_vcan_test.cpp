@@ -38,7 +38,13 @@ std::unique_ptr<test::Child> StartEmulator(const std::string& config, double dur
   auto child = std::make_unique<test::Child>(std::vector<std::string>{ADCS_WHEEL_EMULATOR, "--config", config, "--priority", "0", "--duration",
                      std::to_string(duration_s)},
       log);
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // Ready once its telemetry is on the bus: its socket is bound before its loop starts.
+  CanSocketOptions o{};
+  o.filters = {can_filter{kWheelMotionMsg.base_id, 0x7E0U}};
+  CanSocket probe(o);
+  ReceivedFrame rx{};
+  EXPECT_EQ(probe.ReceiveFor(rx, std::chrono::seconds(10)), ReceiveStatus::kFrame)
+      << "wheel_emulator sent nothing within 10 s";
   return child;
 }
 
@@ -48,7 +54,7 @@ CanSocketOptions BridgeSocket() {
   return o;
 }
 
-// Runs the bridge core in real time at 1 kHz for `cycles`, commanding `torque` after `seq`.
+// Runs the bridge core in real time at 1 kHz for `cycles`, commanding (t, -t, 0) N m.
 void RunBridge(BridgeCore& core, CanSocket& socket, int cycles, double torque_nm,
                bool command = true) {
   std::int64_t next = rt::NowNs();
@@ -60,6 +66,18 @@ void RunBridge(BridgeCore& core, CanSocket& socket, int cycles, double torque_nm
     core.RunCycle(socket, now);
     next += kPeriod_ns;
   }
+}
+
+// Runs the bridge in chunks of 100 cycles until done() holds, for at most 20 s of wall time:
+// inside user-mode Linux the emulator runs slower than the wall clock, so conditions on
+// emulator time are waited for, never timed.
+template <class Done>
+bool RunBridgeUntil(BridgeCore& core, CanSocket& socket, double torque_nm, bool command, Done done) {
+  for (int chunk = 0; chunk < 200; ++chunk) {
+    RunBridge(core, socket, 100, torque_nm, command);
+    if (done()) return true;
+  }
+  return false;
 }
 
 std::string ReadFile(const std::string& path) {
@@ -106,12 +124,13 @@ TEST(WheelEmulatorVcanTest, BridgeAndEmulatorCloseTheTorqueLoop) {
   const auto emulator = StartEmulator(WriteEmulatorConfig("torque_mode.yaml", "{}"), 5.0, log);
   CanSocket socket(BridgeSocket());
   BridgeCore core(BridgeCoreConfig{}, WheelProfile{}, rt::NowNs());
-  // WHEN the bridge commands (+0.5, -0.5, 0) N m for 800 cycles
-  RunBridge(core, socket, 800, 0.5);
-  // THEN the wheels' measured torque has risen towards the command with the right signs, the
-  // speeds integrate it, and nothing was rejected (functional bounds: timing inside user-mode
-  // Linux is not meaningful)
+  // WHEN the bridge commands (+0.5, -0.5, 0) N m until wheel 0's torque passed 0.2 N m
   const auto& w = core.telemetry().wheels;
+  ASSERT_TRUE(RunBridgeUntil(core, socket, 0.5, true, [&] {
+    return w[0].torque_nm > 0.2 && w[1].torque_nm < -0.2;
+  })) << w[0].torque_nm;
+  // THEN the wheels' measured torque rose towards the command with the right signs, the
+  // speeds integrate it, and nothing was rejected
   ASSERT_TRUE(w[0].fresh && w[1].fresh && w[2].fresh);
   EXPECT_GT(w[0].torque_nm, 0.2);
   EXPECT_LE(w[0].torque_nm, 0.5 + 1e-4);
@@ -124,9 +143,10 @@ TEST(WheelEmulatorVcanTest, BridgeAndEmulatorCloseTheTorqueLoop) {
   EXPECT_EQ(core.telemetry().rejected_total(), 0U);
   // WHEN the commands stop THEN the bridge's failsafe zeros reach the wheels and their torque
   // decays towards zero
-  RunBridge(core, socket, 600, 0.0, /*command=*/false);
+  EXPECT_TRUE(RunBridgeUntil(core, socket, 0.0, false, [&] {
+    return std::abs(w[0].torque_nm) < 0.05;
+  })) << w[0].torque_nm;
   EXPECT_TRUE(core.status().failsafe);
-  EXPECT_LT(std::abs(core.telemetry().wheels[0].torque_nm), 0.1);
   EXPECT_EQ(emulator->Stop(SIGTERM), 0) << ReadFile(log);
   EXPECT_NE(ReadFile(log).find("rejected_bad_crc=0"), std::string::npos) << ReadFile(log);
 }
@@ -139,13 +159,13 @@ TEST(WheelEmulatorVcanTest, SpeedModeWheelFollowsTorqueAsSpeedSteps) {
   WheelProfile profile{};
   profile.mode = WheelMode::kSpeed;
   BridgeCore core(BridgeCoreConfig{}, profile, rt::NowNs());
-  // WHEN the bridge commands (+0.3, -0.3, 0) N m for 1000 cycles
-  RunBridge(core, socket, 1000, 0.3);
-  // THEN the wheels accelerate in the commanded directions and their torque has the sign of
-  // the command; the speed references moved by T·dt/I_w per cycle
+  // WHEN the bridge commands (+0.3, -0.3, 0) N m
+  // THEN the wheels accelerate in the commanded directions past ±100 rad/s, their torque has
+  // the sign of the command, and the speed references lead the speeds
   const auto& w = core.telemetry().wheels;
-  EXPECT_GT(w[0].speed_rad_s, 100.0);
-  EXPECT_LT(w[1].speed_rad_s, -100.0);
+  ASSERT_TRUE(RunBridgeUntil(core, socket, 0.3, true, [&] {
+    return w[0].speed_rad_s > 100.0 && w[1].speed_rad_s < -100.0;
+  })) << w[0].speed_rad_s;
   EXPECT_GT(w[0].torque_nm, 0.05);
   EXPECT_LT(w[1].torque_nm, -0.05);
   EXPECT_TRUE(w[0].status.speed_mode);
@@ -168,10 +188,14 @@ TEST(WheelEmulatorVcanTest, InjectedFaultsAreSeenByTheBridge) {
   config.telemetry_timeout_ns = 100'000'000;
   BridgeCore core(config, WheelProfile{}, rt::NowNs());
   // WHEN the bridge runs while the wheels talk
-  RunBridge(core, socket, 700, 0.2);
   // THEN lost frames, bad CRCs, repeated and stale counters are counted and dropped, and the
   // stuck wheel reports Stuck and Fault with zero speed
   const WheelTelemetrySet& t = core.telemetry();
+  ASSERT_TRUE(RunBridgeUntil(core, socket, 0.2, true, [&] {
+    return t.wheels[0].lost_frames > 0 && t.rejected_count(FrameStatus::kStaleCounter) > 0 &&
+           t.rejected_count(FrameStatus::kBadCrc) > 0 &&
+           t.rejected_count(FrameStatus::kRepeatedCounter) > 0 && t.wheels[1].status.stuck;
+  }));
   EXPECT_GT(t.wheels[0].lost_frames, 0U);
   EXPECT_GT(t.rejected_count(FrameStatus::kStaleCounter), 0U);
   EXPECT_GT(t.rejected_count(FrameStatus::kBadCrc), 0U);
@@ -180,9 +204,10 @@ TEST(WheelEmulatorVcanTest, InjectedFaultsAreSeenByTheBridge) {
   EXPECT_TRUE(t.wheels[1].status.fault);
   EXPECT_EQ(t.wheels[1].speed_rad_s, 0.0);
   EXPECT_EQ(t.wheels[1].lost_frames, 0U);
-  // WHEN the silence starts THEN every wheel times out and is no longer fresh
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-  RunBridge(core, socket, 300, 0.2);
+  // WHEN the silence starts (emulator time 1.2 s) THEN every wheel times out
+  EXPECT_TRUE(RunBridgeUntil(core, socket, 0.2, true, [&] {
+    return !t.wheels[0].fresh && !t.wheels[1].fresh && !t.wheels[2].fresh;
+  }));
   for (int k = 0; k < kWheelCount; ++k) {
     EXPECT_FALSE(t.wheels[static_cast<std::size_t>(k)].fresh) << k;
     EXPECT_GE(t.wheels[static_cast<std::size_t>(k)].timeouts, 1U) << k;
@@ -201,12 +226,12 @@ TEST(WheelEmulatorVcanTest, EmulatorCountsBadCommandFrames) {
   short_frame.len = 4;
   ASSERT_EQ(test::CanSend(bad), 0);
   ASSERT_EQ(test::CanSend(short_frame), 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
   // THEN wheel 0's health frames report 2 rejected commands, and the emulator's summary too
   CanSocket socket(BridgeSocket());
   BridgeCore core(BridgeCoreConfig{}, WheelProfile{}, rt::NowNs());
-  RunBridge(core, socket, 50, 0.0, /*command=*/false);
-  EXPECT_EQ(core.telemetry().wheels[0].wheel_rx_errors, 2);
+  EXPECT_TRUE(RunBridgeUntil(core, socket, 0.0, false, [&] {
+    return core.telemetry().wheels[0].wheel_rx_errors == 2;
+  })) << int{core.telemetry().wheels[0].wheel_rx_errors};
   EXPECT_EQ(emulator->Stop(SIGTERM), 0);
   const std::string summary = ReadFile(log);
   EXPECT_NE(summary.find("rejected_bad_crc=1"), std::string::npos) << summary;

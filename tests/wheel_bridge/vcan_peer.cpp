@@ -118,16 +118,39 @@ std::vector<DumpedFrame> ReadCandumpLog(const std::string& path) {
   return out;
 }
 
+namespace {
+
+// Sends the marker frame until candump has logged it (it is listening and flushing), for up
+// to 10 s. True when seen.
+bool SendMarkerUntilLogged(const std::string& path, canid_t marker) {
+  can_frame f{};
+  f.can_id = marker;
+  f.len = 0;
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    CanSend(f);
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    for (const auto& d : ReadCandumpLog(path)) {
+      if (d.frame.can_id == marker) return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
 Candump::Candump(const std::string& path)
-    : path_(path), child_({"candump", "-L", kVcan}, path) {
-  // candump prints nothing until a frame arrives: give it time to open and bind its socket.
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    : path_(path), child_({"stdbuf", "-oL", "candump", "-L", kVcan}, path) {
+  EXPECT_TRUE(SendMarkerUntilLogged(path_, kStartMarkerId)) << "candump did not start";
 }
 
 std::vector<DumpedFrame> Candump::Finish() {
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_TRUE(SendMarkerUntilLogged(path_, kEndMarkerId)) << "candump stopped logging";
   child_.Stop(SIGINT);
-  return ReadCandumpLog(path_);
+  std::vector<DumpedFrame> frames;
+  for (const auto& d : ReadCandumpLog(path_)) {
+    if (d.frame.can_id != kStartMarkerId && d.frame.can_id != kEndMarkerId) frames.push_back(d);
+  }
+  return frames;
 }
 
 std::string TempPath(const std::string& suffix) {

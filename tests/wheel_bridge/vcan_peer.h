@@ -47,11 +47,17 @@ struct DumpedFrame {
 /// Parses a candump -L log file. Lines that do not parse make the calling test fail.
 std::vector<DumpedFrame> ReadCandumpLog(const std::string& path);
 
-/// Starts "candump -L vcan0" writing to path and waits until it is listening.
+/// Marker frames (ids outside the protocol table) that bracket a candump capture.
+inline constexpr canid_t kStartMarkerId = 0x7FF;
+inline constexpr canid_t kEndMarkerId = 0x7FE;
+
+/// Starts "candump -L vcan0" (line-buffered) writing to path, and returns once it has logged
+/// a start marker frame, so no later frame is missed.
 class Candump {
  public:
   explicit Candump(const std::string& path);
-  /// Stops candump (SIGINT, so it flushes) and returns the frames it logged.
+  /// Waits until candump has logged an end marker (everything before it is in the file),
+  /// stops it and returns the logged frames without the markers.
   std::vector<DumpedFrame> Finish();
 
  private:

@@ -1,0 +1,41 @@
+// wheel_bridge: torque commands (Fast DDS) to reaction-wheel CAN frames (SocketCAN) and wheel
+// telemetry frames back to the WheelTelemetry topic.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "adcs/rt/stop_signal.h"
+#include "bridge_node.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"wheel_bridge: torque commands over Fast DDS to wheel CAN frames over SocketCAN "
+               "(see wheel_bridge/README-section.md)"};
+  adcs::wheel::BridgeOptions options;
+  adcs::dds::AddRigOptions(app, options.rig);
+  app.add_option("-i,--interface", options.interface, "CAN interface (vcan0, can0, ...)")
+      ->capture_default_str();
+  app.add_option("-p,--profile", options.profile_file, "wheel profile YAML (deploy/wheels/)")
+      ->capture_default_str();
+  app.add_option("--watchdog-ms", options.watchdog_ms,
+                 "no valid torque command for this long -> zero torque [ms]")
+      ->capture_default_str()->check(CLI::Range(1.0, 10000.0));
+  app.add_option("--telemetry-timeout-ms", options.telemetry_timeout_ms,
+                 "wheel silent for this long -> TIMEOUT fault [ms]")
+      ->capture_default_str()->check(CLI::Range(1.0, 10000.0));
+  app.add_option("--telemetry-topic", options.telemetry_topic, "topic of the wheel telemetry")
+      ->capture_default_str();
+  app.add_option("--stats", options.stats_file, "write counters, timing and latencies (JSON) here");
+  app.add_option("--duration", options.duration_s, "stop after this long [s]; 0 = until signal")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  CLI11_PARSE(app, argc, argv);
+
+  adcs::rt::InstallStopHandlers();
+  try {
+    adcs::dds::SetUpRig(options.rig);
+    adcs::wheel::BridgeNode node(options);
+    node.Run();
+    return 0;
+  } catch (const std::exception& e) {
+    spdlog::error("wheel_bridge: {}", e.what());
+    return 1;
+  }
+}

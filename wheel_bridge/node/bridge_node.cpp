@@ -1,0 +1,206 @@
+#include "bridge_node.h"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <fstream>
+#include <thread>
+
+#include "adcs/rt/clock.h"
+#include "adcs/rt/stop_signal.h"
+#include "adcs/rt/timing_stats.h"
+#include "adcs/wheel/profile/wheel_profile.h"
+#include "telemetry_sample.h"
+
+namespace adcs::wheel {
+namespace {
+
+CanSocketOptions SocketOptions(const std::string& interface) {
+  CanSocketOptions o{};
+  o.interface = interface;
+  o.filters = {can_filter{kWheelMotionMsg.base_id, 0x7E0U}};  // 0x180..0x19F: wheel telemetry
+  o.error_mask = CAN_ERR_MASK;
+  o.timestamps = true;
+  return o;
+}
+
+std::int64_t Ms(double ms) { return static_cast<std::int64_t>(ms * 1e6); }
+
+nlohmann::json PercentileJson(std::vector<std::int64_t>& samples) {
+  const rt::Percentiles p = rt::Summarize(samples);
+  return {{"count", p.count}, {"p50", p.p50_ns}, {"p99", p.p99_ns}, {"p999", p.p999_ns},
+          {"max", p.max_ns}};
+}
+
+}  // namespace
+
+BridgeNode::BridgeNode(const BridgeOptions& options)
+    : options_(options), profile_(LoadWheelProfile(options.profile_file)) {
+  const std::int64_t period_ns = dds::PeriodNs(options.rig.rate_hz);
+  BridgeCoreConfig config{};
+  config.command_period_ns = period_ns;
+  config.watchdog_deadline_ns = Ms(options.watchdog_ms);
+  config.telemetry_timeout_ns = Ms(options.telemetry_timeout_ms);
+  socket_ = std::make_unique<CanSocket>(SocketOptions(options.interface));
+  core_ = std::make_unique<BridgeCore>(config, profile_, rt::NowNs());
+  participant_ = std::make_unique<dds::Participant>(dds::ParticipantOptions{
+      options.rig.participant.domain_id, options.rig.participant.profile, "wheel_bridge"});
+  commands_ = std::make_unique<CommandInput>(*participant_, "rt_command_reader",
+                                             options.rig.satellite_id);
+  telemetry_writer_ = std::make_unique<dds::Writer<adcs::msg::WheelTelemetryPubSubType>>(
+      *participant_, options.telemetry_topic, "rt_sensor_writer");
+  sample_.satellite_id(options.rig.satellite_id);
+  command_to_frame_ns_.reserve(1 << 20);
+  frame_to_sample_ns_.reserve(1 << 20);
+  spdlog::info("wheel_bridge: {} profile '{}' ({} mode), {:.1f} Hz, watchdog {} ms, "
+               "telemetry on '{}'", options.interface, profile_.name, ToString(profile_.mode),
+               options.rig.rate_hz, options.watchdog_ms, options.telemetry_topic);
+}
+
+BridgeNode::~BridgeNode() {
+  if (loop_) loop_->RequestStop();
+  loop_.reset();
+}
+
+bool BridgeNode::Cycle(std::int64_t now_ns) noexcept {
+  LatencyRecord latency{};
+  const std::uint64_t stores = commands_->latest().stores();
+  std::int64_t command_rx_ns = -1;
+  if (stores != command_stores_seen_) {
+    if (const auto c = commands_->latest().Load()) {
+      // The DDS gate already checked the seq per writer; the slot's store count is the
+      // bridge's own strictly increasing sequence (a restarted controller starts at 1 again).
+      core_->OnCommand(TorqueCommandSet{c->wheel_torque_cmd_nm, c->source_mono_ns, stores}, now_ns);
+      command_rx_ns = c->rx_mono_ns;
+    }
+    command_stores_seen_ = stores;
+  }
+  core_->RunCycle(*socket_, now_ns);
+  if (command_rx_ns >= 0) latency.command_to_frame_ns = rt::NowNs() - command_rx_ns;
+
+  sample_.stamp().seq(sample_.stamp().seq() + 1);
+  sample_.stamp().mono_ns(rt::NowNs());
+  sample_.stamp().real_ns(rt::RealNowNs());
+  rejected_seen_ = FillTelemetrySample(*core_, rejected_seen_, sample_);
+  telemetry_writer_->Write(sample_);
+
+  std::uint64_t motion = 0;
+  std::int64_t newest_stamp = 0;
+  for (const WheelReading& w : core_->telemetry().wheels) {
+    motion += w.motion_frames;
+    newest_stamp = std::max(newest_stamp, w.motion_kernel_stamp_ns);
+  }
+  if (motion != motion_frames_seen_ && newest_stamp > 0) {
+    latency.frame_to_sample_ns = rt::RealNowNs() - newest_stamp;
+  }
+  motion_frames_seen_ = motion;
+  if (latency.command_to_frame_ns >= 0 || latency.frame_to_sample_ns >= 0) {
+    latency_ring_.TryPush(latency);
+  }
+  failsafe_.store(core_->status().failsafe, std::memory_order_relaxed);
+  return rt::StopRequested().load(std::memory_order_relaxed);
+}
+
+void BridgeNode::Supervise() {
+  const auto start = std::chrono::steady_clock::now();
+  auto next_report = start + std::chrono::seconds(1);
+  bool failsafe_logged = true;
+  const auto expired = [&] {
+    return options_.duration_s > 0.0 && std::chrono::steady_clock::now() - start >
+                                            std::chrono::duration<double>(options_.duration_s);
+  };
+  while (!rt::StopRequested().load() && !expired() && !loop_->finished()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    timing_->Drain(loop_->records());
+    while (const auto r = latency_ring_.TryPop()) {
+      if (r->command_to_frame_ns >= 0) command_to_frame_ns_.push_back(r->command_to_frame_ns);
+      if (r->frame_to_sample_ns >= 0) frame_to_sample_ns_.push_back(r->frame_to_sample_ns);
+    }
+    if (const bool f = failsafe_.load(); f != failsafe_logged) {
+      if (f) {
+        spdlog::warn("wheel_bridge: WATCHDOG: no valid torque command for {} ms, zero torque sent",
+                     options_.watchdog_ms);
+      } else {
+        spdlog::info("wheel_bridge: torque commands valid, wheels commanded");
+      }
+      failsafe_logged = f;
+    }
+    if (std::chrono::steady_clock::now() >= next_report) {
+      next_report += std::chrono::seconds(1);
+      timing_->Report(commands_->deadline_misses());
+      commands_->faults().ReportChanges();
+    }
+  }
+}
+
+void BridgeNode::Run() {
+  const std::int64_t period_ns = dds::PeriodNs(options_.rig.rate_hz);
+  timing_ = std::make_unique<dds::TimingReporter>(*participant_, "wheel_bridge",
+                                                  options_.rig.satellite_id, period_ns, 1 << 20);
+  loop_ = std::make_unique<rt::CyclicLoop>(period_ns, options_.rig.rt);
+  rt_report_ = loop_->Start([this](std::int64_t now_ns) { return Cycle(now_ns); });
+  timing_->SetRtReport(rt_report_);
+  spdlog::info("wheel_bridge: loop thread {}", rt_report_.Describe());
+  Supervise();
+  loop_->RequestStop();
+  loop_->Join();
+  timing_->Drain(loop_->records());
+  const BridgeStatus s = core_->status();
+  spdlog::info("wheel_bridge: stopped: {} cycles, {} commands accepted, {} watchdog trips, "
+               "{} rejected frames, bus {} ({} error frames, {} bus-off, {} recoveries, "
+               "{} tx dropped)", s.cycles, s.commands_accepted, s.watchdog_trips,
+               core_->telemetry().rejected_total(), ToString(s.bus_state), s.bus.error_frames,
+               s.bus.bus_off, s.bus.recoveries, s.bus.tx_queue_full + socket_->counters().tx_down);
+  if (!options_.stats_file.empty()) {
+    std::ofstream out(options_.stats_file);
+    out << Stats().dump(2) << "\n";
+    if (!out) throw std::runtime_error("cannot write stats to '" + options_.stats_file + "'");
+  }
+}
+
+nlohmann::json BridgeNode::Stats() const {
+  const BridgeStatus s = core_->status();
+  const WheelTelemetrySet& t = core_->telemetry();
+  nlohmann::json j;
+  j["process"] = "wheel_bridge";
+  j["interface"] = options_.interface;
+  j["profile"] = profile_.name;
+  j["mode"] = ToString(profile_.mode);
+  j["rate_hz"] = options_.rig.rate_hz;
+  j["cycles"] = s.cycles;
+  j["commands_accepted"] = s.commands_accepted;
+  j["failsafe_at_exit"] = s.failsafe;
+  j["watchdog"] = {{"trips", s.watchdog_trips}, {"recoveries", s.watchdog_recoveries}};
+  nlohmann::json rejected;
+  for (int k = 1; k < kFrameStatusCount; ++k) {
+    rejected[std::string(ToString(static_cast<FrameStatus>(k)))] =
+        t.rejected[static_cast<std::size_t>(k)];
+  }
+  j["rejected_frames"] = rejected;
+  nlohmann::json wheels = nlohmann::json::array();
+  for (const WheelReading& w : t.wheels) {
+    wheels.push_back({{"speed_rad_s", w.speed_rad_s}, {"torque_nm", w.torque_nm},
+                      {"fresh", w.fresh}, {"motion_frames", w.motion_frames},
+                      {"health_frames", w.health_frames}, {"lost_frames", w.lost_frames},
+                      {"timeouts", w.timeouts}, {"wheel_rx_errors", w.wheel_rx_errors}});
+  }
+  j["wheels"] = wheels;
+  const CanSocketCounters& c = socket_->counters();
+  j["bus"] = {{"state", ToString(s.bus_state)}, {"error_frames", s.bus.error_frames},
+              {"bus_off", s.bus.bus_off}, {"down", s.bus.down},
+              {"error_passive", s.bus.error_passive}, {"bus_errors", s.bus.bus_errors},
+              {"restarts", s.bus.restarts}, {"recoveries", s.bus.recoveries},
+              {"tx_sent", c.sent}, {"tx_queue_full", c.tx_queue_full}, {"tx_down", c.tx_down},
+              {"tx_errors", c.tx_errors}, {"rx_frames", c.received}};
+  j["rejected_commands"] = commands_->faults().total();
+  auto a = command_to_frame_ns_;
+  auto b = frame_to_sample_ns_;
+  j["latency_ns"] = {{"command_to_frame", PercentileJson(a)},
+                     {"frame_to_sample", PercentileJson(b)},
+                     {"ring_dropped", latency_ring_.dropped()}};
+  j["sched"] = rt_report_.Describe();
+  if (timing_ && loop_) j["timing"] = timing_->RunJson(loop_->records().dropped());
+  return j;
+}
+
+}  // namespace adcs::wheel

@@ -1,0 +1,87 @@
+#pragma once
+/// @file
+/// The wheel_bridge process: torque commands from DDS → CAN frames, wheel telemetry frames →
+/// the WheelTelemetry topic, in a periodic RT loop (adcs/rt/cyclic_loop.h) at the rig rate.
+/// All CAN logic (watchdog, profiles, bad frames, bus faults) is the BridgeCore; this class
+/// only wires it to DDS, to the socket and to the timing/latency statistics.
+///
+/// Latencies measured in the loop (pushed to a lock-free ring, summarised after the run):
+///   command → frame: CLOCK_MONOTONIC after the cycle's frames were written − the command
+///     sample's receive time (listener thread);
+///   frame → sample: CLOCK_REALTIME after the telemetry sample was written − the kernel
+///     receive timestamp (SO_TIMESTAMPNS) of the newest WheelMotion frame it contains.
+
+#include <nlohmann/json.hpp>
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "adcs/dds/endpoints.h"
+#include "adcs/dds/rig_options.h"
+#include "adcs/dds/timing_reporter.h"
+#include "adcs/rt/cyclic_loop.h"
+#include "adcs/rt/spsc_ring.h"
+#include "adcs/wheel/can/can_socket.h"
+#include "adcs/wheel/core/bridge_core.h"
+#include "command_input.h"
+
+namespace adcs::wheel {
+
+/// One cycle's latencies (see the file comment) [ns]; -1 when the cycle had none.
+struct LatencyRecord {
+  std::int64_t command_to_frame_ns{-1};
+  std::int64_t frame_to_sample_ns{-1};
+};
+
+struct BridgeOptions {
+  dds::RigOptions rig;
+  std::string interface{"vcan0"};
+  std::string profile_file{"deploy/wheels/torque_mode.yaml"};
+  double watchdog_ms{50.0};           ///< No valid command for this long → zero torque [ms].
+  double telemetry_timeout_ms{50.0};  ///< Wheel silent for this long → TIMEOUT fault [ms].
+  std::string telemetry_topic{idl::kWheelTelemetryTopic};
+  std::string stats_file;             ///< Counters, timing, latencies (JSON) at exit.
+  double duration_s{0.0};             ///< 0 = until SIGINT/SIGTERM.
+};
+
+class BridgeNode {
+ public:
+  /// Loads the profile, opens the CAN socket, creates the DDS entities. Throws with a message
+  /// naming what failed (ConfigError, CanError, std::runtime_error).
+  explicit BridgeNode(const BridgeOptions& options);
+  ~BridgeNode();
+
+  /// Runs the loop until stopped or the duration passed, then writes the stats file.
+  void Run();
+
+ private:
+  bool Cycle(std::int64_t now_ns) noexcept;  // RT thread
+  void Supervise();                          // non-RT: drain rings, log once a second
+  nlohmann::json Stats() const;
+
+  BridgeOptions options_;
+  WheelProfile profile_;
+  std::unique_ptr<CanSocket> socket_;
+  std::unique_ptr<BridgeCore> core_;
+  std::unique_ptr<dds::Participant> participant_;
+  std::unique_ptr<CommandInput> commands_;
+  std::unique_ptr<dds::Writer<adcs::msg::WheelTelemetryPubSubType>> telemetry_writer_;
+  std::unique_ptr<dds::TimingReporter> timing_;
+  std::unique_ptr<rt::CyclicLoop> loop_;
+  rt::SpscRing<LatencyRecord, 8192> latency_ring_;
+  std::vector<std::int64_t> command_to_frame_ns_;
+  std::vector<std::int64_t> frame_to_sample_ns_;
+  // RT-loop state.
+  adcs::msg::WheelTelemetry sample_;
+  std::uint64_t command_stores_seen_{0};
+  std::uint64_t rejected_seen_{0};
+  std::uint64_t motion_frames_seen_{0};
+  // Published by the loop for the supervisor.
+  std::atomic<bool> failsafe_{true};
+  rt::RtReport rt_report_;
+};
+
+}  // namespace adcs::wheel

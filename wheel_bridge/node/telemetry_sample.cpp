@@ -1,0 +1,40 @@
+#include "telemetry_sample.h"
+
+#include <cmath>
+#include <limits>
+
+namespace adcs::wheel {
+
+std::uint64_t FillTelemetrySample(const BridgeCore& core, std::uint64_t rejected_before,
+                                  adcs::msg::WheelTelemetry& sample) noexcept {
+  const WheelTelemetrySet& t = core.telemetry();
+  const BridgeStatus status = core.status();
+  const std::uint64_t rejected = t.rejected_total();
+  const bool bus_lost = status.bus_state == BusState::kBusOff || status.bus_state == BusState::kDown;
+  sample.sim_time_s(std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t k = 0; k < t.wheels.size(); ++k) {
+    const WheelReading& w = t.wheels[k];
+    adcs::msg::WheelState& s = sample.wheels()[k];
+    s.speed_radps(w.speed_rad_s);
+    s.momentum_nms(w.momentum_nms);
+    s.applied_torque_nm(w.torque_nm);
+    s.temperature_c(w.temperature_degc);
+    std::uint32_t bits = 0;
+    if (w.status.enabled) bits |= adcs::msg::WHEEL_STATUS_ENABLED;
+    if (core.encoder().limited()[k] || w.status.torque_limited) bits |= adcs::msg::WHEEL_STATUS_SATURATED;
+    if (status.failsafe || w.status.watchdog_tripped) bits |= adcs::msg::WHEEL_STATUS_SAFE;
+    s.status(bits);
+    std::uint32_t faults = 0;
+    if (!w.fresh || bus_lost) faults |= adcs::msg::WHEEL_FAULT_TIMEOUT;
+    if (w.status.over_temperature) faults |= adcs::msg::WHEEL_FAULT_OVERTEMP;
+    if (std::abs(w.speed_rad_s) > core.profile().max_speed_rad_s) faults |= adcs::msg::WHEEL_FAULT_OVERSPEED;
+    if (rejected != rejected_before) faults |= adcs::msg::WHEEL_FAULT_BAD_FRAME;
+    s.faults(faults);
+    s.commands_rx(status.commands_accepted);
+    s.telemetry_tx(w.motion_frames + w.health_frames);
+    s.errors(w.lost_frames + w.wheel_rx_errors + rejected + status.bus.error_frames);
+  }
+  return rejected;
+}
+
+}  // namespace adcs::wheel
