@@ -15,3 +15,8 @@ adcs_add_gtest(adcs_rig_tests LABEL rig TIMEOUT 240
           restart_test.cpp
   LIBS adcs_rig_test_support adcs_offline)
 add_dependencies(adcs_rig_tests plant_sim controller)
+
+# The pure pieces of common/dds and common/rt (no processes): label unit.
+adcs_add_gtest(adcs_rig_unit_tests LABEL unit
+  SOURCES sample_check_test.cpp lockfree_test.cpp
+  LIBS adcs_dds adcs_rt)

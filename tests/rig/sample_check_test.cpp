@@ -1,0 +1,103 @@
+// The boundary checks every incoming sample goes through (common/dds/sample_check.h).
+#include "adcs/dds/sample_check.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <limits>
+
+namespace adcs::dds {
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+
+fdds::InstanceHandle_t Writer(std::uint8_t id) {
+  fdds::InstanceHandle_t h;
+  h.value[0] = id;
+  return h;
+}
+
+adcs::msg::Attitude UnitAttitude() {
+  adcs::msg::Attitude a;
+  a.satellite_id(1);
+  a.q_IB({0.5, 0.5, 0.5, 0.5});
+  return a;
+}
+
+TEST(SampleCheckTest, AcceptsAValidAttitude) {
+  EXPECT_EQ(CheckContent(UnitAttitude(), 1), SampleFault::kNone);
+}
+
+TEST(SampleCheckTest, RejectsAnotherSatellite) {
+  // GIVEN a valid sample of satellite 1, WHEN satellite 2 checks it, THEN it is not ours.
+  EXPECT_EQ(CheckContent(UnitAttitude(), 2), SampleFault::kWrongSatellite);
+}
+
+TEST(SampleCheckTest, RejectsNanAndInf) {
+  auto a = UnitAttitude();
+  a.q_IB()[2] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(CheckContent(a, 1), SampleFault::kNonFinite);
+  adcs::msg::BodyRate r;
+  r.satellite_id(1);
+  r.w_IB_B({0.0, std::numeric_limits<double>::infinity(), 0.0});
+  EXPECT_EQ(CheckContent(r, 1), SampleFault::kNonFinite);
+  adcs::msg::WheelTorqueCommand c;
+  c.satellite_id(1);
+  c.wheel_torque_cmd_nm({0.0, 0.0, -std::numeric_limits<double>::infinity()});
+  EXPECT_EQ(CheckContent(c, 1), SampleFault::kNonFinite);
+}
+
+TEST(SampleCheckTest, RejectsQuaternionFarFromUnitNormButNotRoundOff) {
+  auto a = UnitAttitude();
+  a.q_IB({0.0, 0.0, 0.0, 1.0 + 0.5 * kUnitQuaternionTolerance});
+  EXPECT_EQ(CheckContent(a, 1), SampleFault::kNone);
+  a.q_IB({0.0, 0.0, 0.0, 1.0 + 2.0 * kUnitQuaternionTolerance});
+  EXPECT_EQ(CheckContent(a, 1), SampleFault::kNotUnitQuaternion);
+  a.q_IB({0.0, 0.0, 0.0, 0.0});
+  EXPECT_EQ(CheckContent(a, 1), SampleFault::kNotUnitQuaternion);
+}
+
+TEST(SampleCheckTest, WheelTemperatureMayBeNanButMomentumMayNot) {
+  adcs::msg::WheelTelemetry w;
+  w.satellite_id(1);
+  w.wheels()[0].temperature_c(std::numeric_limits<double>::quiet_NaN());
+  EXPECT_EQ(CheckContent(w, 1), SampleFault::kNone);
+  w.wheels()[1].momentum_nms(std::numeric_limits<double>::quiet_NaN());
+  EXPECT_EQ(CheckContent(w, 1), SampleFault::kNonFinite);
+}
+
+TEST(SequenceGateTest, AcceptsOnlyNewerSequenceNumbersFromOneWriter) {
+  SequenceGate gate;
+  EXPECT_EQ(gate.Accept(5, Writer(1)), SampleFault::kNone);
+  EXPECT_EQ(gate.Accept(5, Writer(1)), SampleFault::kStaleSequence);  // repeated
+  EXPECT_EQ(gate.Accept(3, Writer(1)), SampleFault::kStaleSequence);  // stale
+  EXPECT_EQ(gate.Accept(9, Writer(1)), SampleFault::kNone);           // gaps are fine
+  EXPECT_EQ(gate.last(), 9U);
+}
+
+TEST(SequenceGateTest, ARestartedWriterReArmsTheGate) {
+  SequenceGate gate;
+  EXPECT_EQ(gate.Accept(1000, Writer(1)), SampleFault::kNone);
+  // GIVEN a new writer (a restarted peer) WHEN it starts again at 1 THEN it is accepted.
+  EXPECT_EQ(gate.Accept(1, Writer(2)), SampleFault::kNone);
+  EXPECT_EQ(gate.Accept(1, Writer(2)), SampleFault::kStaleSequence);
+}
+
+TEST(SequenceGateTest, SequenceZeroIsNeverValid) {
+  SequenceGate gate;
+  EXPECT_EQ(gate.Accept(0, Writer(1)), SampleFault::kStaleSequence);
+}
+
+TEST(FaultCountersTest, CountsPerReasonAndInTotal) {
+  FaultCounters f("adcs/attitude");
+  f.Count(SampleFault::kNonFinite);
+  f.Count(SampleFault::kNonFinite);
+  f.Count(SampleFault::kWrongSatellite);
+  EXPECT_EQ(f.count(SampleFault::kNonFinite), 2U);
+  EXPECT_EQ(f.count(SampleFault::kStaleSequence), 0U);
+  EXPECT_EQ(f.total(), 3U);
+  EXPECT_EQ(Describe(SampleFault::kNotUnitQuaternion), "quaternion far from unit norm");
+}
+
+}  // namespace
+}  // namespace adcs::dds
