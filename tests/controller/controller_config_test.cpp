@@ -76,7 +76,7 @@ TEST(ControllerConfigTest, MissingOrBadGainsAreRefused) {
               HasSubstr("key 'gains.beta': expected a finite number, got 'x'"));
   EXPECT_THAT(LoadError(WithEdit("pd_smc.yaml", "  k: 0.72617", "  k: 0.7\n  kf: 1")),
               HasSubstr("key 'gains.kf': unknown key"));
-  EXPECT_THAT(LoadError(WithEdit("pd_beta_smc.yaml", "method: grunwald_letnikov", "method: fft")),
+  EXPECT_THAT(LoadError(WithEdit("pd_beta_smc.yaml", "method: oustaloup", "method: fft")),
               HasSubstr("key 'fractional.method': expected one of [grunwald_letnikov, oustaloup]"));
 }
 
