@@ -4,11 +4,9 @@
 /// T_control = ω × (Jω + h_w) − (K_P/K_D) J D^−β(Q_e ω_e) − K_f D^−β switch(S).
 /// D^β and D^−β are streaming operators (controller/FRACTIONAL.md) sampled every control period.
 
-#include <memory>
-
 #include "adcs/control/attitude_law.h"
-#include "adcs/control/fractional/fractional_operator.h"
 #include "adcs/control/law_setup.h"
+#include "adcs/control/laws/pd_beta_operators.h"
 
 namespace adcs::control {
 
@@ -30,9 +28,4 @@ class PdBetaSmc final : public AttitudeLaw {
  private:
   PdBetaSmcGains gains_;
   LawSetup setup_;
-  std::unique_ptr<FractionalOperator> d_beta_rate_;      ///< D^β ω_e
-  std::unique_ptr<FractionalOperator> i_beta_kinematic_; ///< D^−β (Q_e ω_e)
-  std::unique_ptr<FractionalOperator> i_beta_switch_;    ///< D^−β switch(S)
-};
-
-}  // namespace adcs::control
+  PdBetaOperators operators_;

@@ -3,11 +3,9 @@
 /// PD^β-SMC with the power-rate reaching law, eqs. (28)–(29): S = 2K_P q_e + K_D D^β ω_e,
 /// T_control = ω × (Jω + h_w) − (K_P/K_D) J D^−β(Q_e ω_e) − (K_mf/K_D) J D^−β(|S|^α switch(S)).
 
-#include <memory>
-
 #include "adcs/control/attitude_law.h"
-#include "adcs/control/fractional/fractional_operator.h"
 #include "adcs/control/law_setup.h"
+#include "adcs/control/laws/pd_beta_operators.h"
 
 namespace adcs::control {
 
@@ -30,9 +28,4 @@ class PdBetaSmcModified final : public AttitudeLaw {
  private:
   PdBetaSmcModifiedGains gains_;
   LawSetup setup_;
-  std::unique_ptr<FractionalOperator> d_beta_rate_;
-  std::unique_ptr<FractionalOperator> i_beta_kinematic_;
-  std::unique_ptr<FractionalOperator> i_beta_reaching_;
-};
-
-}  // namespace adcs::control
+  PdBetaOperators operators_;
