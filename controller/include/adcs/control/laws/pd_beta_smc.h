@@ -29,3 +29,6 @@ class PdBetaSmc final : public AttitudeLaw {
   PdBetaSmcGains gains_;
   LawSetup setup_;
   PdBetaOperators operators_;
+};
+
+}  // namespace adcs::control

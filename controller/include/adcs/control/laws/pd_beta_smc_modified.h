@@ -29,3 +29,6 @@ class PdBetaSmcModified final : public AttitudeLaw {
   PdBetaSmcModifiedGains gains_;
   LawSetup setup_;
   PdBetaOperators operators_;
+};
+
+}  // namespace adcs::control
