@@ -52,6 +52,7 @@ TEST_P(OustaloupTest, SinusoidInSteadyStateHasGainOmegaToTheOrderAndPhaseOrderTi
   auto op = MakeFractionalOperator(Oustaloup(), order, dt);
   const auto steps = static_cast<int>(std::lround(200.0 / dt));
   const auto fit_from = static_cast<int>(std::lround(100.0 / dt));
+  const auto fit_stride = static_cast<int>(std::lround(1e-2 / dt));  // fit every 10 ms
   // WHEN y is fitted over the last 100 s as a sin + b cos + c0 + c1 t + c2 t² per axis (the
   // polynomial absorbs the slow transient of the poles near wb)
   std::vector<Eigen::Matrix<double, 5, 5>> normal(3, Eigen::Matrix<double, 5, 5>::Zero());
@@ -59,7 +60,7 @@ TEST_P(OustaloupTest, SinusoidInSteadyStateHasGainOmegaToTheOrderAndPhaseOrderTi
   for (int k = 0; k < steps; ++k) {
     const double t = k * dt;
     const Eigen::Vector3d y = op->Step((w_radps * t).array().sin().matrix());
-    if (k < fit_from) continue;
+    if (k < fit_from || k % fit_stride != 0) continue;
     const double s = (t - 150.0) / 50.0;  // centred, scaled time for conditioning
     for (int axis = 0; axis < 3; ++axis) {
       const Eigen::Matrix<double, 5, 1> basis{std::sin(w_radps[axis] * t),
@@ -112,9 +113,10 @@ TEST_P(OustaloupTest, AgreesWithTheFullMemoryReferenceOnASmoothSignal) {
   // GIVEN Oustaloup and the full-memory GL reference, both Caputo (RL for integrals)
   auto op = MakeFractionalOperator(Oustaloup(FractionalForm::kCaputo), order, dt);
   FullMemoryGrunwaldLetnikov reference(order, dt, FractionalForm::kCaputo);
-  // WHEN fed a smooth signal with f(0) != 0 for 20 s
-  constexpr double kAgreementTol = 0.02;  // of max |reference| on [1, 20] s
-  const auto steps = static_cast<int>(std::lround(20.0 / dt)) + 1;
+  // WHEN fed a smooth signal with f(0) != 0 for 5000 samples (5 s or 50 s; the reference is
+  // O(n²))
+  constexpr double kAgreementTol = 0.02;  // of max |reference| from t = 1 s on
+  constexpr int steps = 5001;
   std::vector<double> diff, ref;
   for (int k = 0; k < steps; ++k) {
     const double t = k * dt;

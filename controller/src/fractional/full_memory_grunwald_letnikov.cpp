@@ -1,5 +1,6 @@
 #include "adcs/control/fractional/full_memory_grunwald_letnikov.h"
 
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -27,15 +28,20 @@ Eigen::Vector3d FullMemoryGrunwaldLetnikov::Step(const Eigen::Vector3d& f) {
   if (history_.empty()) {
     f0_ = caputo_ ? f : Eigen::Vector3d::Zero();
   }
-  history_.push_back(f - f0_);
-  const std::size_t n = history_.size() - 1;
+  const Eigen::Vector3d g = f - f0_;
+  history_.insert(history_.end(), {g[0], g[1], g[2]});
+  const std::size_t n = history_.size() / 3 - 1;
   weights_.push_back(
       NextGrunwaldLetnikovWeight(weights_.empty() ? 1.0 : weights_.back(), order_, n));
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  // Plain loops over doubles (fast in debug builds too): Σ_k w_k g(t_{n−k}).
+  std::array<double, 3> sum{0.0, 0.0, 0.0};
   for (std::size_t k = 0; k <= n; ++k) {
-    sum += weights_[k] * history_[n - k];
+    const double* sample = &history_[3 * (n - k)];
+    for (std::size_t axis = 0; axis < 3; ++axis) {
+      sum[axis] += weights_[k] * sample[axis];
+    }
   }
-  return scale_ * sum;
+  return scale_ * Eigen::Vector3d{sum[0], sum[1], sum[2]};
 }
 
 void FullMemoryGrunwaldLetnikov::Reset() {

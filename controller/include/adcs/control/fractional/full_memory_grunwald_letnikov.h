@@ -34,7 +34,7 @@ class FullMemoryGrunwaldLetnikov {
   bool caputo_{false};
   Eigen::Vector3d f0_{Eigen::Vector3d::Zero()};
   std::vector<double> weights_;
-  std::vector<Eigen::Vector3d> history_;
+  std::vector<double> history_;  // f(t_k) − f0, 3 per sample
 };
 
 }  // namespace adcs::control
