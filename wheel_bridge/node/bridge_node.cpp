@@ -97,8 +97,55 @@ bool BridgeNode::Cycle(std::int64_t now_ns) noexcept {
   if (latency.command_to_frame_ns >= 0 || latency.frame_to_sample_ns >= 0) {
     latency_ring_.TryPush(latency);
   }
-  failsafe_.store(core_->status().failsafe, std::memory_order_relaxed);
+  PublishMirror();
   return rt::StopRequested().load(std::memory_order_relaxed);
+}
+
+void BridgeNode::PublishMirror() noexcept {
+  const BridgeStatus s = core_->status();
+  const WheelTelemetrySet& t = core_->telemetry();
+  for (std::size_t k = 0; k < t.rejected.size(); ++k) {
+    mirror_.rejected[k].store(t.rejected[k], std::memory_order_relaxed);
+  }
+  std::uint64_t timeouts = 0;
+  for (const WheelReading& w : t.wheels) timeouts += w.timeouts;
+  mirror_.bus_state.store(static_cast<int>(s.bus_state), std::memory_order_relaxed);
+  mirror_.error_frames.store(s.bus.error_frames, std::memory_order_relaxed);
+  mirror_.tx_dropped.store(s.bus.tx_queue_full + s.bus.tx_failed + socket_->counters().tx_down,
+                           std::memory_order_relaxed);
+  mirror_.wheel_timeouts.store(timeouts, std::memory_order_relaxed);
+  failsafe_.store(s.failsafe, std::memory_order_relaxed);
+}
+
+void BridgeNode::LogChanges() {
+  for (int k = 1; k < kFrameStatusCount; ++k) {
+    const std::uint64_t n = mirror_.rejected[static_cast<std::size_t>(k)].load();
+    if (n != logged_rejected_[static_cast<std::size_t>(k)]) {
+      spdlog::warn("wheel_bridge: {} CAN frames rejected ({}), {} in total",
+                   n - logged_rejected_[static_cast<std::size_t>(k)],
+                   ToString(static_cast<FrameStatus>(k)), n);
+      logged_rejected_[static_cast<std::size_t>(k)] = n;
+    }
+  }
+  if (const int b = mirror_.bus_state.load(); b != logged_bus_state_) {
+    spdlog::warn("wheel_bridge: CAN bus {} -> {}", ToString(static_cast<BusState>(logged_bus_state_)),
+                 ToString(static_cast<BusState>(b)));
+    logged_bus_state_ = b;
+  }
+  if (const auto e = mirror_.error_frames.load(); e != logged_error_frames_) {
+    spdlog::warn("wheel_bridge: {} CAN error frames ({} in total)", e - logged_error_frames_, e);
+    logged_error_frames_ = e;
+  }
+  if (const auto d = mirror_.tx_dropped.load(); d != logged_tx_dropped_) {
+    spdlog::warn("wheel_bridge: {} frames could not be queued and were dropped ({} in total)",
+                 d - logged_tx_dropped_, d);
+    logged_tx_dropped_ = d;
+  }
+  if (const auto w = mirror_.wheel_timeouts.load(); w != logged_wheel_timeouts_) {
+    spdlog::warn("wheel_bridge: wheel telemetry timed out {} time(s) ({} in total)",
+                 w - logged_wheel_timeouts_, w);
+    logged_wheel_timeouts_ = w;
+  }
 }
 
 void BridgeNode::Supervise() {
@@ -129,6 +176,7 @@ void BridgeNode::Supervise() {
       next_report += std::chrono::seconds(1);
       timing_->Report(commands_->deadline_misses());
       commands_->faults().ReportChanges();
+      LogChanges();
     }
   }
 }

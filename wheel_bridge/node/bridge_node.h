@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -79,7 +80,22 @@ class BridgeNode {
   std::uint64_t command_stores_seen_{0};
   std::uint64_t rejected_seen_{0};
   std::uint64_t motion_frames_seen_{0};
-  // Published by the loop for the supervisor.
+  // Published by the loop for the supervisor (relaxed atomics: counters only).
+  struct Mirror {
+    std::array<std::atomic<std::uint64_t>, kFrameStatusCount> rejected{};
+    std::atomic<int> bus_state{0};
+    std::atomic<std::uint64_t> error_frames{0};
+    std::atomic<std::uint64_t> tx_dropped{0};
+    std::atomic<std::uint64_t> wheel_timeouts{0};
+  };
+  void PublishMirror() noexcept;
+  void LogChanges();  // supervisor, once a second: the rate limit of every fault log line
+  Mirror mirror_;
+  std::array<std::uint64_t, kFrameStatusCount> logged_rejected_{};
+  int logged_bus_state_{0};
+  std::uint64_t logged_error_frames_{0};
+  std::uint64_t logged_tx_dropped_{0};
+  std::uint64_t logged_wheel_timeouts_{0};
   std::atomic<bool> failsafe_{true};
   rt::RtReport rt_report_;
 };
