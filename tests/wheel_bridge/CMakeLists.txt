@@ -44,3 +44,8 @@ if(ADCS_CLANGXX)
             -runs=200000 -max_total_time=20)
   set_tests_properties(unit.wheel_frame_decoder_fuzz PROPERTIES LABELS unit TIMEOUT 300)
 endif()
+
+adcs_add_gtest(wheel_emulator_test LABEL unit
+  SOURCES simulated_wheel_test.cpp emulator_config_test.cpp
+  LIBS adcs_wheel_emulator adcs_config)
+target_compile_definitions(wheel_emulator_test PRIVATE ADCS_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
