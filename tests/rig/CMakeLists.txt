@@ -20,3 +20,8 @@ add_dependencies(adcs_rig_tests plant_sim controller)
 adcs_add_gtest(adcs_rig_unit_tests LABEL unit
   SOURCES sample_check_test.cpp lockfree_test.cpp
   LIBS adcs_dds adcs_rt)
+
+# The controller's RT thread allocates nothing (own binary: it replaces global operator new).
+adcs_add_gtest(adcs_rig_alloc_tests LABEL rig TIMEOUT 120
+  SOURCES loop_allocation_test.cpp thread_allocation_counter.cpp
+  LIBS adcs_rig_test_support adcs_controller_node)

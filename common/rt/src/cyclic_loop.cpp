@@ -1,5 +1,7 @@
 #include "adcs/rt/cyclic_loop.h"
 
+#include <pthread.h>
+
 #include <stdexcept>
 
 #include "adcs/rt/clock.h"
@@ -20,6 +22,7 @@ RtReport CyclicLoop::Start(Body body) {
   std::promise<RtReport> setup;
   std::future<RtReport> obtained = setup.get_future();
   thread_ = std::thread([this, b = std::move(body), &setup]() mutable {
+    pthread_setname_np(pthread_self(), kThreadName);  // visible in top -H, ps -L, tests
     try {
       setup.set_value(ApplyRt(options_));
     } catch (...) {

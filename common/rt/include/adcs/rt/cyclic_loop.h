@@ -22,6 +22,8 @@ class CyclicLoop {
  public:
   /// Ring size: 2 s of cycles at 4 kHz; the drain runs several times a second.
   static constexpr std::size_t kRingCapacity = 8192;
+  /// The loop thread's name (pthread_setname_np; at most 15 characters).
+  static constexpr const char* kThreadName = "adcs_rt_loop";
   using Ring = SpscRing<CycleRecord, kRingCapacity>;
 
   /// The work of one cycle. Gets the intended wake-up time [ns, CLOCK_MONOTONIC]; returns true

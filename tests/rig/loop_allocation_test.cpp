@@ -1,0 +1,77 @@
+// The controller's RT loop thread allocates nothing once running (the real ControllerNode,
+// in-process, against a real Fast DDS participant feeding it valid data).
+#include <gtest/gtest.h>
+
+#include <fastrtps/xmlparser/XMLProfileManager.h>
+
+#include <atomic>
+#include <thread>
+
+#include "adcs/dds/qos_file.h"
+#include "adcs/rt/cyclic_loop.h"
+#include "child_process.h"
+#include "controller_node.h"
+#include "fake_plant.h"
+#include "thread_allocation_counter.h"
+
+namespace adcs::rigtest {
+namespace {
+
+using std::chrono::milliseconds;
+
+TEST(LoopAllocationTest, TheCounterSeesAnAllocatingLoop) {
+  // GIVEN a loop whose body allocates every cycle (proves the counter is not blind)
+  rt::RtOptions options;
+  options.fifo_priority = 0;
+  options.lock_memory = false;
+  rt::CyclicLoop loop(1'000'000, options);
+  static std::atomic<int*> sink{nullptr};  // an atomic store: the allocation cannot be elided
+  loop.Start([](std::int64_t) {
+    sink.store(new int(1));
+    delete sink.exchange(nullptr);
+    return false;
+  });
+  std::this_thread::sleep_for(milliseconds(100));
+  // THEN its allocations are counted.
+  EXPECT_GT(AllocationsOfThread(rt::CyclicLoop::kThreadName), 10);
+  loop.RequestStop();
+  loop.Join();
+}
+
+TEST(LoopAllocationTest, ControllerLoopAllocatesNothingWhileClosingTheLoop) {
+  // GIVEN the real controller node at 1 kHz, fed valid samples by a test participant. With
+  // both in one process Fast DDS would deliver each command to the test's reader on the
+  // writer's thread (intra-process delivery), charging the reader's allocations to the loop;
+  // between processes that never happens, so turn it off here.
+  eprosima::fastrtps::LibrarySettingsAttributes library;
+  library.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+  eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(library);
+  dds::LoadQosFile(SourcePath("deploy/qos/adcs_qos.xml"));
+  controller::ControllerOptions options;
+  options.rig.participant.domain_id = 114;
+  options.rig.rate_hz = 1000.0;
+  options.rig.rt.fifo_priority = 0;
+  options.rig.rt.lock_memory = false;
+  options.controller_file = SourcePath("deploy/controllers/pd_smc.yaml");
+  options.scenario_file = SourcePath("deploy/scenarios/nominal.yaml");
+  options.duration_s = 4.0;
+  controller::ControllerNode node(options);
+  std::thread runner([&] { node.Run(); });
+  FakePlant plant(114);
+  ASSERT_TRUE(plant.WaitForController(milliseconds(20000)));
+  std::uint64_t seq = plant.Stream(1, milliseconds(1000), {});  // warm-up
+  // WHEN it runs for another 1.5 s
+  const long before = AllocationsOfThread(rt::CyclicLoop::kThreadName);
+  plant.Stream(seq, milliseconds(1500), {});
+  const long after = AllocationsOfThread(rt::CyclicLoop::kThreadName);
+  const auto commands = plant.Commands();
+  runner.join();
+  // THEN the loop thread existed, closed the loop (non-zero torque), and allocated nothing.
+  ASSERT_GE(before, 0) << "no thread named " << rt::CyclicLoop::kThreadName;
+  EXPECT_TRUE(std::any_of(commands.begin(), commands.end(),
+                          [](const SeenCommand& c) { return !IsZero(c) && !c.safe_mode; }));
+  EXPECT_EQ(after - before, 0) << "heap allocations on the RT loop thread";
+}
+
+}  // namespace
+}  // namespace adcs::rigtest
