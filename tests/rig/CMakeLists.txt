@@ -24,4 +24,4 @@ adcs_add_gtest(adcs_rig_unit_tests LABEL unit
 # The controller's RT thread allocates nothing (own binary: it replaces global operator new).
 adcs_add_gtest(adcs_rig_alloc_tests LABEL rig TIMEOUT 120
   SOURCES loop_allocation_test.cpp thread_allocation_counter.cpp
-  LIBS adcs_rig_test_support adcs_controller_node)
+  LIBS adcs_rig_test_support adcs_controller_node adcs_plant_node)

@@ -11,6 +11,7 @@
 #include "adcs/rt/cyclic_loop.h"
 #include "child_process.h"
 #include "controller_node.h"
+#include "plant_node.h"
 #include "fake_plant.h"
 #include "thread_allocation_counter.h"
 
@@ -71,6 +72,43 @@ TEST(LoopAllocationTest, ControllerLoopAllocatesNothingWhileClosingTheLoop) {
   EXPECT_TRUE(std::any_of(commands.begin(), commands.end(),
                           [](const SeenCommand& c) { return !IsZero(c) && !c.safe_mode; }));
   EXPECT_EQ(after - before, 0) << "heap allocations on the RT loop thread";
+}
+
+TEST(LoopAllocationTest, PlantAndControllerLoopsAllocateNothingTogether) {
+  // GIVEN plant_sim's and the controller's nodes closing the loop in realtime (in-process,
+  // intra-process delivery off as above), both loop threads named adcs_rt_loop
+  eprosima::fastrtps::LibrarySettingsAttributes library;
+  library.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+  eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(library);
+  dds::LoadQosFile(SourcePath("deploy/qos/adcs_qos.xml"));
+  controller::ControllerOptions c;
+  c.rig.participant.domain_id = 115;
+  c.rig.rt.fifo_priority = 0;
+  c.rig.rt.lock_memory = false;
+  c.controller_file = SourcePath("deploy/controllers/pd_smc.yaml");
+  c.scenario_file = SourcePath("deploy/scenarios/nominal.yaml");
+  c.duration_s = 5.0;
+  plant_node::PlantOptions p;
+  p.rig = c.rig;
+  p.scenario_file = c.scenario_file;
+  p.out_dir = FreshDir("alloc_plant");
+  p.duration_s = 4.0;
+  controller::ControllerNode controller_node(c);
+  plant_node::PlantNode plant(p);
+  std::thread controller_runner([&] { controller_node.Run(); });
+  bool completed = false;
+  std::thread plant_runner([&] { completed = plant.Run(); });
+  // WHEN both run from 1.5 s to 3 s after start
+  std::this_thread::sleep_for(milliseconds(1500));
+  const long before = AllocationsOfThread(rt::CyclicLoop::kThreadName);
+  std::this_thread::sleep_for(milliseconds(1500));
+  const long after = AllocationsOfThread(rt::CyclicLoop::kThreadName);
+  plant_runner.join();
+  controller_runner.join();
+  // THEN the loops ran and their threads made no heap allocation in that window.
+  ASSERT_GE(before, 0) << "no thread named " << rt::CyclicLoop::kThreadName;
+  EXPECT_TRUE(completed);
+  EXPECT_EQ(after - before, 0) << "heap allocations on the RT loop threads";
 }
 
 }  // namespace
