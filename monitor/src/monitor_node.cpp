@@ -63,10 +63,20 @@ LoopTimingEvent ToTimingEvent(const adcs::msg::LoopTiming& s, std::int64_t rx) n
 }
 
 // The listener's whole job: copy the stamps, push, return.
+// FNV-1a over the writer's GUID: a stable id per writer for the per-writer sequences.
+std::uint64_t WriterId(const fdds::SampleInfo& info) noexcept {
+  std::uint64_t h = 1469598103934665603ULL;
+  const eprosima::fastrtps::rtps::octet* guid = info.publication_handle.value;
+  for (std::size_t i = 0; i < 16; ++i) h = (h ^ guid[i]) * 1099511628211ULL;
+  return h;
+}
+
 template <typename Sample>
 auto Push(MonitorNode::SampleRing& ring) {
-  return [&ring](const Sample& s, const fdds::SampleInfo&, std::int64_t rx) {
-    ring.TryPush(ToEvent(s, rx));
+  return [&ring](const Sample& s, const fdds::SampleInfo& info, std::int64_t rx) {
+    SampleEvent e = ToEvent(s, rx);
+    e.writer_id = WriterId(info);
+    ring.TryPush(e);
   };
 }
 

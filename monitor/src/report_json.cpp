@@ -62,6 +62,7 @@ nlohmann::json SummaryJson(const MonitorStats& stats, const ReaderCounters& read
         {"lost_fraction", q.loss_fraction()},
         {"duplicate_or_old", q.duplicates_or_old()},
         {"writer_restarts", q.restarts()},
+        {"writers_seen", s.writers()},
         {"invalid_seq", q.invalid()},
         {"wrong_satellite", s.wrong_satellite()},
         {"deadline_misses", readers.deadline_misses[Index(t)]},

@@ -29,6 +29,14 @@ SequenceTracker::Verdict SequenceTracker::Observe(std::uint64_t seq) noexcept {
   return Verdict::kDuplicateOrOld;
 }
 
+void SequenceTracker::AddCounts(const SequenceTracker& other) noexcept {
+  received_ += other.received_;
+  lost_ += other.lost_;
+  old_ += other.old_;
+  restarts_ += other.restarts_;
+  invalid_ += other.invalid_;
+}
+
 double SequenceTracker::loss_fraction() const noexcept {
   const std::uint64_t expected = received_ + lost_;
   return expected == 0 ? 0.0 : static_cast<double>(lost_) / static_cast<double>(expected);

@@ -40,8 +40,25 @@ TopicStats::TopicStats(std::int64_t nominal_period_ns, AgeClock clock, std::size
   raw_.reserve(raw_limit);
 }
 
+SequenceTracker& TopicStats::SequenceOf(std::uint64_t writer_id) noexcept {
+  for (std::size_t i = 0; i < writer_count_; ++i) {
+    if (writers_[i].writer_id == writer_id) return writers_[i].sequence;
+  }
+  if (writer_count_ < kMaxWriters) {
+    writers_[writer_count_].writer_id = writer_id;
+    return writers_[writer_count_++].sequence;
+  }
+  return writers_[kMaxWriters - 1].sequence;  // documented: further writers share the last slot
+}
+
+SequenceTracker TopicStats::sequence() const noexcept {
+  SequenceTracker total;
+  for (std::size_t i = 0; i < writer_count_; ++i) total.AddCounts(writers_[i].sequence);
+  return total;
+}
+
 void TopicStats::Observe(const SampleEvent& e) noexcept {
-  const SequenceTracker::Verdict verdict = sequence_.Observe(e.seq);
+  const SequenceTracker::Verdict verdict = SequenceOf(e.writer_id).Observe(e.seq);
   if (verdict == SequenceTracker::Verdict::kInvalid ||
       verdict == SequenceTracker::Verdict::kDuplicateOrOld) {
     return;  // counted by the tracker; its timing would distort the stream's

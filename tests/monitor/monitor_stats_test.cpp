@@ -84,6 +84,26 @@ TEST(MonitorStatsTest, RateJitterAndAgeOfAKnownStream) {
   EXPECT_NEAR(t.rate_hz(), 1000.0, kRateTol_hz);
 }
 
+TEST(MonitorStatsTest, SequencesAreTrackedPerWriter) {
+  // GIVEN two writers on one topic, interleaved, each counting 1..100, the second losing seq 50
+  MonitorStats stats(MonitorStatsOptions{});
+  for (std::uint64_t seq = 1; seq <= 100; ++seq) {
+    SampleEvent a = Sample(seq, 0, 10);
+    a.writer_id = 11;
+    stats.Observe(Topic::kWheelTelemetry, a);
+    if (seq == 50) continue;
+    SampleEvent b = Sample(seq, 0, 10);
+    b.writer_id = 22;
+    stats.Observe(Topic::kWheelTelemetry, b);
+  }
+  // THEN neither is taken for the other's repeats: 199 received, exactly 1 lost, 2 writers
+  const SequenceTracker q = stats.topic(Topic::kWheelTelemetry).sequence();
+  EXPECT_EQ(q.received(), 199U);
+  EXPECT_EQ(q.lost(), 1U);
+  EXPECT_EQ(q.duplicates_or_old(), 0U);
+  EXPECT_EQ(stats.topic(Topic::kWheelTelemetry).writers(), 2U);
+}
+
 TEST(MonitorStatsTest, OtherSatelliteIsCountedNotObserved) {
   // GIVEN a sample of satellite 2 while watching satellite 1
   MonitorStats stats(MonitorStatsOptions{});

@@ -26,6 +26,8 @@ struct SampleEvent {
   std::int64_t rx_mono_ns{0};
   std::int64_t rx_real_ns{0};
   std::uint32_t satellite_id{0};
+  /// Which writer sent it (a hash of its GUID; 0 = unknown): sequences are per writer.
+  std::uint64_t writer_id{0};
   /// Torque command only: the stamp of the attitude sample it answers (seq 0 = none).
   std::uint64_t answers_seq{0};
   std::int64_t answers_mono_ns{0};

@@ -24,6 +24,8 @@ class SequenceTracker {
   std::uint64_t last() const noexcept { return last_; }
   /// lost / (received in order + lost); 0 when nothing was expected.
   double loss_fraction() const noexcept;
+  /// Adds the counts of another tracker (for totals over several writers); `last` is kept.
+  void AddCounts(const SequenceTracker& other) noexcept;
 
  private:
   std::uint64_t last_{0};

@@ -1,9 +1,11 @@
 #pragma once
 /// @file
 /// The statistics of one topic's sample stream as the monitor receives it: rate, inter-arrival
-/// time and jitter, sample age, lost samples (sequence gaps). Fixed memory: three streaming
+/// time and jitter, sample age, lost samples (sequence gaps, tracked per writer: up to
+/// kMaxWriters writers, further ones share the last slot). Fixed memory: three streaming
 /// histograms plus an optional raw-sample buffer reserved once (raw_limit rows).
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -47,6 +49,8 @@ struct RawSample {
 
 class TopicStats {
  public:
+  static constexpr std::size_t kMaxWriters = 4;
+
   /// @param nominal_period_ns  the writer's period [ns] for the jitter; 0 = unknown (the jitter
   ///                           is then measured against the running mean inter-arrival time).
   /// @param raw_limit          raw samples to keep (0 = none); reserved here, never grown.
@@ -62,7 +66,10 @@ class TopicStats {
   /// Rate since the previous call [Hz]; starts a new window at now_mono_ns.
   double TakeWindowRate(std::int64_t now_mono_ns) noexcept;
 
-  const SequenceTracker& sequence() const noexcept { return sequence_; }
+  /// Sequence counts summed over the writers seen.
+  SequenceTracker sequence() const noexcept;
+  /// Writers seen so far (at most kMaxWriters).
+  std::size_t writers() const noexcept { return writer_count_; }
   const LogHistogram& interarrival() const noexcept { return interarrival_; }
   /// |inter-arrival − nominal period| [ns].
   const LogHistogram& jitter() const noexcept { return jitter_; }
@@ -78,7 +85,13 @@ class TopicStats {
   std::int64_t nominal_period_ns_;
   AgeClock clock_;
   std::size_t raw_limit_;
-  SequenceTracker sequence_;
+  struct WriterSequence {
+    std::uint64_t writer_id{0};
+    SequenceTracker sequence;
+  };
+  SequenceTracker& SequenceOf(std::uint64_t writer_id) noexcept;
+  std::array<WriterSequence, kMaxWriters> writers_{};
+  std::size_t writer_count_{0};
   LogHistogram interarrival_;
   LogHistogram jitter_;
   LogHistogram age_;
