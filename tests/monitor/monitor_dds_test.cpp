@@ -146,6 +146,12 @@ TEST_F(MonitorDdsTest, LoopTimingSamplesBecomeProcessTiming) {
   dds::Participant participant(On(64, "controller"));
   dds::Writer<adcs::msg::LoopTimingPubSubType> writer(participant, idl::kLoopTimingTopic, "timing_writer");
   ASSERT_TRUE(writer.WaitForMatch(1, kDiscovery));
+  // A best-effort reader drops samples of writers it has not matched yet: wait for its side too.
+  const auto end = std::chrono::steady_clock::now() + kDiscovery;
+  while (node.matched(Topic::kLoopTiming) == 0 && std::chrono::steady_clock::now() < end) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_GT(node.matched(Topic::kLoopTiming), 0);
   // WHEN three windows are published, the second with a 70 us worst wake-up, 1 overrun
   adcs::msg::LoopTiming s;
   s.satellite_id(1);
