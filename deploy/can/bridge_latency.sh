@@ -29,8 +29,8 @@ while [[ $# -gt 0 ]]; do
     *) echo "bridge_latency.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
   esac
 done
-for exe in bin/wheel_bridge wheel_bridge/emulator/wheel_emulator bin/pattern_publisher \
-           wheel_bridge/bench/wheel_codec_bench; do
+for exe in bin/wheel_bridge bin/wheel_emulator bin/pattern_publisher \
+           bin/wheel_codec_bench; do
   [[ -x "$build/$exe" ]] || { echo "bridge_latency.sh: missing $build/$exe (build the targets wheel_bridge wheel_emulator pattern_publisher wheel_codec_bench)" >&2; exit 2; }
 done
 
@@ -45,7 +45,7 @@ if grep -qi 'user mode linux\|model name.*UML' /proc/cpuinfo 2>/dev/null; then
 fi
 
 tmp="$(mktemp -d /tmp/adcs-bridge-latency.XXXXXX)"
-"$build/wheel_bridge/emulator/wheel_emulator" --config "$ROOT/deploy/wheels/emulator.yaml" \
+"$build/bin/wheel_emulator" --config "$ROOT/deploy/wheels/emulator.yaml" \
   --interface vcan0 --priority "$priority" > "$tmp/emulator.log" 2>&1 &
 emulator=$!
 trap 'kill $emulator 2>/dev/null || true' EXIT
@@ -78,5 +78,5 @@ if "wake_latency_ns" in t:
     print(f"{'loop wake-up':<22} {t.get('cycles', 0):>7} {w['p50']/1e3:>11.1f} {w['p99']/1e3:>9.1f} "
           f"{w['p999']/1e3:>9.1f} {w['max']/1e3:>9.1f}")
 PY
-"$build/wheel_bridge/bench/wheel_codec_bench" --benchmark_filter=NONE 2>/dev/null | grep '^#\|^ '
+"$build/bin/wheel_codec_bench" --benchmark_filter=NONE 2>/dev/null | grep '^#\|^ '
 echo "# logs and stats: $tmp"

@@ -9,3 +9,4 @@ target_link_libraries(adcs_wheel_emulator
 add_executable(wheel_emulator main.cpp)
 target_link_libraries(wheel_emulator PRIVATE adcs_wheel_emulator adcs_rt CLI11::CLI11 spdlog::spdlog
   adcs_warnings)
+set_target_properties(wheel_emulator PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
