@@ -41,7 +41,7 @@ set ylabel 'wheel torque T_w (limited) [N m]'
 plot csv using 1:18 with lines lw 1.2 title 'T_w,x', \
      ''  using 1:19 with lines lw 1.2 title 'T_w,y', \
      ''  using 1:20 with lines lw 1.2 title 'T_w,z'
-set ylabel 'sliding variable S = 2K_P q_e + K_D ω_e [-]'
+set ylabel 'sliding variable S, eq. (12) or (20) [-]'
 plot csv using 1:24 with lines lw 1.5 title 'S_x', \
      ''  using 1:25 with lines lw 1.5 title 'S_y', \
      ''  using 1:26 with lines lw 1.5 title 'S_z'

@@ -19,7 +19,6 @@ for mode in "${modes[@]}"; do
   total=0
   for law in pd_smc pd_smc_modified pd_beta_smc pd_beta_smc_modified; do
     base="deploy/controllers/$law.yaml"
-    [[ -f "deploy/tuning/$law.yaml" ]] && base="deploy/tuning/$law.yaml"
     /usr/bin/time -f "%e %U %S" -o "$tmp/time" "$tune" -c "$base" --mode "$mode" --threads 2 \
       -s deploy/tuning/tuning_nominal_20ms.yaml -o "$tmp/$law.yaml" --log "$tmp/$law.csv" \
       2>/dev/null >/dev/null

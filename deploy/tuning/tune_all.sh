@@ -13,11 +13,10 @@ tune="$build/bin/adcs_tune"
 out=deploy/controllers/tuned
 logs=reports/tuning
 mkdir -p "$out" "$logs"
-# The integer-order laws tune on their Table 3 presets (only the gains are replaced); the
-# fractional ones on deploy/tuning/'s bases, which use the O(1) Oustaloup operator.
+# Each law tunes on its Table 3 preset: only the gains are replaced; the switching, the sign
+# convention and the fractional operator (the presets' Oustaloup defaults) are kept.
 for law in pd_smc pd_smc_modified pd_beta_smc pd_beta_smc_modified; do
   base="deploy/controllers/$law.yaml"
-  [[ -f "deploy/tuning/$law.yaml" ]] && base="deploy/tuning/$law.yaml"
   "$tune" -c "$base" -s deploy/tuning/tuning_nominal_20ms.yaml --mode "$mode" --seed 1 \
     -o "$out/$law.yaml" --sat-output "$out/${law}_sat.yaml" --log "$logs/${law}_starts.csv"
 done

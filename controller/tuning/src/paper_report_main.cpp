@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
     fs::create_directories(fs::path(o.out) / "csv");
     fs::create_directories(fs::path(o.out) / "figures");
     const auto runs = BuildRuns(o);
-    spdlog::info("{} runs on {} threads", runs.size(), o.threads);
+    spdlog::info("{} runs on {} threads (0 = all cores)", runs.size(), o.threads);
     const auto rows = adcs::tuning::RunReport(runs, o.threads);
     std::string table = "# adcs-hil against the paper\n\n" +
                         adcs::tuning::RenderMarkdown(rows, paper);
