@@ -3,8 +3,9 @@
 #
 # Usage: deploy/vcan/with-vcan.sh <command> [args...]
 #
-# 1. If the host already has vcan0, or can create it (root, kernel with the vcan module), the
-#    command runs directly on the host.
+# 1. If we are root and the host already has vcan0, or can create it (kernel with the vcan
+#    module), the command runs directly on the host. (Root is required because the vcan tests
+#    take vcan0 down and up and add a qdisc to it.)
 # 2. Otherwise (a kernel built without CAN, e.g. many CI runners and containers) it boots
 #    Debian's user-mode Linux kernel (package user-mode-linux) with the host filesystem as its
 #    root, loads can, can-raw and vcan there, creates vcan0 and runs the command inside it with
@@ -27,6 +28,7 @@ die() { echo "with-vcan: $*" >&2; exit 125; }
 [[ $# -ge 1 ]] || die "usage: with-vcan.sh <command> [args...]"
 
 host_has_vcan() {
+  [[ "$(id -u)" -eq 0 ]] || return 1
   if ! ip link show "$IFACE" >/dev/null 2>&1; then
     modprobe vcan >/dev/null 2>&1 || true
     ip link add dev "$IFACE" type vcan >/dev/null 2>&1 || return 1
