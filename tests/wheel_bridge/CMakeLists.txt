@@ -49,3 +49,8 @@ adcs_add_gtest(wheel_emulator_test LABEL unit
   SOURCES simulated_wheel_test.cpp emulator_config_test.cpp
   LIBS adcs_wheel_emulator adcs_config)
 target_compile_definitions(wheel_emulator_test PRIVATE ADCS_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
+
+# The wrapper itself (its user-mode Linux path, forced): env, cwd, output, exit status. One boot.
+add_test(NAME vcan.with_vcan_wrapper
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/with_vcan_test.sh ${PROJECT_SOURCE_DIR}/deploy/vcan/with-vcan.sh)
+set_tests_properties(vcan.with_vcan_wrapper PROPERTIES LABELS vcan TIMEOUT 120)
