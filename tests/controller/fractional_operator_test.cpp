@@ -1,53 +1,18 @@
 // MakeFractionalOperator: parameter checks (message text), Reset, forms, and that Step and
-// Reset never allocate (global operator new is replaced in this file and counts while armed).
+// Reset never allocate (tests/support/allocation_counter counts global operator new).
 #include "adcs/control/fractional/fractional_operator.h"
 
 #include <gtest/gtest.h>
 
-#include <atomic>
+#include "allocation_counter.h"
+
 #include <cmath>
 #include <cstdlib>
 #include <limits>
-#include <new>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-namespace {
-std::atomic<bool> g_count_allocations{false};
-std::atomic<long> g_allocations{0};
-
-void* CountedAlloc(std::size_t size, std::size_t align) {
-  if (g_count_allocations.load(std::memory_order_relaxed)) {
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-  }
-  const std::size_t bytes = size == 0 ? 1 : size;
-  void* p = align <= alignof(std::max_align_t)
-                ? std::malloc(bytes)
-                : std::aligned_alloc(align, (bytes + align - 1) / align * align);
-  if (p == nullptr) {
-    throw std::bad_alloc();
-  }
-  return p;
-}
-}  // namespace
-
-void* operator new(std::size_t size) { return CountedAlloc(size, 0); }
-void* operator new[](std::size_t size) { return CountedAlloc(size, 0); }
-void* operator new(std::size_t size, std::align_val_t a) {
-  return CountedAlloc(size, static_cast<std::size_t>(a));
-}
-void* operator new[](std::size_t size, std::align_val_t a) {
-  return CountedAlloc(size, static_cast<std::size_t>(a));
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
 namespace adcs::control {
 namespace {
@@ -211,16 +176,18 @@ TEST(FractionalOperatorTest, StepAndResetDoNotAllocate) {
     auto op = MakeFractionalOperator(v.config, v.order, kDt_s);
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     // WHEN stepped past the window and reset, with the allocation counter armed
-    g_allocations = 0;
-    g_count_allocations = true;
-    for (int k = 0; k < 1200; ++k) {
-      sum += op->Step(Signal(k));
+    long allocations = 0;
+    {
+      const adcs::test_support::AllocationCounter counter;
+      for (int k = 0; k < 1200; ++k) {
+        sum += op->Step(Signal(k));
+      }
+      op->Reset();
+      sum += op->Step(Signal(0));
+      allocations = counter.count();
     }
-    op->Reset();
-    sum += op->Step(Signal(0));
-    g_count_allocations = false;
     // THEN nothing was allocated (and the outputs were finite, so the loop did run)
-    EXPECT_EQ(g_allocations.load(), 0);
+    EXPECT_EQ(allocations, 0);
     EXPECT_TRUE(sum.allFinite());
   }
 }
@@ -229,12 +196,14 @@ TEST(FractionalOperatorTest, TheAllocationCounterSeesAnAllocation) {
   // GIVEN the armed counter WHEN operator new is called (through a volatile pointer, so the
   // compiler cannot elide it) THEN it is counted: the test above can fail
   void* (*volatile allocate)(std::size_t) = &::operator new;
-  g_allocations = 0;
-  g_count_allocations = true;
-  void* p = allocate(64);
-  g_count_allocations = false;
-  ::operator delete(p);
-  EXPECT_EQ(g_allocations.load(), 1);
+  long allocations = 0;
+  {
+    const adcs::test_support::AllocationCounter counter;
+    void* p = allocate(64);
+    allocations = counter.count();
+    ::operator delete(p);
+  }
+  EXPECT_EQ(allocations, 1);
 }
 
 TEST(FractionalOperatorTest, CaputoAndRiemannLiouvilleIntegralsAreTheSame) {

@@ -18,7 +18,7 @@ TEST(LawAllocationTest, UpdateDoesNotAllocate) {
     ControlInput in;
     in.q_IB << 0.5, 0.5, 0.5, 0.5;
     in.w_IB_B << 0.02, -0.07, 0.05;
-    const testing::AllocationCounter allocations;
+    const test_support::AllocationCounter allocations;
     for (int k = 0; k < 2000; ++k) {
       const ControlOutput out = law->Update(in);
       in.w_IB_B += 1e-6 * out.body_torque_demand_nm;

@@ -94,7 +94,7 @@ TEST(RigidBodyPlantTest, StepDoesNotAllocate) {
   u.J_B = params.J0_B;
   u.wheel_torque_cmd_nm << 0.1, 0.2, 0.3;
   PlantState x = TableOneState();
-  const testing::AllocationCounter allocations;
+  const test_support::AllocationCounter allocations;
   for (int k = 0; k < 1000; ++k) x = plant.Step(x, u, kDt_s);
   EXPECT_EQ(allocations.count(), 0);
 }

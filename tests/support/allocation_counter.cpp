@@ -39,10 +39,10 @@ void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
-namespace adcs::testing {
+namespace adcs::test_support {
 
 AllocationCounter::AllocationCounter() : start_(g_allocations.load()) { g_armed.fetch_add(1); }
 AllocationCounter::~AllocationCounter() { g_armed.fetch_sub(1); }
 long AllocationCounter::count() const { return g_allocations.load() - start_; }
 
-}  // namespace adcs::testing
+}  // namespace adcs::test_support

@@ -3,7 +3,7 @@
 /// Counts heap allocations made through global operator new while armed. Linking
 /// adcs_test_alloc replaces the global operator new/delete of the test binary.
 
-namespace adcs::testing {
+namespace adcs::test_support {
 
 /// Arms the counter for its lifetime; count() is the allocations seen since construction.
 class AllocationCounter {
@@ -18,4 +18,4 @@ class AllocationCounter {
   long start_;
 };
 
-}  // namespace adcs::testing
+}  // namespace adcs::test_support
