@@ -43,9 +43,7 @@ ControllerNode::ControllerNode(const ControllerOptions& options) : options_(opti
   spdlog::info("controller: law {} ({}), {:.1f} Hz, clock {}", preset.name, law_->name(),
                options.rig.rate_hz, Lockstep(options) ? "lockstep" : "realtime");
 
-  participant_ = std::make_unique<dds::Participant>(
-      dds::ParticipantOptions{options.rig.participant.domain_id, options.rig.participant.profile,
-                              "controller"});
+  participant_ = std::make_unique<dds::Participant>(dds::EffectiveParticipant(options.rig, "controller"));
   command_writer_ = std::make_unique<dds::Writer<adcs::msg::WheelTorqueCommandPubSubType>>(
       *participant_, idl::kWheelTorqueCommandTopic,
       Lockstep(options) ? "lockstep_writer" : "rt_command_writer");

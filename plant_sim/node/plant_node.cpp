@@ -50,8 +50,7 @@ PlantNode::PlantNode(const PlantOptions& options) : options_(options) {
   round_trip_ring_ = std::make_unique<rt::SpscRing<std::int64_t, 4096>>();
   round_trips_ns_.reserve(static_cast<std::size_t>(scenario_.ControlPeriods()));
 
-  participant_ = std::make_unique<dds::Participant>(dds::ParticipantOptions{
-      options.rig.participant.domain_id, options.rig.participant.profile, "plant_sim"});
+  participant_ = std::make_unique<dds::Participant>(dds::EffectiveParticipant(options.rig, "plant_sim"));
   sensors_ = std::make_unique<SensorOutput>(*participant_,
                                             Lockstep(options) ? "lockstep_writer" : "rt_sensor_writer",
                                             options.rig.satellite_id, scenario_.plant);

@@ -11,7 +11,7 @@ target_compile_definitions(adcs_rig_test_support PUBLIC ADCS_SOURCE_DIR="${PROJE
                            ADCS_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
 
 adcs_add_gtest(adcs_rig_tests LABEL rig TIMEOUT 240
-  SOURCES lockstep_test.cpp realtime_test.cpp bad_input_test.cpp failure_test.cpp
+  SOURCES lockstep_test.cpp bad_input_test.cpp failure_test.cpp
           restart_test.cpp
   LIBS adcs_rig_test_support adcs_offline)
 add_dependencies(adcs_rig_tests plant_sim controller)
@@ -25,3 +25,12 @@ adcs_add_gtest(adcs_rig_unit_tests LABEL unit
 adcs_add_gtest(adcs_rig_alloc_tests LABEL rig TIMEOUT 120
   SOURCES loop_allocation_test.cpp thread_allocation_counter.cpp
   LIBS adcs_rig_test_support adcs_controller_node adcs_plant_node)
+
+# The "idle machine" realtime run: its own binary so ctest runs it alone (RUN_SERIAL) and
+# the other rig tests' processes do not load the 2 cores meanwhile.
+add_executable(adcs_rig_realtime_tests realtime_test.cpp)
+target_link_libraries(adcs_rig_realtime_tests PRIVATE adcs_rig_test_support GTest::gtest_main
+                      adcs_warnings)
+add_dependencies(adcs_rig_realtime_tests plant_sim controller)
+gtest_discover_tests(adcs_rig_realtime_tests PROPERTIES LABELS rig TIMEOUT 200 RUN_SERIAL TRUE
+                     DISCOVERY_TIMEOUT 60)

@@ -4,7 +4,12 @@
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <spdlog/spdlog.h>
 
+#include <pthread.h>
+#include <sched.h>
+
+#include <cstring>
 #include <stdexcept>
+#include <thread>
 
 namespace adcs::dds {
 
@@ -16,7 +21,22 @@ Participant::Participant(const ParticipantOptions& options) : options_(options) 
                              "' not found in the loaded QoS file");
   }
   qos.name(options.name);
-  participant_ = factory->create_participant(options.domain_id, qos);
+  if (options.thread_priority > 0) {
+    // Fast DDS's threads inherit the scheduling of the thread that creates the participant.
+    std::thread creator([&] {
+      sched_param param{};
+      param.sched_priority = options.thread_priority;
+      const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
+      if (err != 0) {
+        spdlog::warn("Fast DDS threads at SCHED_FIFO {} refused: {}. They run SCHED_OTHER.",
+                     options.thread_priority, std::strerror(err));
+      }
+      participant_ = factory->create_participant(options.domain_id, qos);
+    });
+    creator.join();
+  } else {
+    participant_ = factory->create_participant(options.domain_id, qos);
+  }
   if (participant_ == nullptr) {
     throw std::runtime_error("could not create the DDS participant on domain " +
                              std::to_string(options.domain_id) + " with profile '" +

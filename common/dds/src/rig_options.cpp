@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -33,6 +34,10 @@ void AddRigOptions(CLI::App& app, RigOptions& o) {
   app.add_option("--priority", o.rt.fifo_priority,
                  "SCHED_FIFO priority of the loop thread, 1..99; 0 = SCHED_OTHER")
       ->capture_default_str()->check(CLI::Range(0, 99));
+  app.add_option("--dds-priority", o.participant.thread_priority,
+                 "SCHED_FIFO priority of Fast DDS's threads (receive, events), below the loop's; "
+                 "0 = SCHED_OTHER")
+      ->capture_default_str()->check(CLI::Range(0, 99));
   app.add_option("--cpu", o.rt.cpu, "pin the loop thread to this CPU; -1 = no pinning")
       ->capture_default_str();
   app.add_flag("--no-mlock{false},--mlock{true}", o.rt.lock_memory, "lock memory (default on)");
@@ -47,6 +52,15 @@ std::string SetUpRig(const RigOptions& options) {
   const std::string path = ResolveQosFile(options.qos_file);
   LoadQosFile(path);
   return path;
+}
+
+ParticipantOptions EffectiveParticipant(const RigOptions& options, const std::string& name) {
+  ParticipantOptions p = options.participant;
+  p.name = name;
+  p.thread_priority = options.rt.fifo_priority > 0
+                          ? std::min(p.thread_priority, options.rt.fifo_priority - 1)
+                          : 0;
+  return p;
 }
 
 std::int64_t PeriodNs(double rate_hz) {

@@ -32,6 +32,12 @@ struct ParticipantOptions {
   std::string profile{"adcs_udp_loopback"};
   /// Participant name seen by other participants (e.g. "controller").
   std::string name{"adcs"};
+  /// SCHED_FIFO priority for Fast DDS's own threads (receive, events), 1..99; 0 = inherit
+  /// the creating thread's policy. They inherit it from the thread that creates the
+  /// participant, so the participant is then created on a helper thread with that priority
+  /// (keep it below the loop's, so the receive path is real-time but never preempts the
+  /// loop). Refused (no privilege): one warning, then created as if 0.
+  int thread_priority{0};
 };
 
 class Participant {

@@ -18,7 +18,9 @@ enum class ClockMode { kRealtime, kLockstep };
 struct RigOptions {
   /// Empty: $ADCS_QOS_PROFILE, else deploy/qos/adcs_qos.xml above the executable.
   std::string qos_file;
-  ParticipantOptions participant;
+  /// Fast DDS threads at SCHED_FIFO 60: below the plant (70) and controller (80) loops, above
+  /// everything SCHED_OTHER, so a loaded machine cannot starve the receive path.
+  ParticipantOptions participant{0, "adcs_udp_loopback", "adcs", 60};
   std::uint32_t satellite_id{1};
   ClockMode clock{ClockMode::kRealtime};
   /// Sensor and control rate [Hz], 50..1000 (the QoS deadlines are sized for this range).
@@ -36,6 +38,10 @@ void AddRigOptions(CLI::App& app, RigOptions& options);
 /// Applies --log-level, resolves and loads the QoS file (throws with a clear message when it
 /// is missing or cannot be parsed). Returns the path loaded.
 std::string SetUpRig(const RigOptions& options);
+
+/// The participant options to use: those given, with thread_priority capped below the loop's
+/// SCHED_FIFO priority (0 when the loop runs SCHED_OTHER: DDS never above the loop).
+ParticipantOptions EffectiveParticipant(const RigOptions& options, const std::string& name);
 
 /// The control period [ns] for rate_hz (integer ns, as the loop counts it).
 std::int64_t PeriodNs(double rate_hz);
