@@ -108,8 +108,8 @@ int main(int argc, char** argv) {
   adcs::rt::InstallStopHandlers();
   try {
     adcs::dds::SetUpRig(rig);
-    adcs::dds::Participant participant({rig.participant.domain_id, rig.participant.profile,
-                                        "pingpong_" + role});
+    // Same participant set-up as the rig processes (Fast DDS threads at --dds-priority).
+    adcs::dds::Participant participant(adcs::dds::EffectiveParticipant(rig, "pingpong_" + role));
     return role == "pong" ? RunPong(participant)
                           : RunPing(participant, count, warmup, rig.discovery_timeout_s);
   } catch (const std::exception& e) {
