@@ -7,7 +7,7 @@
   Participant profiles (transport):
     adcs_udp_loopback  UDPv4 on 127.0.0.1 only, unicast discovery to localhost (the default:
                        the bare ping-pong measured equal to SHM for our ~100-byte samples on
-                       the 2-core VM, the rig's lockstep loop 10-40 % slower; see
+                       the 2-core VM and the rig's lockstep loop within a few per cent; see
                        deploy/RIG.md. Kept as default so every helper process interoperates).
     adcs_shm           shared memory only (one host).
     adcs_udp           UDPv4 on every interface, multicast discovery (across hosts).
