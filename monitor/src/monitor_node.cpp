@@ -120,13 +120,21 @@ MonitorNode::MonitorNode(const MonitorNodeOptions& options)
 
 MonitorNode::~MonitorNode() = default;
 
+namespace {
+// Every miss the reader was told of: with a writer matched, and after the writers left.
+template <typename R>
+std::uint64_t AllMisses(const R& reader) noexcept {
+  return reader.deadline_misses() + reader.unmatched_misses();
+}
+}  // namespace
+
 std::uint64_t MonitorNode::deadline_misses(Topic topic) const noexcept {
   switch (topic) {
-    case Topic::kAttitude: return readers_->attitude.deadline_misses();
-    case Topic::kBodyRate: return readers_->body_rate.deadline_misses();
-    case Topic::kTorqueCommand: return readers_->command.deadline_misses();
-    case Topic::kWheelTelemetry: return readers_->telemetry.deadline_misses();
-    case Topic::kLoopTiming: return readers_->timing_reader.deadline_misses();
+    case Topic::kAttitude: return AllMisses(readers_->attitude);
+    case Topic::kBodyRate: return AllMisses(readers_->body_rate);
+    case Topic::kTorqueCommand: return AllMisses(readers_->command);
+    case Topic::kWheelTelemetry: return AllMisses(readers_->telemetry);
+    case Topic::kLoopTiming: return AllMisses(readers_->timing_reader);
     case Topic::kCount: break;
   }
   return 0;

@@ -42,7 +42,8 @@ class MonitorNode {
   SampleRing& ring(Topic topic) noexcept { return *rings_[static_cast<std::size_t>(topic)]; }
   TimingRing& timing_ring() noexcept { return *timing_ring_; }
 
-  /// Requested-deadline misses so far on a topic's reader.
+  /// Requested-deadline misses so far on a topic's reader, with or without a writer matched
+  /// (MatchedDeadlineMisses keeps those during which a writer stayed matched).
   std::uint64_t deadline_misses(Topic topic) const noexcept;
   /// Writers matched on a topic's reader.
   int matched(Topic topic) const noexcept;
