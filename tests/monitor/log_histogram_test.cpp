@@ -82,7 +82,7 @@ TEST(LogHistogramTest, OverflowAndNegativeValuesAreCountedNotDropped) {
 TEST(LogHistogramTest, RecordNeverAllocates) {
   // GIVEN a histogram WHEN recording a million values THEN no heap allocation happened
   LogHistogram h;
-  const adcs::testing::AllocationCounter allocations;
+  const adcs::test_support::AllocationCounter allocations;
   for (std::int64_t v = 0; v < 1'000'000; ++v) h.Record(v * 997);
   EXPECT_EQ(allocations.count(), 0);
   EXPECT_EQ(h.count(), 1'000'000U);

@@ -43,7 +43,7 @@ TEST(MonitorStatsTest, MemoryConstantOverTenMillionSamples) {
   std::mt19937_64 rng(7);
   std::exponential_distribution<double> extra_ns(1.0 / 50e3);
   // WHEN 10^7 samples (≈ 2.8 h at 1 kHz) go through it, with a gap every 1000 and a tail
-  const adcs::testing::AllocationCounter allocations;
+  const adcs::test_support::AllocationCounter allocations;
   std::uint64_t seq = 0;
   for (std::int64_t k = 0; k < 10'000'000; ++k) {
     seq += (k % 1000 == 999) ? 2 : 1;
