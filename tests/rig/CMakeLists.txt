@@ -34,3 +34,8 @@ target_link_libraries(adcs_rig_realtime_tests PRIVATE adcs_rig_test_support GTes
 add_dependencies(adcs_rig_realtime_tests plant_sim controller)
 gtest_discover_tests(adcs_rig_realtime_tests PROPERTIES LABELS rig TIMEOUT 200 RUN_SERIAL TRUE
                      DISCOVERY_TIMEOUT 60)
+
+# The launcher with --monitor: monitor output and the run report land in the run folder.
+add_test(NAME rig.hil_monitor_report
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_monitor_test.sh ${PROJECT_BINARY_DIR}/bin)
+set_tests_properties(rig.hil_monitor_report PROPERTIES LABELS rig TIMEOUT 120)

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# deploy/hil run --monitor: the monitor watches the whole run and the run gets its report page.
+# Usage: hil_monitor_test.sh <build bin dir>. Fails (non-zero) on any missing piece.
+set -euo pipefail
+repo="$(cd "$(dirname "$0")/../.." && pwd)"
+bin="$1"
+out="$(mktemp -d)"
+trap 'rm -rf "$out"' EXIT
+"$repo/deploy/hil" run --clock lockstep --duration 5 --domain 128 --monitor \
+  --build-dir "$bin" --out "$out" --priority 0 --plant-priority 0
+run="$(ls -d "$out"/*/ | head -n 1)"
+for f in metrics.json monitor/monitor_summary.json report/index.md report/trajectory_rates.png; do
+  [[ -s "$run/$f" ]] || { echo "missing $f in $run" >&2; exit 1; }
+done
+# The monitor saw the sensor stream of the 5 s lockstep run (500 control steps at 100 Hz).
+python3 - "$run/monitor/monitor_summary.json" <<'PY'
+import json, sys
+attitude = json.load(open(sys.argv[1]))["topics"]["attitude"]
+assert attitude["received"] > 0, f"monitor received no attitude samples: {attitude}"
+print(f"monitor: {attitude['received']} attitude samples, {attitude['lost']} lost")
+PY
+echo "hil --monitor: run, monitor summary and report present"
