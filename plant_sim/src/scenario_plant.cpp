@@ -1,5 +1,9 @@
 #include "adcs/plant/scenario_plant.h"
 
+#include <cmath>
+
+#include "adcs/plant/wheel_model.h"
+
 namespace adcs::plant {
 
 ScenarioPlant::ScenarioPlant(const Scenario& scenario)
@@ -28,6 +32,23 @@ Eigen::Matrix3d ScenarioPlant::InertiaNow() const {
 Eigen::Vector3d ScenarioPlant::DisturbanceNow() { return disturbance_.At(time_s()); }
 
 void ScenarioPlant::Advance(const Eigen::Vector3d& wheel_torque_cmd_nm) {
+  StepWith(wheel_torque_cmd_nm);
+}
+
+void ScenarioPlant::AdvanceWithMeasuredWheels(const Eigen::Vector3d& wheel_torque_nm,
+                                              const Eigen::Vector3d& wheel_momentum_nms) {
+  // With ḣ_w equal to the (limited) command, eq. (5) gives d(ḣ_w)/dt = 0 in every RK4 stage,
+  // so the measured torque is held exactly over the step by the same integrator.
+  Eigen::Vector3d held_nm;
+  for (int i = 0; i < 3; ++i) {
+    held_nm(i) = LimitWheelTorque(wheel_torque_nm(i), scenario_.plant.wheel_torque_limit_nm);
+    if (!std::isnan(wheel_momentum_nms(i))) state_.h_w_B()(i) = wheel_momentum_nms(i);
+  }
+  state_.hdot_w_B() = held_nm;
+  StepWith(held_nm);
+}
+
+void ScenarioPlant::StepWith(const Eigen::Vector3d& wheel_torque_cmd_nm) {
   PlantInputs inputs;
   inputs.wheel_torque_cmd_nm = wheel_torque_cmd_nm;
   inputs.disturbance_torque_nm = DisturbanceNow();

@@ -19,6 +19,15 @@ class ScenarioPlant {
   /// Records the disturbance and inertia used over that step. Never allocates.
   void Advance(const Eigen::Vector3d& wheel_torque_cmd_nm);
 
+  /// One plant step with the wheels measured on the bus instead of the internal lag model
+  /// (eqs. 5 and 8 replaced by the measurement): the wheel state becomes the measured momentum
+  /// h_w [N m s] and applied rotor torque ḣ_w [N m] per wheel (body axes), and the body is
+  /// integrated with T_c = −ḣ_w held over the step (h_w advances by ḣ_w·dt). The measured torque
+  /// is clamped to the plant's wheel torque limit; a NaN torque gives 0 (fail safe), a NaN
+  /// momentum keeps the plant's own. Same RK4, disturbance and inertia as Advance. Never allocates.
+  void AdvanceWithMeasuredWheels(const Eigen::Vector3d& wheel_torque_nm,
+                                 const Eigen::Vector3d& wheel_momentum_nms);
+
   /// Back to the scenario's initial state at t = 0 (the disturbance replays the same draws).
   void Reset();
 
@@ -43,6 +52,8 @@ class ScenarioPlant {
   long step_count_{0};
   Eigen::Vector3d last_disturbance_nm_{Eigen::Vector3d::Zero()};
   Eigen::Matrix3d last_inertia_B_{Eigen::Matrix3d::Identity()};
+
+  void StepWith(const Eigen::Vector3d& wheel_torque_cmd_nm);
 };
 
 }  // namespace adcs::plant
