@@ -1,10 +1,10 @@
-# Tuned by adcs_tune (controller/tuning): eq. (30) minimised by 32 random-start
+# Tuned by adcs_tune (controller/tuning): eq. (30) minimised by 500 random-start
 # NLopt Nelder-Mead runs (seed 1, max 150 evaluations, xtol_rel 0.001, ftol_rel 1e-05).
 # Scenario: tuning_nominal_20ms (deploy/tuning/tuning_nominal_20ms.yaml), plant step 0.02 s, control period 0.02 s.
-# Best start 18: cost_eq30 = 93.77393 (ITAE_w 59.549901, effort 40.516705, ISE_w 0.2985588, ITAE_q 192.17282).
+# Best start 476: cost_eq30 = 93.627685 (ITAE_w 59.35109, effort 39.207226, ISE_w 0.29656696, ITAE_q 192.48439).
 # Bands: kp [0, 10] kd [1, 20] k [0.5, 2.5] beta [0.5, 0.99] alpha [0.05, 0.95].
-# The optimum is a family: with sgn the law depends only on kp/kd = 0.052991624
-# and the effective reaching gain k*kd^(alpha-1) = 0.049879345 (deploy/report/PAPER.md).
+# The optimum is a family: with sgn the law depends only on kp/kd = 0.052562937
+# and the effective reaching gain k*kd^(alpha-1) = 0.054682151 (deploy/report/PAPER.md).
 name: pd_beta_smc_modified_tuned
 law: pd_beta_smc_modified
 switching: sign
@@ -12,11 +12,11 @@ boundary_layer: 0.1
 sign_convention: consistent
 model_inertia_kgm2: [50, 75, 100]
 gains:
-  kp: 1.05983249
+  kp: 1.051258739
   kd: 20
-  kmf: 0.5005081826
-  beta: 0.5008505758
-  alpha: 0.2302326303
+  kmf: 0.5
+  beta: 0.5
+  alpha: 0.2612588332
 fractional:
   method: oustaloup
   form: riemann_liouville
