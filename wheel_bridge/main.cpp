@@ -8,7 +8,7 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"wheel_bridge: torque commands over Fast DDS to wheel CAN frames over SocketCAN "
-               "(see README.md, "Wheel bridge")"};
+               "(see README.md, 'Wheel bridge')"};
   adcs::wheel::BridgeOptions options;
   adcs::dds::AddRigOptions(app, options.rig);
   app.add_option("-i,--interface", options.interface, "CAN interface (vcan0, can0, ...)")

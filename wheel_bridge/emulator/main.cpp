@@ -19,7 +19,7 @@ void OnSignal(int) {
 
 int main(int argc, char** argv) {
   CLI::App app{"wheel_emulator: three simulated reaction wheels on SocketCAN (see "
-               "README.md, "Wheel bridge")"};
+               "README.md, 'Wheel bridge')"};
   std::string config_path{"deploy/wheels/emulator.yaml"};
   std::string interface;
   std::string profile_path;
