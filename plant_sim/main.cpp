@@ -2,6 +2,9 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <map>
+#include <string>
+
 #include "adcs/rt/stop_signal.h"
 #include "plant_node.h"
 
@@ -19,6 +22,14 @@ int main(int argc, char** argv) {
   app.add_option("--answer-timeout", options.answer_timeout_s,
                  "lockstep: give up when a step is not answered within this [s]")
       ->capture_default_str()->check(CLI::PositiveNumber);
+  const std::map<std::string, adcs::plant_node::WheelSource> sources{
+      {"model", adcs::plant_node::WheelSource::kModel}, {"bus", adcs::plant_node::WheelSource::kBus}};
+  app.add_option("--wheel-source", options.wheel_source,
+                 "model: the plant's own wheel model; bus: the wheels measured on the CAN bus "
+                 "(wheel_bridge telemetry; realtime clock only)")
+      ->transform(CLI::CheckedTransformer(sources, CLI::ignore_case))->default_str("model");
+  app.add_option("--measured-wheel-topic", options.measured_wheel_topic,
+                 "bus mode: topic of the bridge's measured wheel telemetry")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   adcs::rt::InstallStopHandlers();

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <thread>
 
 #include "adcs/plant/wheel_model.h"
@@ -16,6 +17,10 @@ namespace adcs::plant_node {
 namespace {
 
 bool Lockstep(const PlantOptions& o) { return o.rig.clock == dds::ClockMode::kLockstep; }
+
+const char* WheelSourceName(const PlantOptions& o) {
+  return o.wheel_source == WheelSource::kBus ? "bus" : "model";
+}
 
 Eigen::Vector3d ToVector(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
 
@@ -28,6 +33,10 @@ void WriteJson(const std::string& path, const nlohmann::json& j) {
 }  // namespace
 
 PlantNode::PlantNode(const PlantOptions& options) : options_(options) {
+  if (options.wheel_source == WheelSource::kBus && Lockstep(options)) {
+    throw std::runtime_error("--wheel-source bus needs --clock realtime: lockstep cannot wait "
+                             "for a physical wheel");
+  }
   scenario_ = plant::LoadScenario(options.scenario_file);
   const std::int64_t period_ns = dds::PeriodNs(options.rig.rate_hz);
   scenario_.control_period_s = static_cast<double>(period_ns) * 1e-9;
@@ -57,6 +66,11 @@ PlantNode::PlantNode(const PlantOptions& options) : options_(options) {
   commands_ = std::make_unique<CommandInput>(
       *participant_, Lockstep(options) ? "lockstep_reader" : "rt_command_reader",
       options.rig.satellite_id);
+  if (options.wheel_source == WheelSource::kBus) {
+    wheels_ = std::make_unique<WheelInput>(*participant_, options.measured_wheel_topic,
+                                           options.rig.satellite_id);
+    spdlog::info("plant_sim: wheels measured on the bus, from '{}'", options.measured_wheel_topic);
+  }
   spdlog::info("plant_sim: scenario {} ({} s, plant step {} s, {:.1f} Hz sensors/control, "
                "clock {})", scenario_.name, scenario_.duration_s, scenario_.plant_step_s,
                options.rig.rate_hz, Lockstep(options) ? "lockstep" : "realtime");
@@ -70,14 +84,18 @@ PlantNode::~PlantNode() {
 void PlantNode::WaitForController() {
   const auto end = std::chrono::steady_clock::now() +
                    std::chrono::duration<double>(options_.rig.discovery_timeout_s);
-  while (!sensors_->AllMatched() || commands_->matched() == 0) {
+  while (!sensors_->AllMatched() || commands_->matched() == 0 ||
+         (wheels_ && wheels_->matched() == 0)) {
     if (rt::StopRequested().load()) return;
     if (std::chrono::steady_clock::now() > end) {
       throw DiscoveryTimeout(fmt::format(
           "no controller appeared on DDS domain {} within {:.1f} s (sensor readers matched: {}, "
-          "command writers matched: {})", options_.rig.participant.domain_id,
+          "command writers matched: {}{})", options_.rig.participant.domain_id,
           options_.rig.discovery_timeout_s, sensors_->AllMatched() ? "all" : "not all",
-          commands_->matched()));
+          commands_->matched(),
+          wheels_ ? fmt::format(", measured-wheel writers on '{}' matched: {}",
+                                options_.measured_wheel_topic, wheels_->matched())
+                  : std::string()));
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
@@ -164,8 +182,32 @@ bool PlantNode::Cycle(std::int64_t now_ns) noexcept {
         std::abs(held_cmd_nm_(i)) > scenario_.plant.wheel_torque_limit_nm;
   }
   trajectory_ring_->TryPush(plant::SampleBeforeStep(*plant_, held_cmd_nm_, held_s_));
-  plant_->Advance(held_cmd_nm_);
+  if (wheels_) {
+    AdvanceWithBusWheels(now_ns);
+  } else {
+    plant_->Advance(held_cmd_nm_);
+  }
   return plant_->step_count() >= total_steps_ || rt::StopRequested().load(std::memory_order_relaxed);
+}
+
+void PlantNode::AdvanceWithBusWheels(std::int64_t now_ns) noexcept {
+  const auto m = wheels_->latest().Load();
+  const bool fresh = m && m->usable && now_ns - m->rx_mono_ns <= wheels_->deadline_ns();
+  if (fresh) {
+    if (m->rx_mono_ns != last_wheel_rx_ns_) {
+      last_wheel_rx_ns_ = m->rx_mono_ns;
+      wheel_samples_used_.fetch_add(1, std::memory_order_relaxed);
+    }
+    wheels_stale_ = false;
+    plant_->AdvanceWithMeasuredWheels(ToVector(m->applied_torque_nm), ToVector(m->momentum_nms));
+    return;
+  }
+  if (!wheels_stale_) wheel_stale_episodes_.fetch_add(1, std::memory_order_relaxed);
+  wheels_stale_ = true;
+  wheel_stale_steps_.fetch_add(1, std::memory_order_relaxed);
+  constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+  // No usable measurement: zero body torque, the wheel momentum left as it was.
+  plant_->AdvanceWithMeasuredWheels(Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(kNan));
 }
 
 bool PlantNode::RunRealtime() {
@@ -180,6 +222,7 @@ bool PlantNode::RunRealtime() {
                rt_report_.memory_locked ? "locked" : "not locked");
   auto next_report = std::chrono::steady_clock::now() + std::chrono::seconds(1);
   std::uint64_t episodes_logged = 0;
+  std::uint64_t wheel_episodes_logged = 0;
   const auto drain = [this] {
     while (const auto s = trajectory_ring_->TryPop()) Record(*s);
     while (const auto rtt = round_trip_ring_->TryPop()) round_trips_ns_.push_back(*rtt);
@@ -193,10 +236,17 @@ bool PlantNode::RunRealtime() {
                    "(episode {}, t = {:.2f} s)", e, plant_->time_s());
       episodes_logged = e;
     }
+    if (const auto e = wheel_stale_episodes_.load(); e != wheel_episodes_logged) {
+      spdlog::warn("plant_sim: ZERO BODY TORQUE: measured wheel telemetry on '{}' missing, "
+                   "stale or timed out (episode {}, t = {:.2f} s)",
+                   options_.measured_wheel_topic, e, plant_->time_s());
+      wheel_episodes_logged = e;
+    }
     if (std::chrono::steady_clock::now() >= next_report) {
       next_report += std::chrono::seconds(1);
       timing_->Report(commands_->deadline_misses());
       commands_->faults().ReportChanges();
+      if (wheels_) wheels_->faults().ReportChanges();
     }
   }
   loop_->Join();
@@ -226,6 +276,15 @@ void PlantNode::Finish(bool completed, double wall_s) {
   stats["command_deadline_misses"] = commands_->deadline_misses();
   stats["sensor_offered_deadline_misses"] = sensors_->deadline_misses();
   stats["rejected_commands"] = commands_->faults().total();
+  stats["wheel_source"] = wheels_ ? "bus" : "model";
+  if (wheels_) {
+    stats["measured_wheels"] = {{"topic", options_.measured_wheel_topic},
+                                {"samples_used", wheel_samples_used_.load()},
+                                {"stale_episodes", wheel_stale_episodes_.load()},
+                                {"stale_steps", wheel_stale_steps_.load()},
+                                {"deadline_misses", wheels_->deadline_misses()},
+                                {"rejected_samples", wheels_->faults().total()}};
+  }
   stats["loop_round_trip_ns"] = {{"p50", p.p50_ns}, {"p99", p.p99_ns}, {"p999", p.p999_ns},
                                  {"max", p.max_ns}, {"count", p.count}};
   stats["sched"] = rt_report_.Describe();
@@ -236,6 +295,7 @@ void PlantNode::Finish(bool completed, double wall_s) {
   loop_.reset();
   timing_.reset();
   commands_.reset();
+  wheels_.reset();
   sensors_.reset();
   participant_.reset();
 
@@ -245,6 +305,7 @@ void PlantNode::Finish(bool completed, double wall_s) {
   report["rig"] = {{"clock", Lockstep(options_) ? "lockstep" : "realtime"},
                    {"rate_hz", options_.rig.rate_hz},
                    {"transport", options_.rig.participant.profile},
+                   {"wheel_source", WheelSourceName(options_)},
                    {"completed", completed}};
   WriteJson(options_.out_dir + "/metrics.json", report);
   WriteJson(options_.out_dir + "/plant_stats.json", stats);

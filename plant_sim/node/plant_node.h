@@ -9,6 +9,10 @@
 /// - lockstep: one control period is integrated only when the command answering that period's
 ///   measurement has arrived, which reproduces the offline simulator exactly. A controller
 ///   that does not answer within the timeout ends the run with an error.
+/// - wheel source: the plant's own wheel model (eqs. 5-8), or (bus, realtime only) the wheels
+///   measured on the CAN bus: wheel_bridge's telemetry (applied torque, momentum) drives the
+///   body instead. Telemetry missing, older than the reader's deadline, or reporting a wheel
+///   timeout gives zero body torque (fail safe), logged once per episode and counted.
 /// The truth trajectory (CSV) and metrics (JSON) are those of the offline tool.
 
 #include <nlohmann/json.hpp>
@@ -28,8 +32,12 @@
 #include "adcs/rt/cyclic_loop.h"
 #include "command_input.h"
 #include "sensor_output.h"
+#include "wheel_input.h"
 
 namespace adcs::plant_node {
+
+/// Where the wheel torque on the body comes from.
+enum class WheelSource { kModel, kBus };
 
 struct PlantOptions {
   dds::RigOptions rig;
@@ -42,6 +50,10 @@ struct PlantOptions {
   double duration_s{0.0};
   /// Lockstep: how long to wait for the answer to one step before giving up [s].
   double answer_timeout_s{5.0};
+  /// The plant's own wheel model, or the wheels measured on the bus (realtime clock only).
+  WheelSource wheel_source{WheelSource::kModel};
+  /// Bus mode: the topic of wheel_bridge's measured telemetry.
+  std::string measured_wheel_topic{kMeasuredWheelTopic};
 };
 
 /// The peer never appeared (exit code 2) or stopped answering in lockstep (exit code 3).
@@ -71,6 +83,7 @@ class PlantNode {
   bool RunRealtime();
   bool RunLockstep();
   bool Cycle(std::int64_t now_ns) noexcept;  // one plant step on the RT thread
+  void AdvanceWithBusWheels(std::int64_t now_ns) noexcept;  // bus mode, on the RT thread
   void Record(const plant::TrajectorySample& s);
   void WaitForController();
   void Finish(bool completed, double wall_s);
@@ -85,6 +98,7 @@ class PlantNode {
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<SensorOutput> sensors_;
   std::unique_ptr<CommandInput> commands_;
+  std::unique_ptr<WheelInput> wheels_;  // bus mode only
   std::unique_ptr<dds::TimingReporter> timing_;
   std::unique_ptr<rt::CyclicLoop> loop_;
   std::unique_ptr<rt::SpscRing<plant::TrajectorySample, 16384>> trajectory_ring_;
@@ -103,6 +117,11 @@ class PlantNode {
   std::atomic<std::uint64_t> safe_episodes_{0};
   std::atomic<std::uint64_t> safe_steps_{0};
   std::atomic<std::uint64_t> commands_used_{0};
+  bool wheels_stale_{false};
+  std::atomic<std::uint64_t> wheel_stale_episodes_{0};
+  std::atomic<std::uint64_t> wheel_stale_steps_{0};
+  std::atomic<std::uint64_t> wheel_samples_used_{0};
+  std::int64_t last_wheel_rx_ns_{0};
   std::uint64_t recorded_{0};
 };
 

@@ -1,0 +1,32 @@
+#include "wheel_input.h"
+
+namespace adcs::plant_node {
+
+WheelInput::WheelInput(dds::Participant& participant, const std::string& topic,
+                       std::uint32_t satellite_id)
+    : satellite_id_(satellite_id),
+      faults_(topic),
+      reader_(participant, topic, "rt_sensor_reader",
+              [this](const adcs::msg::WheelTelemetry& s, const dds::fdds::SampleInfo& info,
+                     std::int64_t rx_ns) {
+                dds::SampleFault fault = dds::CheckContent(s, satellite_id_);
+                if (fault == dds::SampleFault::kNone) {
+                  fault = gate_.Accept(s.stamp().seq(), info.publication_handle);
+                }
+                if (fault != dds::SampleFault::kNone) {
+                  faults_.Count(fault);
+                  return;
+                }
+                MeasuredWheels m;
+                m.rx_mono_ns = rx_ns;
+                m.usable = true;
+                for (std::size_t k = 0; k < 3; ++k) {
+                  const adcs::msg::WheelState& w = s.wheels()[k];
+                  m.applied_torque_nm[k] = w.applied_torque_nm();
+                  m.momentum_nms[k] = w.momentum_nms();
+                  if ((w.faults() & adcs::msg::WHEEL_FAULT_TIMEOUT) != 0U) m.usable = false;
+                }
+                slot_.Store(m);
+              }) {}
+
+}  // namespace adcs::plant_node
