@@ -54,3 +54,12 @@ target_compile_definitions(wheel_emulator_test PRIVATE ADCS_DEPLOY_DIR="${PROJEC
 add_test(NAME vcan.with_vcan_wrapper
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/with_vcan_test.sh ${PROJECT_SOURCE_DIR}/deploy/vcan/with-vcan.sh)
 set_tests_properties(vcan.with_vcan_wrapper PROPERTIES LABELS vcan TIMEOUT 120)
+
+# The whole wheel chain through the launcher (deploy/hil run --wheels emulator) on vcan0: one boot.
+if(TARGET wheel_bridge AND TARGET plant_sim AND TARGET controller)
+  add_test(NAME vcan.hil_wheel_chain
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_chain_vcan_test.sh
+            ${PROJECT_SOURCE_DIR}/deploy/vcan/with-vcan.sh ${PROJECT_SOURCE_DIR}/deploy/hil
+            $<TARGET_FILE_DIR:plant_sim>)
+  set_tests_properties(vcan.hil_wheel_chain PROPERTIES LABELS vcan TIMEOUT 600 RESOURCE_LOCK vcan0)
+endif()

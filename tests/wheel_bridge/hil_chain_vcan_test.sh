@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# vcan test of the whole wheel chain through the launcher: plant_sim (--wheel-source bus) ⇄
+# controller → wheel_bridge ⇄ vcan0 ⇄ wheel_emulator, run by `deploy/hil run --wheels emulator`
+# on the nominal scenario inside deploy/vcan/with-vcan.sh (host vcan0 or user-mode Linux).
+# Asserts only functional results (timing inside user-mode Linux is not meaningful): the run
+# completed, the bridge sent command frames and received telemetry, the plant applied the
+# measured wheels, and the attitude error at the end is smaller than at the start.
+#
+# Usage: hil_chain_vcan_test.sh <with-vcan.sh> <deploy/hil> <bin dir with the four executables>
+set -uo pipefail
+readonly WRAPPER="$1" HIL="$2" BIN="$3"
+readonly DURATION_S=20
+out_dir="$(mktemp -d /tmp/adcs-hil-chain-test.XXXXXX)"
+trap 'rm -rf "$out_dir"' EXIT
+
+"$WRAPPER" "$HIL" run --wheels emulator --can vcan0 --clock realtime --rate-hz 100 \
+  --duration "$DURATION_S" --priority 0 --plant-priority 0 --build-dir "$BIN" --out "$out_dir"
+rc=$?
+run_dir="$(ls -d "$out_dir"/*/ 2>/dev/null | head -1)"
+if [[ $rc -ne 0 || -z "$run_dir" ]]; then
+  echo "FAIL: deploy/hil exited with $rc (run folder: '${run_dir:-none}')"
+  for f in "$run_dir"/*.log; do [[ -f "$f" ]] && { echo "== $f"; tail -20 "$f"; }; done
+  exit 1
+fi
+python3 - "$run_dir" "$DURATION_S" <<'PY'
+import csv, json, math, os, sys
+run, duration_s = sys.argv[1], float(sys.argv[2])
+fail = []
+def load(name):
+    with open(os.path.join(run, name)) as f:
+        return json.load(f)
+manifest, bridge, plant, metrics = (load(n) for n in
+    ("manifest.json", "bridge_stats.json", "plant_stats.json", "metrics.json"))
+if manifest["result"] != "completed": fail.append(f"manifest result {manifest['result']}")
+if manifest["wheels"] != "emulator": fail.append(f"manifest wheels {manifest['wheels']}")
+if not plant["completed"]: fail.append("plant_sim did not complete")
+if plant["wheel_source"] != "bus": fail.append(f"plant wheel_source {plant['wheel_source']}")
+# The bridge sent command frames (3 wheels per accepted command) and received telemetry.
+if bridge["bus"]["tx_sent"] < 100: fail.append(f"bridge sent only {bridge['bus']['tx_sent']} frames")
+if bridge["commands_accepted"] < 100: fail.append(f"bridge accepted {bridge['commands_accepted']} commands")
+motion = [w["motion_frames"] for w in bridge["wheels"]]
+if min(motion) < 100: fail.append(f"bridge received too little wheel telemetry: {motion}")
+if bridge["bus"]["rx_frames"] < 100: fail.append(f"bridge rx_frames {bridge['bus']['rx_frames']}")
+if sum(bridge["rejected_frames"].values()) != 0: fail.append(f"rejected frames {bridge['rejected_frames']}")
+# The plant applied the measured wheels for most of the run (100 Hz telemetry).
+used = plant["measured_wheels"]["samples_used"]
+if used < 0.5 * duration_s * 100: fail.append(f"plant used only {used} measured-wheel samples")
+# Attitude error: start (first CSV row) vs end (metrics), both 2·asin(|q_e vector|).
+with open(os.path.join(run, "trajectory.csv")) as f:
+    rows = list(csv.DictReader(f))
+def err_deg(r):
+    v = math.sqrt(sum(float(r[k]) ** 2 for k in ("qe_x", "qe_y", "qe_z")))
+    return math.degrees(2.0 * math.asin(min(1.0, v)))
+start_deg, end_csv_deg = err_deg(rows[0]), err_deg(rows[-1])
+end_deg = metrics["values"]["final_attitude_error_deg"]
+if not end_deg < start_deg: fail.append(f"attitude error did not shrink: {start_deg:.2f} -> {end_deg:.2f} deg")
+if not end_csv_deg < start_deg: fail.append(f"CSV attitude error did not shrink: {start_deg:.2f} -> {end_csv_deg:.2f} deg")
+print(f"attitude error {start_deg:.2f} deg -> {end_deg:.2f} deg; bridge tx {bridge['bus']['tx_sent']} "
+      f"frames, rx {bridge['bus']['rx_frames']}, motion {motion}; plant used {used} measured samples, "
+      f"{plant['measured_wheels']['stale_episodes']} stale episode(s)")
+for m in fail: print("FAIL:", m)
+if not fail: print("PASS: the wheel chain ran end to end on vcan0 and reduced the attitude error")
+sys.exit(1 if fail else 0)
+PY
