@@ -5,7 +5,7 @@ set -euo pipefail
 
 readonly PACKAGES=(
   # build
-  cmake g++ make pkg-config git python3
+  cmake g++ make pkg-config git python3 time
   # libraries
   libeigen3-dev libspdlog-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libnlopt-cxx-dev libnlopt-dev
