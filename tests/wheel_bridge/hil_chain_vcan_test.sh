@@ -4,17 +4,20 @@
 # on the nominal scenario inside deploy/vcan/with-vcan.sh (host vcan0 or user-mode Linux).
 # Asserts only functional results (timing inside user-mode Linux is not meaningful): the run
 # completed, the bridge sent command frames and received telemetry, the plant applied the
-# measured wheels, and the attitude error at the end is smaller than at the start.
+# measured wheels, and the satellite converged: PD-SMC with the power-rate law (Table 3 gains,
+# 2 % settling 33 s offline) ends the 60 s nominal case within 0.1 deg of the reference.
 #
 # Usage: hil_chain_vcan_test.sh <with-vcan.sh> <deploy/hil> <bin dir with the four executables>
 set -uo pipefail
 readonly WRAPPER="$1" HIL="$2" BIN="$3"
-readonly DURATION_S=20
+readonly DURATION_S=60
+readonly CONTROLLER="$(cd "$(dirname "$0")/../.." && pwd)/deploy/controllers/pd_smc_modified.yaml"
 out_dir="$(mktemp -d /tmp/adcs-hil-chain-test.XXXXXX)"
 trap 'rm -rf "$out_dir"' EXIT
 
 "$WRAPPER" "$HIL" run --wheels emulator --can vcan0 --clock realtime --rate-hz 100 \
-  --duration "$DURATION_S" --priority 0 --plant-priority 0 --build-dir "$BIN" --out "$out_dir"
+  --duration "$DURATION_S" --controller "$CONTROLLER" --priority 0 --plant-priority 0 \
+  --build-dir "$BIN" --out "$out_dir"
 rc=$?
 run_dir="$(ls -d "$out_dir"/*/ 2>/dev/null | head -1)"
 if [[ $rc -ne 0 || -z "$run_dir" ]]; then
@@ -56,10 +59,12 @@ start_deg, end_csv_deg = err_deg(rows[0]), err_deg(rows[-1])
 end_deg = metrics["values"]["final_attitude_error_deg"]
 if not end_deg < start_deg: fail.append(f"attitude error did not shrink: {start_deg:.2f} -> {end_deg:.2f} deg")
 if not end_csv_deg < start_deg: fail.append(f"CSV attitude error did not shrink: {start_deg:.2f} -> {end_csv_deg:.2f} deg")
+CONVERGED_DEG = 0.1  # offline, this case ends at 1e-4 deg; the chain adds CAN quantisation and lag
+if not end_deg < CONVERGED_DEG: fail.append(f"did not converge: final attitude error {end_deg:.4f} deg")
 print(f"attitude error {start_deg:.2f} deg -> {end_deg:.2f} deg; bridge tx {bridge['bus']['tx_sent']} "
       f"frames, rx {bridge['bus']['rx_frames']}, motion {motion}, rejected {bridge['rejected_frames']}; plant used {used} measured samples, "
       f"{plant['measured_wheels']['stale_episodes']} stale episode(s)")
 for m in fail: print("FAIL:", m)
-if not fail: print("PASS: the wheel chain ran end to end on vcan0 and reduced the attitude error")
+if not fail: print("PASS: the wheel chain ran end to end on vcan0 and the satellite converged")
 sys.exit(1 if fail else 0)
 PY
