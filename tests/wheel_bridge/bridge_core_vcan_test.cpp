@@ -18,6 +18,7 @@ namespace {
 
 constexpr std::int64_t kPeriod_ns = 1'000'000;
 constexpr std::int64_t kDeadline_ns = 10'000'000;
+constexpr double kMotionSpeedLsb_RadS = 0.25;  // WheelMotion Speed resolution
 
 BridgeCoreConfig Config() {
   BridgeCoreConfig c{};
@@ -95,7 +96,7 @@ TEST(BridgeCoreVcanTest, CansendTelemetryIsDecoded) {
   // THEN the telemetry of wheel 2 holds them, stamped by the kernel
   const WheelReading& w = core.telemetry().wheels[2];
   EXPECT_TRUE(w.fresh);
-  EXPECT_NEAR(w.speed_rad_s, -777.125, 1e-3);
+  EXPECT_NEAR(w.speed_rad_s, -777.125, kMotionSpeedLsb_RadS / 2);
   EXPECT_NEAR(w.torque_nm, 0.5, 1e-4);
   EXPECT_EQ(w.temperature_degc, 44);
   EXPECT_NEAR(w.current_a, 5.0, 1e-3);
@@ -120,7 +121,9 @@ TEST(BridgeCoreVcanTest, EachBadFrameClassIsCountedAndDropped) {
   can_frame bad_crc = good;
   bad_crc.data[7] ^= 0x5A;
   can_frame out_of_range = good;
-  out_of_range.data[3] = 0x7F;  // speed raw ~ 2.1e9 > 2e6 rad/s / 1e-3
+  out_of_range.data[0] = 0xFF;  // speed raw 0x7FFFFF = 8388607 > 2e6 rad/s / 0.25
+  out_of_range.data[1] = 0xFF;
+  out_of_range.data[2] = 0x7F;
   out_of_range.data[7] = FrameCrc(out_of_range.can_id, out_of_range.data);
   for (const can_frame& f : {unknown, short_frame, bad_crc, out_of_range,
                              EncodeWheelMotion(WheelMotion{0, 900.0, 0.0}, 10),  // repeated

@@ -11,7 +11,8 @@ namespace adcs::wheel {
 namespace {
 
 constexpr double kTorqueLsb_Nm = 1e-4;
-constexpr double kSpeedLsb_RadS = 1e-3;
+constexpr double kSpeedLsb_RadS = 1e-3;        // SpeedRef
+constexpr double kMotionSpeedLsb_RadS = 0.25;  // WheelMotion Speed
 
 TEST(CodecTest, TorqueCommandLayoutMatchesTable) {
   // GIVEN a torque command of 0.5 N m to wheel 1 with counter 42
@@ -54,7 +55,7 @@ TEST(CodecTest, TelemetryRoundTrips) {
   ASSERT_EQ(m.status, FrameStatus::kOk);
   const auto& mv = std::get<WheelMotion>(m.value);
   EXPECT_EQ(mv.wheel, 1);
-  EXPECT_NEAR(mv.speed_rad_s, -15000.25, kSpeedLsb_RadS / 2);
+  EXPECT_NEAR(mv.speed_rad_s, -15000.25, kMotionSpeedLsb_RadS / 2);
   EXPECT_NEAR(mv.torque_nm, 0.9999, kTorqueLsb_Nm / 2);
   EXPECT_EQ(m.counter, 77);
 
@@ -76,6 +77,38 @@ TEST(CodecTest, TelemetryRoundTrips) {
   EXPECT_EQ(hv.status, in.status);
   EXPECT_EQ(hv.last_cmd_counter, 33);
   EXPECT_EQ(hv.rx_error_count, 4);
+}
+
+TEST(CodecTest, MotionFrameCarriesTheCommandEcho) {
+  // GIVEN a motion frame of wheel 0 echoing command frame counter 0x35, applied
+  const can_frame f = EncodeWheelMotion(WheelMotion{0, 2.5, 0.0, 0x35, true}, 4);
+  // THEN speed raw 10 in bytes 0..2, CmdCounter in bits 24..30 and CmdValid in bit 31
+  EXPECT_EQ(f.data[0], 10);
+  EXPECT_EQ(f.data[1], 0);
+  EXPECT_EQ(f.data[2], 0);
+  EXPECT_EQ(f.data[3], 0x35 | 0x80);
+  // AND it decodes back
+  const auto d = DecodeTelemetry(f);
+  ASSERT_TRUE(d.ok()) << ToString(d.status);
+  EXPECT_EQ(std::get<WheelMotion>(d.value).cmd_counter, 0x35);
+  EXPECT_TRUE(std::get<WheelMotion>(d.value).cmd_valid);
+  // WHEN the echoed counter is 200 (8 bits) and not valid THEN its low 7 bits travel, invalid
+  const auto e = DecodeTelemetry(EncodeWheelMotion(WheelMotion{1, -2.5, 0.0, 200, false}, 5));
+  ASSERT_TRUE(e.ok()) << ToString(e.status);
+  EXPECT_EQ(std::get<WheelMotion>(e.value).cmd_counter, 200 % 128);
+  EXPECT_FALSE(std::get<WheelMotion>(e.value).cmd_valid);
+  EXPECT_EQ(std::get<WheelMotion>(e.value).speed_rad_s, -2.5);
+}
+
+TEST(CodecTest, MotionSpeedKeepsItsWireRangeAtTheCoarserStep) {
+  // GIVEN speeds at the wire range and beyond WHEN encoded and decoded
+  const auto at = DecodeTelemetry(EncodeWheelMotion(WheelMotion{0, -2.0e6, 0.0}, 0));
+  const auto beyond = DecodeTelemetry(EncodeWheelMotion(WheelMotion{0, 5.0e6, 0.0}, 1));
+  // THEN -2e6 rad/s survives exactly and 5e6 rad/s is saturated to +2e6
+  ASSERT_TRUE(at.ok());
+  ASSERT_TRUE(beyond.ok());
+  EXPECT_EQ(std::get<WheelMotion>(at.value).speed_rad_s, -2.0e6);
+  EXPECT_NEAR(std::get<WheelMotion>(beyond.value).speed_rad_s, sig::kSpeed.max, kMotionSpeedLsb_RadS);
 }
 
 TEST(CodecTest, EncoderSaturatesAndSendsNanAsZero) {

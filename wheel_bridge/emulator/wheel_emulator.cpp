@@ -141,7 +141,8 @@ void WheelEmulator::Cycle(CanSocket& socket) noexcept {
     const auto wheel = static_cast<std::uint8_t>(k);
     if (n % motion_every_ == 0) {
       SendTelemetry(socket, k,
-                    EncodeWheelMotion(WheelMotion{wheel, w.speed_rad_s(), w.torque_nm()},
+                    EncodeWheelMotion(WheelMotion{wheel, w.speed_rad_s(), w.torque_nm(),
+                                                  s.last_cmd_counter, !s.watchdog_tripped},
                                       s.motion_counter++),
                     t_s);
     }

@@ -64,7 +64,9 @@ bool CheckFrame(const can_frame& frame, const MessageSpec& msg, Decoded<T>& out,
 }
 
 WheelMotion ReadMotion(std::uint64_t word, std::uint8_t wheel) {
-  return WheelMotion{wheel, Get(word, sig::kSpeed), Get(word, sig::kTorque)};
+  return WheelMotion{wheel, Get(word, sig::kSpeed), Get(word, sig::kTorque),
+                     static_cast<std::uint8_t>(ExtractRaw(word, sig::kCmdCounter)),
+                     GetBit(word, sig::kCmdValid)};
 }
 
 WheelHealth ReadHealth(std::uint64_t word, std::uint8_t wheel) {
@@ -130,6 +132,8 @@ can_frame EncodeBridgeHeartbeat(const BridgeHeartbeat& hb, std::uint8_t counter)
 can_frame EncodeWheelMotion(const WheelMotion& m, std::uint8_t counter) noexcept {
   std::uint64_t w = Put(0, sig::kSpeed, m.speed_rad_s);
   w = Put(w, sig::kTorque, m.torque_nm);
+  w = InsertRaw(w, sig::kCmdCounter, m.cmd_counter);  // low 7 bits (InsertRaw masks)
+  w = PutBit(w, sig::kCmdValid, m.cmd_valid);
   return Finish(kWheelMotionMsg, m.wheel, w, counter);
 }
 

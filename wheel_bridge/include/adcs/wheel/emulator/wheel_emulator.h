@@ -3,7 +3,9 @@
 /// Three simulated wheels on one CAN socket, one Cycle() per emulator step: read command
 /// frames (decode + per-id counter check; rejects counted and reported in WheelHealth), run
 /// each wheel's watchdog and physics, send WheelMotion / WheelHealth at their own periods
-/// through the configured fault injection. No allocation, logging or throwing in Cycle().
+/// through the configured fault injection. Each motion frame echoes the counter of the last
+/// command frame the wheel accepted (CmdValid 0 while its watchdog holds it: no command yet or
+/// none within command_timeout_s). No allocation, logging or throwing in Cycle().
 
 #include <array>
 #include <cstdint>

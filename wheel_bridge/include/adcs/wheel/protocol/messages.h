@@ -34,8 +34,13 @@ struct SpeedCommand {
 /// Fast telemetry of one wheel (ids 0x180 + k).
 struct WheelMotion {
   std::uint8_t wheel{0};
-  double speed_rad_s{0.0};  ///< Wheel speed relative to the body [rad/s].
+  double speed_rad_s{0.0};  ///< Wheel speed relative to the body [rad/s], 0.25 rad/s LSB.
   double torque_nm{0.0};    ///< Measured wheel torque ḣ_w [N m].
+  /// Counter (mod 128) of the command frame the wheel is applying; meaningful when cmd_valid.
+  std::uint8_t cmd_counter{0};
+  /// True when the wheel applies command frame cmd_counter; false when it holds (no command
+  /// yet, or its watchdog tripped).
+  bool cmd_valid{false};
 };
 
 /// Status bits of a wheel (WheelHealth byte 3).

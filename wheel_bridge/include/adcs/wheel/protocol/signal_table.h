@@ -11,7 +11,15 @@
 ///           corrupted frame or a frame on the wrong id is seen.
 /// Wheel k (0..2) uses id base_id + k. The bridge sends a torque command (torque-mode profile)
 /// or a speed reference (speed-mode profile) per wheel, and a heartbeat; each wheel answers with
-/// a fast motion frame (speed, measured torque) and a slow health frame.
+/// a fast motion frame (speed, measured torque, and the echo of the command frame it applies)
+/// and a slow health frame.
+///
+/// Command echo (WheelMotion CmdCounter/CmdValid): a wheel reports, in every motion frame, the
+/// low 7 bits of the Counter of the last command frame (TorqueCommand or SpeedCommand of its
+/// own id) it accepted and is applying, CmdValid 1; CmdValid 0 when it applies none (no command
+/// accepted yet, or its own watchdog has zeroed it). The bridge maps the echo back to the
+/// controller command that frame carried (BridgeCore::answers). Unambiguous while the wheel's
+/// watchdog timeout is shorter than 128 command periods.
 
 #include <array>
 #include <cstdint>
@@ -50,8 +58,12 @@ inline constexpr SignalSpec kSpeedFailsafe{"Failsafe", 32, 1, false, 1.0, 0.0, 0
                                            "1: speed held by the bridge watchdog"};
 
 // Wheel motion (fast telemetry).
-inline constexpr SignalSpec kSpeed{"Speed", 0, 32, true, 1e-3, 0.0, -2000000.0, 2000000.0,
+inline constexpr SignalSpec kSpeed{"Speed", 0, 24, true, 0.25, 0.0, -2000000.0, 2000000.0,
                                    "rad/s", "Measured wheel speed relative to the body"};
+inline constexpr SignalSpec kCmdCounter{"CmdCounter", 24, 7, false, 1.0, 0.0, 0.0, 127.0, "",
+                                        "Counter mod 128 of the command frame being applied"};
+inline constexpr SignalSpec kCmdValid{"CmdValid", 31, 1, false, 1.0, 0.0, 0.0, 1.0, "",
+                                      "1: applying command frame CmdCounter; 0: none (holding)"};
 inline constexpr SignalSpec kTorque{"Torque", 32, 16, true, 1e-4, 0.0, -3.0, 3.0, "N.m",
                                     "Measured wheel torque (rate of change of momentum)"};
 
@@ -88,8 +100,8 @@ inline constexpr std::array kTorqueCommandSignals{sig::kTorqueCmd, sig::kTorqueF
                                                   sig::kCounter, sig::kCrc};
 inline constexpr std::array kSpeedCommandSignals{sig::kSpeedRef, sig::kSpeedFailsafe,
                                                  sig::kCounter, sig::kCrc};
-inline constexpr std::array kWheelMotionSignals{sig::kSpeed, sig::kTorque, sig::kCounter,
-                                                sig::kCrc};
+inline constexpr std::array kWheelMotionSignals{sig::kSpeed,  sig::kCmdCounter, sig::kCmdValid,
+                                                sig::kTorque, sig::kCounter,    sig::kCrc};
 inline constexpr std::array kWheelHealthSignals{
     sig::kCurrent,     sig::kTemperature,     sig::kEnabled,     sig::kTorqueLimited,
     sig::kWatchdogTripped, sig::kStuck,       sig::kOverTemperature, sig::kSpeedMode,
