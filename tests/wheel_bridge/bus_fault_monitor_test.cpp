@@ -51,6 +51,38 @@ TEST(BusFaultMonitorTest, ErrorPassiveAndBackToActive) {
   EXPECT_EQ(m.counters().recoveries, 0U);
 }
 
+TEST(BusFaultMonitorTest, WarningThenPassiveThenWarningThenActive) {
+  // GIVEN an active bus WHEN the controller reports RX warning (error counter >= 96)
+  BusFaultMonitor m;
+  m.OnErrorFrame(ErrorFrame(CAN_ERR_CRTL, CAN_ERR_CRTL_RX_WARNING));
+  // THEN error warning, counted once
+  EXPECT_EQ(m.state(), BusState::kErrorWarning);
+  EXPECT_EQ(m.counters().error_warning, 1U);
+  EXPECT_STREQ(ToString(m.state()), "error_warning");
+  // WHEN TX passive THEN passive; WHEN the counters fall back to warning THEN warning again
+  m.OnErrorFrame(ErrorFrame(CAN_ERR_CRTL, CAN_ERR_CRTL_TX_PASSIVE | CAN_ERR_CRTL_RX_WARNING));
+  EXPECT_EQ(m.state(), BusState::kErrorPassive);
+  m.OnErrorFrame(ErrorFrame(CAN_ERR_CRTL, CAN_ERR_CRTL_TX_WARNING));
+  EXPECT_EQ(m.state(), BusState::kErrorWarning);
+  EXPECT_EQ(m.counters().error_warning, 2U);
+  EXPECT_EQ(m.counters().error_passive, 1U);
+  // WHEN error active is reported THEN active; not a recovery (never bus-off or down)
+  m.OnErrorFrame(ErrorFrame(CAN_ERR_CRTL, CAN_ERR_CRTL_ACTIVE));
+  EXPECT_EQ(m.state(), BusState::kActive);
+  EXPECT_EQ(m.counters().recoveries, 0U);
+  EXPECT_EQ(m.counters().error_frames, 4U);
+}
+
+TEST(BusFaultMonitorTest, WarningDoesNotLeaveBusOff) {
+  // GIVEN bus-off WHEN a warning error frame arrives THEN still bus-off (only a restart or
+  // traffic ends it)
+  BusFaultMonitor m;
+  m.OnErrorFrame(ErrorFrame(CAN_ERR_BUSOFF));
+  m.OnErrorFrame(ErrorFrame(CAN_ERR_CRTL, CAN_ERR_CRTL_TX_WARNING));
+  EXPECT_EQ(m.state(), BusState::kBusOff);
+  EXPECT_EQ(m.counters().error_warning, 0U);
+}
+
 TEST(BusFaultMonitorTest, InterfaceDownAndQueueFull) {
   // GIVEN writes WHEN the queue is full THEN counted, state unchanged; WHEN down THEN kDown;
   // WHEN a write succeeds again THEN recovered
@@ -62,6 +94,10 @@ TEST(BusFaultMonitorTest, InterfaceDownAndQueueFull) {
   m.OnReceive(ReceiveStatus::kDown);
   EXPECT_EQ(m.state(), BusState::kDown);
   EXPECT_EQ(m.counters().down, 1U);
+  EXPECT_EQ(m.counters().tx_down, 1U);
+  m.OnSend(SendStatus::kError);
+  EXPECT_EQ(m.counters().tx_failed, 1U);
+  EXPECT_EQ(m.counters().dropped_on_write(), 3U);  // queue full + down + other
   m.OnSend(SendStatus::kSent);
   EXPECT_EQ(m.state(), BusState::kActive);
   EXPECT_EQ(m.counters().recoveries, 1U);

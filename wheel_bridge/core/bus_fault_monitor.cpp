@@ -7,6 +7,7 @@ namespace adcs::wheel {
 const char* ToString(BusState state) {
   switch (state) {
     case BusState::kActive: return "active";
+    case BusState::kErrorWarning: return "error_warning";
     case BusState::kErrorPassive: return "error_passive";
     case BusState::kBusOff: return "bus_off";
     case BusState::kDown: return "down";
@@ -18,6 +19,7 @@ void BusFaultMonitor::Enter(BusState next) noexcept {
   if (next == state_) return;
   if (next == BusState::kBusOff) ++counters_.bus_off;
   if (next == BusState::kDown) ++counters_.down;
+  if (next == BusState::kErrorWarning) ++counters_.error_warning;
   if (next == BusState::kErrorPassive) ++counters_.error_passive;
   if (next == BusState::kActive && (state_ == BusState::kBusOff || state_ == BusState::kDown)) {
     ++counters_.recoveries;
@@ -43,10 +45,15 @@ void BusFaultMonitor::OnErrorFrame(const can_frame& frame) noexcept {
   }
   if ((err & CAN_ERR_CRTL) != 0 && frame.len >= 2) {
     const std::uint8_t ctrl = frame.data[1];
-    if ((ctrl & (CAN_ERR_CRTL_RX_PASSIVE | CAN_ERR_CRTL_TX_PASSIVE)) != 0 &&
-        state_ == BusState::kActive) {
+    // Only the fault-confinement states move here: bus-off and down leave by their own events.
+    const bool confinement = state_ == BusState::kActive || state_ == BusState::kErrorWarning ||
+                             state_ == BusState::kErrorPassive;
+    if (!confinement) return;
+    if ((ctrl & (CAN_ERR_CRTL_RX_PASSIVE | CAN_ERR_CRTL_TX_PASSIVE)) != 0) {
       Enter(BusState::kErrorPassive);
-    } else if (ctrl == CAN_ERR_CRTL_ACTIVE && state_ == BusState::kErrorPassive) {
+    } else if ((ctrl & (CAN_ERR_CRTL_RX_WARNING | CAN_ERR_CRTL_TX_WARNING)) != 0) {
+      Enter(BusState::kErrorWarning);
+    } else if (ctrl == CAN_ERR_CRTL_ACTIVE) {
       Enter(BusState::kActive);
     }
   }
@@ -58,7 +65,10 @@ void BusFaultMonitor::OnSend(SendStatus status) noexcept {
       if (state_ == BusState::kDown) Enter(BusState::kActive);
       break;
     case SendStatus::kQueueFull: ++counters_.tx_queue_full; break;
-    case SendStatus::kDown: Enter(BusState::kDown); break;
+    case SendStatus::kDown:
+      ++counters_.tx_down;
+      Enter(BusState::kDown);
+      break;
     case SendStatus::kError: ++counters_.tx_failed; break;
   }
 }
