@@ -9,7 +9,7 @@ target_compile_definitions(wheel_protocol_test PRIVATE
 
 adcs_add_gtest(wheel_bridge_core_test LABEL unit
   SOURCES command_watchdog_test.cpp bus_fault_monitor_test.cpp telemetry_receiver_test.cpp
-          bridge_core_test.cpp wheel_profile_test.cpp
+          bridge_core_test.cpp bridge_answers_test.cpp wheel_profile_test.cpp
   LIBS adcs_wheel_bridge_core)
 target_compile_definitions(wheel_bridge_core_test PRIVATE ADCS_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
 

@@ -3,9 +3,36 @@
 #include <algorithm>
 #include <cmath>
 
+#include <time.h>
+
+#include <variant>
+
 #include "adcs/wheel/protocol/codec.h"
 
 namespace adcs::wheel {
+namespace {
+
+std::int64_t MonotonicNowNs() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+// The echo slot of a command frame and whether it carries a command (not fail-safe / held).
+struct SentFrame {
+  std::size_t slot{0};
+  bool carries_command{false};
+};
+
+SentFrame Inspect(const can_frame& frame) noexcept {
+  const Decoded<Command> d = DecodeCommand(frame);
+  SentFrame out{static_cast<std::size_t>(d.counter) % kEchoWindow, false};
+  if (const auto* t = std::get_if<TorqueCommand>(&d.value)) out.carries_command = d.ok() && !t->failsafe;
+  if (const auto* v = std::get_if<SpeedCommand>(&d.value)) out.carries_command = d.ok() && !v->failsafe;
+  return out;
+}
+
+}  // namespace
 
 BridgeCore::BridgeCore(const BridgeCoreConfig& config, const WheelProfile& profile,
                        std::int64_t start_ns)
@@ -29,6 +56,7 @@ CommandVerdict BridgeCore::OnCommand(const TorqueCommandSet& command, std::int64
   }
   last_command_ = command;
   have_command_ = true;
+  command_first_tx_ns_ = 0;
   watchdog_.Feed(now_ns);
   ++counters_.commands_accepted;
   return CommandVerdict::kAccepted;
@@ -40,7 +68,16 @@ CycleFrames BridgeCore::Cycle(std::int64_t now_ns) noexcept {
   failsafe_ = watchdog_.Expired(now_ns);
   CycleFrames out{};
   const auto wheels = encoder_.Encode(last_command_.torque_cmd_nm, failsafe_, receiver_.telemetry());
-  for (const can_frame& f : wheels) out.frames[static_cast<std::size_t>(out.count++)] = f;
+  const CommandStamp stamp{last_command_.source_seq, last_command_.stamp_mono_ns,
+                           last_command_.stamp_real_ns};
+  for (std::size_t k = 0; k < wheels.size(); ++k) {
+    const SentFrame sent = Inspect(wheels[k]);
+    cycle_slot_[k] = sent.slot;
+    cycle_carries_[k] = sent.carries_command;
+    sent_[k][sent.slot] =
+        sent.carries_command ? FrameOrigin{stamp, command_first_tx_ns_} : FrameOrigin{};
+    out.frames[static_cast<std::size_t>(out.count++)] = wheels[k];
+  }
   if (now_ns >= next_heartbeat_ns_) {
     BridgeHeartbeat hb{};
     hb.state = failsafe_ ? BridgeState::kFailsafe : BridgeState::kRunning;
@@ -60,11 +97,36 @@ void BridgeCore::OnReceive(ReceiveStatus status, const ReceivedFrame& rx, std::i
     bus_.OnErrorFrame(rx.frame);
   } else if (status == ReceiveStatus::kFrame) {
     bus_.OnValidFrame();
-    receiver_.OnFrame(rx, now_ns);
+    if (receiver_.OnFrame(rx, now_ns) != FrameStatus::kOk) return;
+    std::uint8_t k = 0;
+    if (FindMessage(rx.frame.can_id, &k) != &kWheelMotionMsg) return;
+    const WheelReading& w = receiver_.telemetry().wheels[k];
+    applied_[k] = w.cmd_echo_valid ? sent_[k][w.cmd_echo % kEchoWindow] : FrameOrigin{};
   }
 }
 
 void BridgeCore::OnSend(SendStatus status) noexcept { bus_.OnSend(status); }
+
+void BridgeCore::OnFramesWritten(std::int64_t tx_mono_ns) noexcept {
+  if (!have_command_ || failsafe_ || command_first_tx_ns_ != 0) return;
+  command_first_tx_ns_ = tx_mono_ns;
+  for (std::size_t k = 0; k < cycle_slot_.size(); ++k) {
+    if (cycle_carries_[k]) sent_[k][cycle_slot_[k]].first_tx_mono_ns = tx_mono_ns;
+  }
+}
+
+FrameOrigin BridgeCore::answers() const noexcept {
+  FrameOrigin oldest{};
+  bool any = false;
+  for (std::size_t k = 0; k < applied_.size(); ++k) {
+    if (!receiver_.telemetry().wheels[k].fresh) continue;
+    const FrameOrigin& a = applied_[k];
+    if (a.first_tx_mono_ns == 0) return FrameOrigin{};  // this wheel applies no command
+    if (!any || a.command.mono_ns < oldest.command.mono_ns) oldest = a;
+    any = true;
+  }
+  return oldest;
+}
 
 void BridgeCore::RunCycle(CanSocket& socket, std::int64_t now_ns) noexcept {
   ReceivedFrame rx{};
@@ -76,9 +138,13 @@ void BridgeCore::RunCycle(CanSocket& socket, std::int64_t now_ns) noexcept {
   }
   if (n == config_.max_rx_frames_per_cycle) ++counters_.rx_drain_limited;
   const CycleFrames frames = Cycle(now_ns);
+  bool wheel_frame_written = false;
   for (int i = 0; i < frames.count; ++i) {
-    OnSend(socket.Send(frames.frames[static_cast<std::size_t>(i)]));
+    const SendStatus s = socket.Send(frames.frames[static_cast<std::size_t>(i)]);
+    OnSend(s);
+    if (i < kWheelCount && s == SendStatus::kSent) wheel_frame_written = true;
   }
+  if (wheel_frame_written) OnFramesWritten(MonotonicNowNs());
 }
 
 BridgeStatus BridgeCore::status() const noexcept {

@@ -28,6 +28,8 @@ FrameStatus TelemetryReceiver::OnFrame(const ReceivedFrame& rx, std::int64_t now
     w.speed_rad_s = m->speed_rad_s;
     w.momentum_nms = rotor_inertia_kgm2_ * m->speed_rad_s;  // h = I_w ω (inverse of WheelSpeed)
     w.torque_nm = m->torque_nm;
+    w.cmd_echo = m->cmd_counter;
+    w.cmd_echo_valid = m->cmd_valid;
     w.motion_kernel_stamp_ns = rx.kernel_stamp_ns;
     w.fresh = true;
     ++w.motion_frames;

@@ -9,6 +9,12 @@
 /// plus one period of the last valid command), the heartbeat says kFailsafe, and normal
 /// frames resume with the first valid command. Rejected commands and frames are counted.
 /// Nothing here allocates, locks, logs or throws after construction.
+///
+/// Which command the telemetry answers (exact, from the protocol's command echo, see
+/// signal_table.h): every command frame sent is remembered per wheel by its counter mod 128,
+/// with the controller command it carried (none for a fail-safe or held frame) and the time the
+/// bridge first wrote frames carrying that command. A wheel's motion frame echoes the counter
+/// of the command frame it applies; that maps back to the command (applied(k)).
 
 #include <array>
 #include <cstdint>
@@ -47,6 +53,17 @@ struct BridgeStatus {
   BusFaultCounters bus{};
 };
 
+/// What a command frame carried: the controller command and CLOCK_MONOTONIC right after the
+/// bridge first wrote frames carrying that command [ns]. first_tx_mono_ns 0 means none: a
+/// fail-safe or held frame (no command), or not written yet.
+struct FrameOrigin {
+  CommandStamp command{};
+  std::int64_t first_tx_mono_ns{0};
+};
+
+/// Command frames remembered per wheel: the range of the echo (CmdCounter, 7 bits).
+inline constexpr std::size_t kEchoWindow = 128;
+
 /// The frames one cycle sends: one per wheel, plus the heartbeat when due.
 struct CycleFrames {
   std::array<can_frame, kWheelCount + 1> frames{};
@@ -66,12 +83,22 @@ class BridgeCore {
   void OnReceive(ReceiveStatus status, const ReceivedFrame& rx, std::int64_t now_ns) noexcept;
   /// The result of sending one frame.
   void OnSend(SendStatus status) noexcept;
+  /// This cycle's wheel frames were written (at least one queued) at tx_mono_ns
+  /// (CLOCK_MONOTONIC [ns]): the first write of a new command is remembered.
+  void OnFramesWritten(std::int64_t tx_mono_ns) noexcept;
 
   /// One whole cycle on a socket: drain received frames (bounded), then send this cycle's
   /// frames. A frame the kernel cannot queue is dropped and counted, never retried.
   void RunCycle(CanSocket& socket, std::int64_t now_ns) noexcept;
 
   const WheelTelemetrySet& telemetry() const noexcept { return receiver_.telemetry(); }
+  /// What wheel k (0..2) applied when it sent its last motion frame: the origin of the command
+  /// frame it echoed; none (first_tx_mono_ns 0) when it echoed none, or before any motion frame.
+  const FrameOrigin& applied(std::size_t k) const noexcept { return applied_[k]; }
+  /// The command the wheels are applying: of the fresh wheels' applied commands the oldest
+  /// (smallest command mono_ns); none (first_tx_mono_ns 0) when a fresh wheel applies none or
+  /// no wheel is fresh.
+  FrameOrigin answers() const noexcept;
   BridgeStatus status() const noexcept;
   const CommandEncoder& encoder() const noexcept { return encoder_; }
   const WheelProfile& profile() const noexcept { return profile_; }
@@ -85,6 +112,11 @@ class BridgeCore {
   CommandEncoder encoder_;
   TelemetryReceiver receiver_;
   BusFaultMonitor bus_;
+  std::array<std::array<FrameOrigin, kEchoWindow>, kWheelCount> sent_{};
+  std::array<std::size_t, kWheelCount> cycle_slot_{};  ///< sent_ slot of this cycle's frame.
+  std::array<bool, kWheelCount> cycle_carries_{};      ///< This cycle's frame carries a command.
+  std::array<FrameOrigin, kWheelCount> applied_{};
+  std::int64_t command_first_tx_ns_{0};                ///< Of last_command_; 0 = not yet.
   TorqueCommandSet last_command_{};
   bool have_command_{false};
   bool failsafe_{true};

@@ -22,6 +22,10 @@ struct WheelReading {
   double temperature_degc{std::numeric_limits<double>::quiet_NaN()}; ///< [°C]; NaN until known.
   WheelStatusBits status{};                 ///< From the last WheelHealth frame.
   std::uint8_t last_cmd_counter{0};         ///< Wheel's echo of the last command it accepted.
+  /// From the last motion frame: the counter (mod 128) of the command frame the wheel applies,
+  /// valid when cmd_echo_valid (false: the wheel holds, applying no command).
+  std::uint8_t cmd_echo{0};
+  bool cmd_echo_valid{false};
   std::uint8_t wheel_rx_errors{0};          ///< Command frames the wheel rejected.
   /// True while WheelMotion frames arrive within the telemetry timeout.
   bool fresh{false};
