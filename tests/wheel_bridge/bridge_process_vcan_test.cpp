@@ -12,6 +12,7 @@
 #include <memory>
 #include <mutex>
 #include <thread>
+#include <vector>
 
 #include "adcs/dds/endpoints.h"
 #include "adcs/dds/qos_file.h"
@@ -46,6 +47,7 @@ class FakeController {
         [this](const adcs::msg::WheelTelemetry& s, const dds::fdds::SampleInfo&, std::int64_t) {
           const std::lock_guard<std::mutex> lock(mutex_);
           latest_ = s;
+          if (record_) recorded_.push_back(s);
           samples_.fetch_add(1);
         });
     command_.satellite_id(idl::kDefaultSatelliteId);
@@ -59,6 +61,10 @@ class FakeController {
       command_.stamp().real_ns(rt::RealNowNs());
       command_.wheel_torque_cmd_nm({torque_nm, -torque_nm, 0.0});
       writer_->Write(command_);
+      {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        sent_.push_back(command_.stamp());
+      }
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
   }
@@ -67,6 +73,31 @@ class FakeController {
     return latest_;
   }
   std::uint64_t samples() const { return samples_.load(); }
+  // Keeps every telemetry sample from now on.
+  void Record() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    record_ = true;
+  }
+  std::vector<adcs::msg::WheelTelemetry> Recorded() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return recorded_;
+  }
+  // The stamps of the commands sent so far (seq k at index k - 1).
+  std::vector<adcs::msg::SourceStamp> Sent() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return sent_;
+  }
+  // Polls the newest telemetry until `done` holds (at most `limit`); returns the last one seen.
+  template <typename Done>
+  adcs::msg::WheelTelemetry WaitFor(Done done, std::chrono::milliseconds limit = std::chrono::seconds(20)) {
+    const auto end = std::chrono::steady_clock::now() + limit;
+    adcs::msg::WheelTelemetry t = Latest();
+    while (!done(t) && std::chrono::steady_clock::now() < end) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      t = Latest();
+    }
+    return t;
+  }
 
  private:
   std::unique_ptr<dds::Participant> participant_;
@@ -75,6 +106,9 @@ class FakeController {
   adcs::msg::WheelTorqueCommand command_;
   std::mutex mutex_;
   adcs::msg::WheelTelemetry latest_;
+  bool record_{false};
+  std::vector<adcs::msg::WheelTelemetry> recorded_;
+  std::vector<adcs::msg::SourceStamp> sent_;
   std::atomic<std::uint64_t> samples_{0};
 };
 
@@ -191,6 +225,102 @@ TEST(WheelBridgeProcessTest, FullChainFollowsCommandsAndWatchdogZeroesWhenContro
   EXPECT_GT(j["latency_ns"]["command_to_frame"]["count"].get<int>(), 0);
   EXPECT_GT(j["latency_ns"]["frame_to_sample"]["count"].get<int>(), 0);
   EXPECT_EQ(emulator.Stop(SIGTERM), 0);
+}
+
+TEST(WheelBridgeProcessTest, TelemetryAnswersTheCommandTheWheelsApply) {
+  // GIVEN wheel_emulator and wheel_bridge on vcan0 and a controller publishing on DDS
+  FakeController controller;
+  const std::string emulator_log = test::TempPath(".log");
+  test::Child emulator({ADCS_WHEEL_EMULATOR, "--config", ADCS_DEPLOY_DIR "/wheels/emulator.yaml",
+                        "--priority", "0"},
+                       emulator_log);
+  const std::string log = test::TempPath(".log");
+  auto bridge = StartBridge(test::TempPath(".json"), log, 200);
+  ASSERT_TRUE(controller.WaitForBridge()) << Slurp(log);
+  // WHEN the controller sends commands at 100 Hz until telemetry answers command 50 or later
+  // (at most 20 s: user-mode Linux runs slower than the wall clock)
+  controller.Record();
+  for (int i = 0; i < 2000 && controller.Latest().answers().seq() < 50; ++i) controller.Command(0.3, 1);
+  const std::vector<adcs::msg::SourceStamp> sent = controller.Sent();
+  const std::vector<adcs::msg::WheelTelemetry> recorded = controller.Recorded();
+  // THEN telemetry answered commands, each with exactly the stamp that command was sent with,
+  // its frames written after the command was made and before the telemetry was
+  std::size_t answering = 0;
+  for (const auto& t : recorded) {
+    const std::uint64_t seq = t.answers().seq();
+    if (seq == 0) continue;
+    ++answering;
+    ASSERT_LE(seq, sent.size());
+    const adcs::msg::SourceStamp& c = sent[seq - 1];
+    ASSERT_EQ(c.seq(), seq);
+    EXPECT_EQ(t.answers().mono_ns(), c.mono_ns()) << seq;
+    EXPECT_EQ(t.answers().real_ns(), c.real_ns()) << seq;
+    EXPECT_GT(t.command_frame_tx_mono_ns(), c.mono_ns()) << seq;
+    EXPECT_LT(t.command_frame_tx_mono_ns(), t.stamp().mono_ns()) << seq;
+    // each wheel applies this command or a newer one (the sample answers the oldest)
+    for (const auto& w : t.wheels()) EXPECT_GE(w.answers_seq(), seq);
+    EXPECT_EQ(t.bus_state(), adcs::msg::BUS_STATE_ERROR_ACTIVE);
+  }
+  EXPECT_GT(answering, 10U) << recorded.size() << " samples";
+  EXPECT_GE(controller.Latest().answers().seq(), 50U);
+  // WHEN the controller stops THEN, once the bridge is in fail safe, telemetry answers nothing
+  const auto off = controller.WaitFor([](const adcs::msg::WheelTelemetry& t) {
+    return t.answers().seq() == 0 && (t.wheels()[0].status() & adcs::msg::WHEEL_STATUS_SAFE) != 0;
+  });
+  EXPECT_EQ(off.answers().seq(), 0U);
+  EXPECT_EQ(off.command_frame_tx_mono_ns(), 0);
+  ASSERT_EQ(bridge->Stop(SIGTERM), 0) << Slurp(log);
+  EXPECT_EQ(emulator.Stop(SIGTERM), 0);
+}
+
+TEST(WheelBridgeProcessTest, BusStateAndCountersAppearOnTheTelemetryTopic) {
+  // GIVEN the wheel_bridge process (no wheels on the bus) and a telemetry reader
+  FakeController controller;
+  const std::string log = test::TempPath(".log");
+  auto bridge = StartBridge(test::TempPath(".json"), log, 10000);
+  ASSERT_TRUE(controller.WaitForBridge()) << Slurp(log);
+  const auto state_is = [](std::uint32_t state) {
+    return [state](const adcs::msg::WheelTelemetry& t) { return t.bus_state() == state; };
+  };
+  EXPECT_EQ(controller.WaitFor(state_is(adcs::msg::BUS_STATE_ERROR_ACTIVE)).bus_state(),
+            adcs::msg::BUS_STATE_ERROR_ACTIVE);
+  // WHEN the controller reports RX warning (CAN_ERR_CRTL, data[1] CAN_ERR_CRTL_RX_WARNING)
+  ASSERT_EQ(test::Run({"cansend", test::kVcan, "20000004#0004000000000000"}), 0);
+  // THEN the topic shows error warning
+  EXPECT_EQ(controller.WaitFor(state_is(adcs::msg::BUS_STATE_ERROR_WARNING)).bus_state(),
+            adcs::msg::BUS_STATE_ERROR_WARNING);
+  // WHEN a bus-off error frame arrives THEN bus off, one episode, two error frames so far
+  ASSERT_EQ(test::Run({"cansend", test::kVcan, "20000040#0000000000000000"}), 0);
+  const auto off = controller.WaitFor(state_is(adcs::msg::BUS_STATE_BUS_OFF));
+  EXPECT_EQ(off.bus_state(), adcs::msg::BUS_STATE_BUS_OFF);
+  EXPECT_EQ(off.bus_off_episodes(), 1U);
+  EXPECT_EQ(off.bus_error_frames(), 2U);
+  EXPECT_NE(off.wheels()[0].faults() & adcs::msg::WHEEL_FAULT_TIMEOUT, 0U);
+  // WHEN the controller restarts (CAN_ERR_RESTARTED) THEN error active again
+  ASSERT_EQ(test::Run({"cansend", test::kVcan, "20000100#0000000000000000"}), 0);
+  const auto back = controller.WaitFor(state_is(adcs::msg::BUS_STATE_ERROR_ACTIVE));
+  EXPECT_EQ(back.bus_state(), adcs::msg::BUS_STATE_ERROR_ACTIVE);
+  EXPECT_EQ(back.bus_error_frames(), 3U);
+  // WHEN vcan0 goes down (the closest vcan has to losing the bus) THEN the topic shows down and
+  // the frames the bridge could not write
+  ASSERT_EQ(test::Run({"ip", "link", "set", test::kVcan, "down"}), 0);
+  const auto down = controller.WaitFor([](const adcs::msg::WheelTelemetry& t) {
+    return t.bus_state() == adcs::msg::BUS_STATE_DOWN && t.frames_dropped_on_write() > 0;
+  });
+  ASSERT_EQ(test::Run({"ip", "link", "set", test::kVcan, "up"}), 0);
+  EXPECT_EQ(down.bus_state(), adcs::msg::BUS_STATE_DOWN);
+  EXPECT_GT(down.frames_dropped_on_write(), 0U);
+  // WHEN it is up again THEN error active, still one bus-off episode; a bad frame is counted
+  can_frame bad_crc = EncodeWheelMotion(WheelMotion{1, 1.0, 0.0}, 0);
+  bad_crc.data[7] ^= 0xFF;
+  ASSERT_EQ(test::CanSend(bad_crc), 0);
+  const auto up = controller.WaitFor([](const adcs::msg::WheelTelemetry& t) {
+    return t.bus_state() == adcs::msg::BUS_STATE_ERROR_ACTIVE && t.frames_rejected() > 0;
+  });
+  EXPECT_EQ(up.bus_state(), adcs::msg::BUS_STATE_ERROR_ACTIVE);
+  EXPECT_EQ(up.bus_off_episodes(), 1U);
+  EXPECT_EQ(up.frames_rejected(), 1U);
+  ASSERT_EQ(bridge->Stop(SIGTERM), 0) << Slurp(log);
 }
 
 }  // namespace

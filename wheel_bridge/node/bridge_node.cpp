@@ -70,7 +70,9 @@ bool BridgeNode::Cycle(std::int64_t now_ns) noexcept {
     if (const auto c = commands_->latest().Load()) {
       // The DDS gate already checked the seq per writer; the slot's store count is the
       // bridge's own strictly increasing sequence (a restarted controller starts at 1 again).
-      core_->OnCommand(TorqueCommandSet{c->wheel_torque_cmd_nm, c->source_mono_ns, stores}, now_ns);
+      core_->OnCommand(TorqueCommandSet{c->wheel_torque_cmd_nm, c->source_mono_ns, stores, c->seq,
+                                        c->source_real_ns},
+                       now_ns);
       command_rx_ns = c->rx_mono_ns;
     }
     command_stores_seen_ = stores;
@@ -111,8 +113,7 @@ void BridgeNode::PublishMirror() noexcept {
   for (const WheelReading& w : t.wheels) timeouts += w.timeouts;
   mirror_.bus_state.store(static_cast<int>(s.bus_state), std::memory_order_relaxed);
   mirror_.error_frames.store(s.bus.error_frames, std::memory_order_relaxed);
-  mirror_.tx_dropped.store(s.bus.tx_queue_full + s.bus.tx_failed + socket_->counters().tx_down,
-                           std::memory_order_relaxed);
+  mirror_.tx_dropped.store(s.bus.dropped_on_write(), std::memory_order_relaxed);
   mirror_.wheel_timeouts.store(timeouts, std::memory_order_relaxed);
   failsafe_.store(s.failsafe, std::memory_order_relaxed);
 }
@@ -198,7 +199,7 @@ void BridgeNode::Run() {
                "{} rejected frames, bus {} ({} error frames, {} bus-off, {} recoveries, "
                "{} tx dropped)", s.cycles, s.commands_accepted, s.watchdog_trips,
                core_->telemetry().rejected_total(), ToString(s.bus_state), s.bus.error_frames,
-               s.bus.bus_off, s.bus.recoveries, s.bus.tx_queue_full + socket_->counters().tx_down);
+               s.bus.bus_off, s.bus.recoveries, s.bus.dropped_on_write());
   if (!options_.stats_file.empty()) {
     std::ofstream out(options_.stats_file);
     out << Stats().dump(2) << "\n";
@@ -236,7 +237,8 @@ nlohmann::json BridgeNode::Stats() const {
   const CanSocketCounters& c = socket_->counters();
   j["bus"] = {{"state", ToString(s.bus_state)}, {"error_frames", s.bus.error_frames},
               {"bus_off", s.bus.bus_off}, {"down", s.bus.down},
-              {"error_passive", s.bus.error_passive}, {"bus_errors", s.bus.bus_errors},
+              {"error_warning", s.bus.error_warning}, {"error_passive", s.bus.error_passive},
+              {"bus_errors", s.bus.bus_errors}, {"dropped_on_write", s.bus.dropped_on_write()},
               {"restarts", s.bus.restarts}, {"recoveries", s.bus.recoveries},
               {"tx_sent", c.sent}, {"tx_queue_full", c.tx_queue_full}, {"tx_down", c.tx_down},
               {"tx_errors", c.tx_errors}, {"rx_frames", c.received}};

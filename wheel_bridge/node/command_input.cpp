@@ -20,6 +20,7 @@ CommandInput::CommandInput(dds::Participant& participant, const std::string& rea
                 ReceivedTorqueCommand c{};
                 c.seq = s.stamp().seq();
                 c.source_mono_ns = s.stamp().mono_ns();
+                c.source_real_ns = s.stamp().real_ns();
                 c.rx_mono_ns = rx_ns;
                 c.wheel_torque_cmd_nm = s.wheel_torque_cmd_nm();
                 c.safe_mode = s.safe_mode();

@@ -18,6 +18,7 @@ namespace adcs::wheel {
 struct ReceivedTorqueCommand {
   std::uint64_t seq{0};
   std::int64_t source_mono_ns{0};
+  std::int64_t source_real_ns{0};
   /// CLOCK_MONOTONIC here when it was accepted [ns].
   std::int64_t rx_mono_ns{0};
   std::array<double, 3> wheel_torque_cmd_nm{};

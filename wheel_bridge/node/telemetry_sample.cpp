@@ -5,6 +5,17 @@
 
 namespace adcs::wheel {
 
+std::uint32_t ToBusStateConst(BusState state) noexcept {
+  switch (state) {
+    case BusState::kActive: return adcs::msg::BUS_STATE_ERROR_ACTIVE;
+    case BusState::kErrorWarning: return adcs::msg::BUS_STATE_ERROR_WARNING;
+    case BusState::kErrorPassive: return adcs::msg::BUS_STATE_ERROR_PASSIVE;
+    case BusState::kBusOff: return adcs::msg::BUS_STATE_BUS_OFF;
+    case BusState::kDown: return adcs::msg::BUS_STATE_DOWN;
+  }
+  return adcs::msg::BUS_STATE_NONE;
+}
+
 std::uint64_t FillTelemetrySample(const BridgeCore& core, std::uint64_t rejected_before,
                                   adcs::msg::WheelTelemetry& sample) noexcept {
   const WheelTelemetrySet& t = core.telemetry();
@@ -33,7 +44,19 @@ std::uint64_t FillTelemetrySample(const BridgeCore& core, std::uint64_t rejected
     s.commands_rx(status.commands_accepted);
     s.telemetry_tx(w.motion_frames + w.health_frames);
     s.errors(w.lost_frames + w.wheel_rx_errors + rejected + status.bus.error_frames);
+    const FrameOrigin& applied = core.applied(k);
+    s.answers_seq(w.fresh && applied.first_tx_mono_ns != 0 ? applied.command.seq : 0);
   }
+  const FrameOrigin answers = core.answers();
+  sample.answers().seq(answers.first_tx_mono_ns != 0 ? answers.command.seq : 0);
+  sample.answers().mono_ns(answers.first_tx_mono_ns != 0 ? answers.command.mono_ns : 0);
+  sample.answers().real_ns(answers.first_tx_mono_ns != 0 ? answers.command.real_ns : 0);
+  sample.command_frame_tx_mono_ns(answers.first_tx_mono_ns);
+  sample.bus_state(ToBusStateConst(status.bus_state));
+  sample.bus_error_frames(status.bus.error_frames);
+  sample.bus_off_episodes(status.bus.bus_off);
+  sample.frames_dropped_on_write(status.bus.dropped_on_write());
+  sample.frames_rejected(rejected);
   return rejected;
 }
 

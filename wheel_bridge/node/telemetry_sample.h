@@ -12,6 +12,12 @@
 ///   commands_rx: commands the bridge accepted; telemetry_tx: frames accepted from the wheel;
 ///   errors: the wheel's lost frames + its rejected commands + all rejected frames + bus
 ///           error frames.
+///   answers_seq: seq of the command the wheel applies (its echo, BridgeCore::applied), 0 when
+///           none or not fresh.
+/// Whole sample:
+///   answers, command_frame_tx_mono_ns: BridgeCore::answers() (zero when it answers nothing);
+///   bus_state: BUS_STATE_* of the bridge's BusState; bus_error_frames, bus_off_episodes,
+///           frames_dropped_on_write, frames_rejected: the bridge's totals.
 /// sim_time_s is NaN: a wheel on the bus has no plant clock.
 
 #include <cstdint>
@@ -20,6 +26,9 @@
 #include "adcs/wheel/core/bridge_core.h"
 
 namespace adcs::wheel {
+
+/// The BUS_STATE_* constant (idl/wheel_telemetry.idl) of a bus state.
+std::uint32_t ToBusStateConst(BusState state) noexcept;
 
 /// Fills `sample` (stamp and satellite are set by the caller). `rejected_before` is the
 /// rejected-frame total at the previous sample; returns the total now.
