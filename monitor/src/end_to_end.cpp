@@ -7,6 +7,8 @@ void EndToEnd::ObserveAttitude(const SampleEvent& attitude) noexcept {
 }
 
 void EndToEnd::ObserveCommand(const SampleEvent& command) noexcept {
+  commands_[command.seq % kCommandWindow] =
+      CommandRecord{command.seq, command.src_mono_ns, command.answers_seq, command.answers_mono_ns};
   if (command.safe_mode) ++safe_mode_;
   if (command.answers_seq == 0) {
     ++unanswered_;
@@ -19,19 +21,39 @@ void EndToEnd::ObserveCommand(const SampleEvent& command) noexcept {
   if (newest_attitude_seq_ >= command.answers_seq) {
     answer_lag_.Record(static_cast<std::int64_t>(newest_attitude_seq_ - command.answers_seq));
   }
-  last_command_mono_ns_ = command.src_mono_ns;
-  last_command_answers_mono_ns_ = command.answers_mono_ns;
 }
 
 void EndToEnd::ObserveTelemetry(const SampleEvent& telemetry) noexcept {
-  const bool took_new_command =
-      have_telemetry_ && telemetry.wheel_commands_rx > last_wheel_commands_rx_;
-  have_telemetry_ = true;
-  last_wheel_commands_rx_ = telemetry.wheel_commands_rx;
-  if (!took_new_command || last_command_mono_ns_ == 0) return;
-  if (telemetry.src_mono_ns < last_command_mono_ns_) return;  // made before that command
-  command_to_telemetry_.Record(telemetry.src_mono_ns - last_command_mono_ns_);
-  sensor_to_telemetry_.Record(telemetry.src_mono_ns - last_command_answers_mono_ns_);
+  if (telemetry.answers_seq == 0) {
+    ++telemetry_nothing_;
+    return;
+  }
+  const bool same = telemetry.answers_seq == answered_seq_ &&
+                    telemetry.answers_mono_ns == answered_mono_ns_;
+  if (same) return;  // the hops of this command were recorded from its first answer
+  if (answered_seq_ != 0 && telemetry.answers_mono_ns < answered_mono_ns_) {
+    ++telemetry_older_;
+    return;
+  }
+  // Commands of the same writer between the previous answered one and this one were overtaken
+  // (a restarted controller starts again at seq 1: no gap to count).
+  if (answered_seq_ != 0 && telemetry.answers_seq > answered_seq_) {
+    overtaken_ += telemetry.answers_seq - answered_seq_ - 1;
+  }
+  answered_seq_ = telemetry.answers_seq;
+  answered_mono_ns_ = telemetry.answers_mono_ns;
+
+  command_to_telemetry_.Record(telemetry.src_mono_ns - telemetry.answers_mono_ns);
+  if (telemetry.command_frame_tx_mono_ns != 0) {
+    command_to_frame_.Record(telemetry.command_frame_tx_mono_ns - telemetry.answers_mono_ns);
+    frame_to_telemetry_.Record(telemetry.src_mono_ns - telemetry.command_frame_tx_mono_ns);
+  }
+  const CommandRecord& c = commands_[telemetry.answers_seq % kCommandWindow];
+  if (c.seq != telemetry.answers_seq || c.mono_ns != telemetry.answers_mono_ns) {
+    ++telemetry_unjoined_;
+    return;
+  }
+  if (c.answers_seq != 0) sensor_to_telemetry_.Record(telemetry.src_mono_ns - c.answers_mono_ns);
 }
 
 }  // namespace adcs::monitor

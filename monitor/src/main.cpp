@@ -23,6 +23,9 @@ int main(int argc, char** argv) {
   app.add_option("--transport", node_options.participant.profile, "participant profile: adcs_udp_loopback, adcs_shm, adcs_udp")
       ->capture_default_str();
   app.add_option("--domain", node_options.participant.domain_id, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
+  app.add_option("--wheel-telemetry-topic", node_options.wheel_telemetry_topic,
+                 "wheel telemetry topic: adcs/wheel_telemetry, or adcs/wheel_telemetry_bus for the CAN wheels")
+      ->capture_default_str();
   app.add_option("--satellite", stats_options.satellite_id, "satellite id to watch")->capture_default_str();
   app.add_option("--clock", clock, "rig clock mode (picks the requested deadlines)")
       ->check(CLI::IsMember({"realtime", "lockstep"}))->capture_default_str();

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "adcs/monitor/bus_view.h"
 #include "adcs/rt/clock.h"
 
 namespace adcs::monitor {
@@ -35,9 +36,25 @@ SampleEvent ToEvent(const adcs::msg::WheelTorqueCommand& s, std::int64_t rx) noe
   return e;
 }
 
+// BusStateCode (bus_view.h) mirrors the IDL's BUS_STATE_* constants.
+static_assert(static_cast<std::uint32_t>(BusStateCode::kNone) == adcs::msg::BUS_STATE_NONE);
+static_assert(static_cast<std::uint32_t>(BusStateCode::kErrorActive) == adcs::msg::BUS_STATE_ERROR_ACTIVE);
+static_assert(static_cast<std::uint32_t>(BusStateCode::kErrorWarning) == adcs::msg::BUS_STATE_ERROR_WARNING);
+static_assert(static_cast<std::uint32_t>(BusStateCode::kErrorPassive) == adcs::msg::BUS_STATE_ERROR_PASSIVE);
+static_assert(static_cast<std::uint32_t>(BusStateCode::kBusOff) == adcs::msg::BUS_STATE_BUS_OFF);
+static_assert(static_cast<std::uint32_t>(BusStateCode::kDown) == adcs::msg::BUS_STATE_DOWN);
+
 SampleEvent ToEvent(const adcs::msg::WheelTelemetry& s, std::int64_t rx) noexcept {
   SampleEvent e = StampsOf(s, rx);
-  for (const auto& wheel : s.wheels()) e.wheel_commands_rx += wheel.commands_rx();
+  e.answers_seq = s.answers().seq();
+  e.answers_mono_ns = s.answers().mono_ns();
+  e.answers_real_ns = s.answers().real_ns();
+  e.command_frame_tx_mono_ns = s.command_frame_tx_mono_ns();
+  e.bus_state = s.bus_state();
+  e.bus_error_frames = s.bus_error_frames();
+  e.bus_off_episodes = s.bus_off_episodes();
+  e.frames_dropped_on_write = s.frames_dropped_on_write();
+  e.frames_rejected = s.frames_rejected();
   return e;
 }
 
@@ -86,13 +103,13 @@ struct MonitorNode::Readers {
   template <typename PubSubT>
   using R = dds::Reader<PubSubT>;
 
-  Readers(dds::Participant& p, const std::string& stream, std::array<std::unique_ptr<SampleRing>, kStreamCount>& rings,
-          TimingRing& timing)
+  Readers(dds::Participant& p, const std::string& stream, const std::string& telemetry_topic,
+          std::array<std::unique_ptr<SampleRing>, kStreamCount>& rings, TimingRing& timing)
       : attitude(p, idl::kAttitudeTopic, stream, Push<adcs::msg::Attitude>(*rings[0])),
         body_rate(p, idl::kBodyRateTopic, stream, Push<adcs::msg::BodyRate>(*rings[1])),
         command(p, idl::kWheelTorqueCommandTopic, stream,
                 Push<adcs::msg::WheelTorqueCommand>(*rings[2])),
-        telemetry(p, idl::kWheelTelemetryTopic, stream, Push<adcs::msg::WheelTelemetry>(*rings[3])),
+        telemetry(p, telemetry_topic, stream, Push<adcs::msg::WheelTelemetry>(*rings[3])),
         timing_reader(p, idl::kLoopTimingTopic, "monitor_timing_reader",
                       [&timing](const adcs::msg::LoopTiming& s, const fdds::SampleInfo&,
                                 std::int64_t rx) { timing.TryPush(ToTimingEvent(s, rx)); }) {}
@@ -116,7 +133,8 @@ MonitorNode::MonitorNode(const MonitorNodeOptions& options)
     : rings_(MakeRings()),
       timing_ring_(std::make_unique<TimingRing>()),
       participant_(options.participant),
-      readers_(std::make_unique<Readers>(participant_, options.stream_profile, rings_, *timing_ring_)) {}
+      readers_(std::make_unique<Readers>(participant_, options.stream_profile,
+                                       options.wheel_telemetry_topic, rings_, *timing_ring_)) {}
 
 MonitorNode::~MonitorNode() = default;
 

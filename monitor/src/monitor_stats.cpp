@@ -30,7 +30,10 @@ void MonitorStats::Observe(Topic t, const SampleEvent& event) noexcept {
   switch (t) {
     case Topic::kAttitude: end_to_end_.ObserveAttitude(event); break;
     case Topic::kTorqueCommand: end_to_end_.ObserveCommand(event); break;
-    case Topic::kWheelTelemetry: end_to_end_.ObserveTelemetry(event); break;
+    case Topic::kWheelTelemetry:
+      end_to_end_.ObserveTelemetry(event);
+      bus_.Observe(event);
+      break;
     default: break;
   }
 }

@@ -105,12 +105,32 @@ nlohmann::json SummaryJson(const MonitorStats& stats, const ReaderCounters& read
   j["end_to_end"] = {
       {"sensor_to_command_made", ToJson(Summarize(e.sensor_to_command_made()))},
       {"sensor_to_command_seen", ToJson(Summarize(e.sensor_to_command_seen()))},
+      {"command_to_frame", ToJson(Summarize(e.command_to_frame()))},
+      {"frame_to_telemetry", ToJson(Summarize(e.frame_to_telemetry()))},
       {"command_to_telemetry", ToJson(Summarize(e.command_to_telemetry()))},
       {"sensor_to_telemetry", ToJson(Summarize(e.sensor_to_telemetry()))},
       {"answer_lag_samples", ToJson(Summarize(e.answer_lag_samples()))},
       {"unanswered_commands", e.unanswered_commands()},
       {"repeated_answers", e.repeated_answers()},
-      {"safe_mode_commands", e.safe_mode_commands()}};
+      {"safe_mode_commands", e.safe_mode_commands()},
+      {"telemetry_answering_nothing", e.telemetry_answering_nothing()},
+      {"telemetry_answering_older", e.telemetry_answering_older()},
+      {"telemetry_unjoined", e.telemetry_unjoined()},
+      {"commands_overtaken", e.commands_overtaken()}};
+  const BusView& b = stats.bus();
+  nlohmann::json samples_in = nlohmann::json::object();
+  for (std::uint32_t code = 0; code < kBusStateCount; ++code) {
+    samples_in[BusStateLabel(code)] = b.samples_in(static_cast<BusStateCode>(code));
+  }
+  j["wheel_bus"] = {{"seen", b.seen()},
+                    {"state", BusStateLabel(b.state())},
+                    {"error_frames", b.last().bus_error_frames},
+                    {"bus_off_episodes", b.last().bus_off_episodes},
+                    {"frames_dropped_on_write", b.last().frames_dropped_on_write},
+                    {"frames_rejected", b.last().frames_rejected},
+                    {"state_changes", b.changes()},
+                    {"invalid_state_samples", b.invalid()},
+                    {"samples_in_state", samples_in}};
   return j;
 }
 
@@ -126,6 +146,8 @@ void WriteHistogramsCsv(const MonitorStats& stats, const std::string& path) {
   const EndToEnd& e = stats.end_to_end();
   AppendHistogram(f, "e2e.sensor_to_command_made", e.sensor_to_command_made());
   AppendHistogram(f, "e2e.sensor_to_command_seen", e.sensor_to_command_seen());
+  AppendHistogram(f, "e2e.command_to_frame", e.command_to_frame());
+  AppendHistogram(f, "e2e.frame_to_telemetry", e.frame_to_telemetry());
   AppendHistogram(f, "e2e.command_to_telemetry", e.command_to_telemetry());
   AppendHistogram(f, "e2e.sensor_to_telemetry", e.sensor_to_telemetry());
   for (std::size_t i = 0; i < stats.processes().size(); ++i) {

@@ -67,11 +67,29 @@ std::string RenderSummary(const MonitorStats& stats, const ReaderCounters& reade
   if (stats.processes().size() == 0) Line(out, "%-12s (no loop-timing samples yet)", "-");
   const EndToEnd& e = stats.end_to_end();
   Line(out, "end to end p50/p99/max [us]: sensor->cmd made %s | sensor->cmd seen %s | "
-       "cmd->telemetry %s | sensor->telemetry %s | unanswered %llu safe-mode %llu",
+       "unanswered %llu safe-mode %llu",
        Triple(e.sensor_to_command_made()).c_str(), Triple(e.sensor_to_command_seen()).c_str(),
-       Triple(e.command_to_telemetry()).c_str(), Triple(e.sensor_to_telemetry()).c_str(),
        static_cast<unsigned long long>(e.unanswered_commands()),
        static_cast<unsigned long long>(e.safe_mode_commands()));
+  Line(out, "  cmd->frame %s | frame->telemetry %s | cmd->telemetry %s | sensor->telemetry %s | "
+       "telemetry answering nothing %llu older %llu, cmds overtaken %llu",
+       Triple(e.command_to_frame()).c_str(), Triple(e.frame_to_telemetry()).c_str(),
+       Triple(e.command_to_telemetry()).c_str(), Triple(e.sensor_to_telemetry()).c_str(),
+       static_cast<unsigned long long>(e.telemetry_answering_nothing()),
+       static_cast<unsigned long long>(e.telemetry_answering_older()),
+       static_cast<unsigned long long>(e.commands_overtaken()));
+  const BusView& b = stats.bus();
+  if (b.seen()) {
+    Line(out, "wheel bus %s  error frames %llu  bus-off %llu  dropped on write %llu  "
+         "rejected %llu  state changes %llu", BusStateLabel(b.state()),
+         static_cast<unsigned long long>(b.last().bus_error_frames),
+         static_cast<unsigned long long>(b.last().bus_off_episodes),
+         static_cast<unsigned long long>(b.last().frames_dropped_on_write),
+         static_cast<unsigned long long>(b.last().frames_rejected),
+         static_cast<unsigned long long>(b.changes()));
+  } else {
+    Line(out, "wheel bus -  (no telemetry from a bus: model wheels or no bridge)");
+  }
   return out;
 }
 

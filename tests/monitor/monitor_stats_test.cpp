@@ -117,32 +117,45 @@ TEST(MonitorStatsTest, OtherSatelliteIsCountedNotObserved) {
 
 TEST(MonitorStatsTest, EndToEndHopsFromTheStampsCarried) {
   // GIVEN attitude k stamped at k ms, a command answering it made 300 us later and seen 400 us
-  // later, and telemetry of the wheels taking that command 2 ms after the command was made
+  // later, its CAN frames written 500 us after the command was made, and telemetry answering
+  // that command 2 ms after the command was made
   MonitorStats stats(MonitorStatsOptions{});
   for (std::uint64_t k = 1; k <= 100; ++k) {
-    const auto t = static_cast<std::int64_t>(k) * kPeriod_ns;
+    const auto t = static_cast<std::int64_t>(k) * 10 * kPeriod_ns;
     stats.Observe(Topic::kAttitude, Sample(k, t, t + 50'000));
     SampleEvent cmd = Sample(k, t + 300'000, t + 400'000);
     cmd.answers_seq = k;
     cmd.answers_mono_ns = t;
     stats.Observe(Topic::kTorqueCommand, cmd);
     SampleEvent tlm = Sample(k, t + 2'300'000, t + 2'350'000);
-    tlm.wheel_commands_rx = 3 * k;
+    tlm.answers_seq = k;
+    tlm.answers_mono_ns = t + 300'000;
+    tlm.command_frame_tx_mono_ns = t + 800'000;
+    tlm.bus_state = static_cast<std::uint32_t>(BusStateCode::kErrorActive);
     stats.Observe(Topic::kWheelTelemetry, tlm);
   }
   const EndToEnd& e = stats.end_to_end();
-  // THEN each hop's median is its known value (within the histogram's bound)
+  // THEN each hop's median is its known value (within the histogram's bound), one per command
   const auto within = [](std::int64_t got, std::int64_t want) {
     return got >= want && static_cast<double>(got) <= static_cast<double>(want) * (1.0 + LogHistogram::kRelativeError);
   };
   EXPECT_TRUE(within(e.sensor_to_command_made().Percentile(0.5), 300'000));
   EXPECT_TRUE(within(e.sensor_to_command_seen().Percentile(0.5), 400'000));
+  EXPECT_TRUE(within(e.command_to_frame().Percentile(0.5), 500'000));
+  EXPECT_TRUE(within(e.frame_to_telemetry().Percentile(0.5), 1'500'000));
   EXPECT_TRUE(within(e.command_to_telemetry().Percentile(0.5), 2'000'000));
   EXPECT_TRUE(within(e.sensor_to_telemetry().Percentile(0.5), 2'300'000));
   EXPECT_EQ(e.answer_lag_samples().max(), 0);
-  // AND the first telemetry (no earlier count to compare with) is not paired
-  EXPECT_EQ(e.command_to_telemetry().count(), 99U);
+  EXPECT_EQ(e.command_to_telemetry().count(), 100U);
+  EXPECT_EQ(e.sensor_to_telemetry().count(), 100U);
   EXPECT_EQ(e.unanswered_commands(), 0U);
+  EXPECT_EQ(e.commands_overtaken(), 0U);
+  // AND the JSON summary carries the hops and the bus state
+  const nlohmann::json j = SummaryJson(stats, ReaderCounters{}, 1.0);
+  EXPECT_EQ(j["end_to_end"]["command_to_frame"]["count"], 100);
+  EXPECT_EQ(j["end_to_end"]["frame_to_telemetry"]["count"], 100);
+  EXPECT_EQ(j["wheel_bus"]["state"], "error_active");
+  EXPECT_EQ(j["wheel_bus"]["samples_in_state"]["error_active"], 100);
 }
 
 TEST(MonitorStatsTest, SummaryJsonCarriesCountsAndTheErrorBound) {

@@ -28,13 +28,21 @@ struct SampleEvent {
   std::uint32_t satellite_id{0};
   /// Which writer sent it (a hash of its GUID; 0 = unknown): sequences are per writer.
   std::uint64_t writer_id{0};
-  /// Torque command only: the stamp of the attitude sample it answers (seq 0 = none).
+  /// Torque command: the stamp of the attitude sample it answers; wheel telemetry: the stamp of
+  /// the torque command it answers (seq 0 = none).
   std::uint64_t answers_seq{0};
   std::int64_t answers_mono_ns{0};
   std::int64_t answers_real_ns{0};
   bool safe_mode{false};
-  /// Wheel telemetry only: sum over the wheels of commands received by the wheel.
-  std::uint64_t wheel_commands_rx{0};
+  /// Wheel telemetry only: CLOCK_MONOTONIC when the bridge first wrote the answered command's
+  /// CAN frames [ns] (0 = none / not via CAN).
+  std::int64_t command_frame_tx_mono_ns{0};
+  /// Wheel telemetry only: the bus as the bridge saw it (BusStateCode) and its totals.
+  std::uint32_t bus_state{0};
+  std::uint64_t bus_error_frames{0};
+  std::uint64_t bus_off_episodes{0};
+  std::uint64_t frames_dropped_on_write{0};
+  std::uint64_t frames_rejected{0};
 };
 
 /// One received LoopTiming sample (the process name truncated to 32 characters).

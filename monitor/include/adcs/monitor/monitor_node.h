@@ -23,6 +23,10 @@ struct MonitorNodeOptions {
   /// Reader profile of the four periodic topics: monitor_realtime_reader or
   /// monitor_lockstep_reader (the loop-timing topic always uses monitor_timing_reader).
   std::string stream_profile{"monitor_realtime_reader"};
+  /// The wheel telemetry topic watched: adcs/wheel_telemetry, or adcs/wheel_telemetry_bus for the
+  /// wheels measured on the CAN bus (idl/TOPICS.md), where the end-to-end chain through CAN and
+  /// the bus state are reported.
+  std::string wheel_telemetry_topic{idl::kWheelTelemetryTopic};
 };
 
 class MonitorNode {

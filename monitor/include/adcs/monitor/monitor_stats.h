@@ -1,12 +1,13 @@
 #pragma once
 /// @file
 /// Everything the monitor computes, owned by its one statistics thread: per-topic stream
-/// statistics, per-process loop timing, and the end-to-end chain. Fixed memory after
+/// statistics, per-process loop timing, the end-to-end chain and the wheel bus state. Fixed memory after
 /// construction (streaming histograms; raw samples only up to raw_limit per topic).
 
 #include <array>
 #include <cstdint>
 
+#include "adcs/monitor/bus_view.h"
 #include "adcs/monitor/end_to_end.h"
 #include "adcs/monitor/events.h"
 #include "adcs/monitor/process_stats.h"
@@ -37,6 +38,8 @@ class MonitorStats {
   TopicStats& topic(Topic t) noexcept { return topics_[static_cast<std::size_t>(t)]; }
   const ProcessStats& processes() const noexcept { return processes_; }
   const EndToEnd& end_to_end() const noexcept { return end_to_end_; }
+  /// The wheel CAN bus as the wheel telemetry reports it.
+  const BusView& bus() const noexcept { return bus_; }
   const MonitorStatsOptions& options() const noexcept { return options_; }
   /// Bytes held by all statistics: constant after construction.
   std::size_t MemoryBytes() const noexcept;
@@ -48,6 +51,7 @@ class MonitorStats {
   std::array<TopicStats, kStreamCount> topics_;
   ProcessStats processes_;
   EndToEnd end_to_end_;
+  BusView bus_;
   std::uint64_t timing_wrong_satellite_{0};
 };
 
