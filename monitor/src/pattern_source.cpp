@@ -54,9 +54,10 @@ bool PatternSource::Step() noexcept {
   w.rate_sample.satellite_id(options_.satellite_id);
   w.rate_sample.stamp(stamp);
   w.body_rate.Write(w.rate_sample);
+  adcs::msg::SourceStamp made;
+  std::int64_t frame_tx_mono_ns = 0;
   if (w.command) {
     // A controller's answer to the attitude just written, made now (its own stamp).
-    adcs::msg::SourceStamp made;
     made.seq(seq_);
     made.mono_ns(rt::NowNs());
     made.real_ns(rt::RealNowNs());
@@ -64,6 +65,7 @@ bool PatternSource::Step() noexcept {
     w.command_sample.stamp(made);
     w.command_sample.answers(stamp);
     w.command->Write(w.command_sample);
+    frame_tx_mono_ns = rt::NowNs();  // stands for the bridge's CAN write of that command
   }
   // The wheels' answer: made after the command, with the same seq.
   adcs::msg::SourceStamp answered = stamp;
@@ -71,7 +73,15 @@ bool PatternSource::Step() noexcept {
   answered.real_ns(rt::RealNowNs() - options_.stamp_delay_ns);
   w.telemetry_sample.satellite_id(options_.satellite_id);
   w.telemetry_sample.stamp(answered);
-  for (auto& wheel : w.telemetry_sample.wheels()) wheel.commands_rx(seq_);
+  for (auto& wheel : w.telemetry_sample.wheels()) {
+    wheel.commands_rx(seq_);
+    wheel.answers_seq(made.seq());
+  }
+  // With commands: the wheels answer the command just written, on a healthy bus; without: model
+  // wheels (answer nothing, no bus).
+  w.telemetry_sample.answers(made);
+  w.telemetry_sample.command_frame_tx_mono_ns(frame_tx_mono_ns);
+  w.telemetry_sample.bus_state(w.command ? adcs::msg::BUS_STATE_ERROR_ACTIVE : adcs::msg::BUS_STATE_NONE);
   w.telemetry.Write(w.telemetry_sample);
   ++written_;
   return true;

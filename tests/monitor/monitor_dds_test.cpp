@@ -122,6 +122,34 @@ TEST_F(MonitorDdsTest, BackDatedStampsShowAsThatAge) {
   EXPECT_LE(made.Percentile(0.5), kDelay_ns + kTransportTol_ns);
 }
 
+TEST_F(MonitorDdsTest, TelemetryJoinsItsCommandAndShowsTheBusOverDds) {
+  // GIVEN a publisher of attitude, commands answering it and telemetry answering each command
+  // (frames "written" between command and telemetry), on a healthy bus, on domain 66
+  MonitorNode node(NodeOn(66));
+  MonitorStats stats(StatsAt(kRate_hz));
+  dds::Participant participant(On(66, "pattern"));
+  PatternOptions pattern;
+  pattern.with_commands = true;
+  PatternSource source(participant, pattern);
+  ASSERT_TRUE(source.WaitForReaders(1, kDiscovery));
+  ASSERT_TRUE(Matched(node, true));
+  // WHEN it publishes 200 steps
+  Publish(source, 200);
+  Settle(node, stats);
+  // THEN (nearly) every telemetry sample joined its command and that command's attitude: the
+  // hops are recorded once per command, none negative, and the bus shows error active
+  const EndToEnd& e = stats.end_to_end();
+  ASSERT_GT(e.sensor_to_telemetry().count(), 150U);
+  EXPECT_EQ(e.command_to_frame().count(), e.command_to_telemetry().count());
+  EXPECT_GE(e.command_to_frame().min(), 0);
+  EXPECT_GE(e.frame_to_telemetry().min(), 0);
+  EXPECT_LE(e.sensor_to_telemetry().Percentile(0.5), kTransportTol_ns);
+  EXPECT_EQ(e.telemetry_answering_nothing(), 0U);
+  EXPECT_EQ(e.telemetry_answering_older(), 0U);
+  EXPECT_TRUE(stats.bus().seen());
+  EXPECT_STREQ(BusStateLabel(stats.bus().state()), "error_active");
+}
+
 TEST_F(MonitorDdsTest, StoppedWriterIsADeadlineMiss) {
   // GIVEN the monitor (requesting 50 ms) and a publisher at 200 Hz on domain 63
   MonitorNode node(NodeOn(63));

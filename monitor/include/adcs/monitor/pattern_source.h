@@ -21,7 +21,9 @@ struct PatternOptions {
   std::uint64_t drop_every{0};
   /// Stamps are this much older than the time of writing [ns] (>= 0).
   std::int64_t stamp_delay_ns{0};
-  /// Also publish a torque command answering each attitude sample.
+  /// Also publish a torque command answering each attitude sample; the wheel telemetry then
+  /// answers that command (answers, command_frame_tx_mono_ns) with bus state ERROR_ACTIVE.
+  /// Without: the telemetry answers nothing, bus state NONE.
   bool with_commands{false};
   /// Writer profile of the sensor topics (and commands).
   std::string sensor_profile{"rt_sensor_writer"};
