@@ -24,7 +24,7 @@ control::ControlInput InputOf(const MeasuredAttitude& a, const MeasuredRate& r,
   return in;
 }
 
-nlohmann::json FaultJson(dds::FaultCounters& f) {
+nlohmann::json FaultJson(const dds::FaultCounters& f) {
   nlohmann::json j;
   for (auto fault : {dds::SampleFault::kWrongSatellite, dds::SampleFault::kNonFinite,
                      dds::SampleFault::kNotUnitQuaternion, dds::SampleFault::kStaleSequence}) {
@@ -48,17 +48,22 @@ ControllerNode::ControllerNode(const ControllerOptions& options) : options_(opti
       *participant_, idl::kWheelTorqueCommandTopic,
       Lockstep(options) ? "lockstep_writer" : "rt_command_writer");
   command_.satellite_id(options.rig.satellite_id);
-  SensorInputs::OnAccepted on_accepted;
-  if (Lockstep(options)) on_accepted = [this] { LockstepStep(); };
-  inputs_ = std::make_unique<SensorInputs>(
-      *participant_, Lockstep(options) ? "lockstep_reader" : "rt_sensor_reader",
-      options.rig.satellite_id, std::move(on_accepted));
+  if (Lockstep(options)) {
+    lockstep_input_ = std::make_unique<LockstepInput>(
+        *participant_, options.rig.satellite_id,
+        [this](const MeasuredAttitude& a, const MeasuredRate& r, const MeasuredWheels& w) {
+          LockstepStep(a, r, w);
+        });
+  } else {
+    inputs_ = std::make_unique<SensorInputs>(*participant_, options.rig.satellite_id);
+  }
 }
 
 ControllerNode::~ControllerNode() {
   if (loop_) loop_->RequestStop();
   loop_.reset();
-  inputs_.reset();  // no listener may call LockstepStep past this point
+  lockstep_input_.reset();  // no listener may call LockstepStep past this point
+  inputs_.reset();
 }
 
 void ControllerNode::Publish(const control::ControlOutput& out, const MeasuredAttitude& answered,
@@ -113,33 +118,29 @@ bool ControllerNode::Cycle(std::int64_t now_ns) noexcept {
   return rt::StopRequested().load(std::memory_order_relaxed);
 }
 
-void ControllerNode::LockstepStep() {
+void ControllerNode::LockstepStep(const MeasuredAttitude& a, const MeasuredRate& r,
+                                  const MeasuredWheels& w) {
   const std::lock_guard<std::mutex> lock(lockstep_mutex_);
-  const auto a = inputs_->attitude().Load();
-  const auto r = inputs_->rate().Load();
-  const auto w = inputs_->wheels().Load();
-  if (!a || !r || !w) return;
-  if (a->seq != r->seq || a->seq != w->seq) return;  // set not complete yet
-  if (a->seq == last_answered_seq_) return;
-  last_answered_seq_ = a->seq;
-  if (a->seq == 1) law_->Reset();  // a (re)started plant begins at t = 0
-  Publish(law_->Update(InputOf(*a, *r, *w)), *a, false);
+  if (a.seq == 1) law_->Reset();  // a (re)started plant begins at t = 0
+  Publish(law_->Update(InputOf(a, r, w)), a, false);
 }
 
 void ControllerNode::WaitForPlant() {
   const auto end = std::chrono::steady_clock::now() +
                    std::chrono::duration<double>(options_.rig.discovery_timeout_s);
-  while (!inputs_->AllMatched() || command_writer_->matched() == 0) {
+  const auto matched = [this] { return WithInputs([](auto& in) { return in.AllMatched(); }); };
+  const auto summary = [this] { return WithInputs([](auto& in) { return in.MatchSummary(); }); };
+  while (!matched() || command_writer_->matched() == 0) {
     if (rt::StopRequested().load()) return;
     if (std::chrono::steady_clock::now() > end) {
       throw DiscoveryTimeout(fmt::format(
           "no plant_sim appeared on DDS domain {} within {:.1f} s (matched writers: {}; "
           "command readers: {})", options_.rig.participant.domain_id,
-          options_.rig.discovery_timeout_s, inputs_->MatchSummary(), command_writer_->matched()));
+          options_.rig.discovery_timeout_s, summary(), command_writer_->matched()));
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  spdlog::info("controller: plant matched ({})", inputs_->MatchSummary());
+  spdlog::info("controller: plant matched ({})", summary());
 }
 
 void ControllerNode::Supervise() {
@@ -158,7 +159,7 @@ void ControllerNode::Supervise() {
     if (const auto e = safe_episodes_.load(); e != episodes_logged) {
       spdlog::warn("controller: SAFE MODE (zero wheel torque): inputs missing, late or invalid "
                    "(episode {}; deadline misses {}, rejected samples {})", e,
-                   inputs_->deadline_misses(), inputs_->rejected());
+                   DeadlineMisses(), Rejected());
       episodes_logged = e;
     }
     if (const auto x = safe_exits_.load(); x != exits_logged) {
@@ -167,10 +168,11 @@ void ControllerNode::Supervise() {
     }
     if (std::chrono::steady_clock::now() >= next_report) {
       next_report += std::chrono::seconds(1);
-      if (loop_) timing_->Report(inputs_->deadline_misses());
-      inputs_->attitude_faults().ReportChanges();
-      inputs_->rate_faults().ReportChanges();
-      inputs_->wheel_faults().ReportChanges();
+      if (loop_) timing_->Report(DeadlineMisses());
+      WithInputs([](auto& in) {
+        for (auto [key, counters] : in.fault_counters()) counters->ReportChanges();
+        return 0;
+      });
     }
   }
 }
@@ -198,12 +200,24 @@ void ControllerNode::Run() {
   }
   spdlog::info("controller: stopped after {} commands ({} in safe mode, {} safe episodes, "
                "{} rejected samples, {} deadline misses)", commands_.load(), safe_commands_.load(),
-               safe_episodes_.load(), inputs_->rejected(), inputs_->deadline_misses());
+               safe_episodes_.load(), Rejected(), DeadlineMisses());
   if (!options_.stats_file.empty()) {
     std::ofstream out(options_.stats_file);
     out << Stats().dump(2) << "\n";
     if (!out) throw std::runtime_error("cannot write stats to '" + options_.stats_file + "'");
   }
+}
+
+std::uint64_t ControllerNode::DeadlineMisses() const {
+  return WithInputs([](auto& in) { return in.deadline_misses(); });
+}
+
+std::uint64_t ControllerNode::Rejected() const {
+  return WithInputs([](auto& in) {
+    std::uint64_t total = 0;
+    for (auto [key, counters] : in.fault_counters()) total += counters->total();
+    return total;
+  });
 }
 
 nlohmann::json ControllerNode::Stats() const {
@@ -214,10 +228,12 @@ nlohmann::json ControllerNode::Stats() const {
   j["commands"] = commands_.load();
   j["safe_mode_commands"] = safe_commands_.load();
   j["safe_mode_episodes"] = safe_episodes_.load();
-  j["deadline_misses"] = inputs_->deadline_misses();
-  j["rejected"] = {{"attitude", FaultJson(inputs_->attitude_faults())},
-                   {"body_rate", FaultJson(inputs_->rate_faults())},
-                   {"wheel_telemetry", FaultJson(inputs_->wheel_faults())}};
+  j["deadline_misses"] = DeadlineMisses();
+  j["rejected"] = WithInputs([](auto& in) {
+    nlohmann::json rejected;
+    for (auto [key, counters] : in.fault_counters()) rejected[key] = FaultJson(*counters);
+    return rejected;
+  });
   j["sched"] = rt_report_.Describe();
   j["memory_locked"] = rt_report_.memory_locked;
   if (timing_ && loop_) j["timing"] = timing_->RunJson(loop_->records().dropped());

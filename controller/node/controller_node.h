@@ -6,9 +6,9 @@
 ///   without waiting; when any input is missing, late (older than the reader's requested
 ///   deadline) or followed by a DDS deadline miss, it commands zero torque (safe mode) until
 ///   fresh valid data returns, then resets the law's memory and resumes.
-/// - lockstep: the law runs once for each complete measurement set (same seq on the three
-///   topics), on the DDS listener thread, and answers it; no deadline logic.
-/// Bad samples never reach the law (SensorInputs rejects and counts them).
+/// - lockstep: the law runs once for each sensor-set sample (one per plant step), on the DDS
+///   listener thread, and answers it; no deadline logic.
+/// Bad samples never reach the law (SensorInputs / LockstepInput reject and count them).
 
 #include <nlohmann/json.hpp>
 
@@ -23,6 +23,7 @@
 #include "adcs/dds/rig_options.h"
 #include "adcs/dds/timing_reporter.h"
 #include "adcs/rt/cyclic_loop.h"
+#include "lockstep_input.h"
 #include "sensor_inputs.h"
 
 namespace adcs::controller {
@@ -56,22 +57,30 @@ class ControllerNode {
 
  private:
   bool Cycle(std::int64_t now_ns) noexcept;  // one realtime period, on the RT thread
-  void LockstepStep();                       // on a listener thread
+  // One lockstep step, on the listener thread.
+  void LockstepStep(const MeasuredAttitude& a, const MeasuredRate& r, const MeasuredWheels& w);
   void Publish(const control::ControlOutput& out, const MeasuredAttitude& answered, bool safe) noexcept;
   void WaitForPlant();
   void Supervise();  // non-RT: drain timing, log at most once a second
   nlohmann::json Stats() const;
+  std::uint64_t DeadlineMisses() const;  // over the inputs of the clock mode
+  std::uint64_t Rejected() const;        // samples rejected, over the inputs of the clock mode
+  /// Calls f(inputs) with the inputs of the clock mode: LockstepInput or SensorInputs.
+  template <typename F>
+  auto WithInputs(F&& f) const {
+    return lockstep_input_ ? f(*lockstep_input_) : f(*inputs_);
+  }
 
   ControllerOptions options_;
   std::unique_ptr<control::AttitudeLaw> law_;
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<dds::Writer<adcs::msg::WheelTorqueCommandPubSubType>> command_writer_;
-  std::unique_ptr<SensorInputs> inputs_;
+  std::unique_ptr<SensorInputs> inputs_;             // realtime
+  std::unique_ptr<LockstepInput> lockstep_input_;    // lockstep
   std::unique_ptr<dds::TimingReporter> timing_;
   std::unique_ptr<rt::CyclicLoop> loop_;
   adcs::msg::WheelTorqueCommand command_;  // preallocated, written by one thread only
   std::mutex lockstep_mutex_;              // listener threads only, never the RT loop
-  std::uint64_t last_answered_seq_{0};
   // RT-loop state.
   bool safe_{true};
   bool controlled_once_{false};

@@ -1,13 +1,14 @@
 #pragma once
 /// @file
-/// The controller's inputs: readers of attitude, body rate and wheel telemetry whose listener
-/// threads validate each sample (adcs/dds/sample_check.h) and store the accepted ones in
-/// lock-free latest-value slots that the control loop reads without waiting.
+/// The controller's inputs in realtime: readers of attitude, body rate and wheel telemetry
+/// whose listener threads validate each sample (adcs/dds/sample_check.h) and store the
+/// accepted ones in lock-free latest-value slots that the control loop reads without waiting.
+/// (Lockstep reads one sensor-set sample instead: lockstep_input.h.)
 
 #include <array>
 #include <cstdint>
-#include <functional>
 #include <string>
+#include <utility>
 
 #include "adcs/dds/endpoints.h"
 #include "adcs/dds/latest_slot.h"
@@ -31,14 +32,16 @@ using MeasuredAttitude = Measured<4>;
 using MeasuredRate = Measured<3>;
 using MeasuredWheels = Measured<3>;
 
+/// The Measured view of sample `s` (any topic with a SourceStamp) received at rx_ns.
+template <std::size_t N, typename Sample>
+Measured<N> MeasuredOf(const Sample& s, std::int64_t rx_ns, const std::array<double, N>& values) {
+  return {s.stamp().seq(), s.stamp().mono_ns(), s.stamp().real_ns(), rx_ns, values};
+}
+
 class SensorInputs {
  public:
-  /// Called on a listener thread after each accepted sample (lockstep drives the law from it).
-  using OnAccepted = std::function<void()>;
-
-  /// @param reader_profile  data_reader profile: rt_sensor_reader or lockstep_reader.
-  SensorInputs(dds::Participant& participant, const std::string& reader_profile,
-               std::uint32_t satellite_id, OnAccepted on_accepted);
+  /// Readers with the rt_sensor_reader profile of deploy/qos/adcs_qos.xml.
+  SensorInputs(dds::Participant& participant, std::uint32_t satellite_id);
 
   const dds::LatestSlot<MeasuredAttitude>& attitude() const { return attitude_; }
   const dds::LatestSlot<MeasuredRate>& rate() const { return rate_; }
@@ -53,14 +56,14 @@ class SensorInputs {
   /// The smallest requested deadline of the three readers [ns]: older data is stale.
   std::int64_t deadline_ns() const { return deadline_ns_; }
 
-  dds::FaultCounters& attitude_faults() { return attitude_faults_; }
-  dds::FaultCounters& rate_faults() { return rate_faults_; }
-  dds::FaultCounters& wheel_faults() { return wheel_faults_; }
-  std::uint64_t rejected() const;
+  /// The rejection counters, each with its key in the controller's stats JSON.
+  std::array<std::pair<const char*, dds::FaultCounters*>, 3> fault_counters() {
+    return {{{"attitude", &attitude_faults_}, {"body_rate", &rate_faults_},
+             {"wheel_telemetry", &wheel_faults_}}};
+  }
 
  private:
   std::uint32_t satellite_id_;
-  OnAccepted on_accepted_;
   dds::LatestSlot<MeasuredAttitude> attitude_;
   dds::LatestSlot<MeasuredRate> rate_;
   dds::LatestSlot<MeasuredWheels> wheels_;

@@ -8,14 +8,7 @@ CommandInput::CommandInput(dds::Participant& participant, const std::string& rea
       reader_(participant, idl::kWheelTorqueCommandTopic, reader_profile,
               [this](const adcs::msg::WheelTorqueCommand& s, const dds::fdds::SampleInfo& info,
                      std::int64_t rx_ns) {
-                dds::SampleFault fault = dds::CheckContent(s, satellite_id_);
-                if (fault == dds::SampleFault::kNone) {
-                  fault = gate_.Accept(s.stamp().seq(), info.publication_handle);
-                }
-                if (fault != dds::SampleFault::kNone) {
-                  faults_.Count(fault);
-                  return;
-                }
+                if (!dds::Admit(s, info, satellite_id_, gate_, faults_)) return;
                 ReceivedCommand c;
                 c.seq = s.stamp().seq();
                 c.answers_seq = s.answers().seq();

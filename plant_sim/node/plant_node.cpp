@@ -62,7 +62,8 @@ PlantNode::PlantNode(const PlantOptions& options) : options_(options) {
   participant_ = std::make_unique<dds::Participant>(dds::EffectiveParticipant(options.rig, "plant_sim"));
   sensors_ = std::make_unique<SensorOutput>(*participant_,
                                             Lockstep(options) ? "lockstep_writer" : "rt_sensor_writer",
-                                            options.rig.satellite_id, scenario_.plant);
+                                            options.rig.satellite_id, scenario_.plant,
+                                            Lockstep(options));
   commands_ = std::make_unique<CommandInput>(
       *participant_, Lockstep(options) ? "lockstep_reader" : "rt_command_reader",
       options.rig.satellite_id);
@@ -84,14 +85,14 @@ PlantNode::~PlantNode() {
 void PlantNode::WaitForController() {
   const auto end = std::chrono::steady_clock::now() +
                    std::chrono::duration<double>(options_.rig.discovery_timeout_s);
-  while (!sensors_->AllMatched() || commands_->matched() == 0 ||
+  while (!sensors_->ControllerMatched() || commands_->matched() == 0 ||
          (wheels_ && wheels_->matched() == 0)) {
     if (rt::StopRequested().load()) return;
     if (std::chrono::steady_clock::now() > end) {
       throw DiscoveryTimeout(fmt::format(
           "no controller appeared on DDS domain {} within {:.1f} s (sensor readers matched: {}, "
           "command writers matched: {}{})", options_.rig.participant.domain_id,
-          options_.rig.discovery_timeout_s, sensors_->AllMatched() ? "all" : "not all",
+          options_.rig.discovery_timeout_s, sensors_->ControllerMatched() ? "all" : "not all",
           commands_->matched(),
           wheels_ ? fmt::format(", measured-wheel writers on '{}' matched: {}",
                                 options_.measured_wheel_topic, wheels_->matched())

@@ -9,11 +9,17 @@
 namespace adcs::plant_node {
 
 SensorOutput::SensorOutput(dds::Participant& participant, const std::string& writer_profile,
-                           std::uint32_t satellite_id, const plant::PlantParams& params)
+                           std::uint32_t satellite_id, const plant::PlantParams& params,
+                           bool with_sensor_set)
     : params_(params),
       attitude_writer_(participant, idl::kAttitudeTopic, writer_profile),
       rate_writer_(participant, idl::kBodyRateTopic, writer_profile),
       wheel_writer_(participant, idl::kWheelTelemetryTopic, writer_profile) {
+  if (with_sensor_set) {
+    set_writer_ = std::make_unique<dds::Writer<adcs::msg::SensorSetPubSubType>>(
+        participant, idl::kSensorSetTopic, writer_profile);
+  }
+  set_.satellite_id(satellite_id);
   attitude_.satellite_id(satellite_id);
   rate_.satellite_id(satellite_id);
   wheels_.satellite_id(satellite_id);
@@ -23,10 +29,19 @@ std::int64_t SensorOutput::Publish(std::uint64_t seq, double t_s, const plant::P
                                    const WheelFlags& flags) noexcept {
   const std::int64_t mono_ns = rt::NowNs();
   const std::int64_t real_ns = rt::RealNowNs();
-  for (auto* stamp : {&attitude_.stamp(), &rate_.stamp(), &wheels_.stamp()}) {
+  for (auto* stamp : {&set_.stamp(), &attitude_.stamp(), &rate_.stamp(), &wheels_.stamp()}) {
     stamp->seq(seq);
     stamp->mono_ns(mono_ns);
     stamp->real_ns(real_ns);
+  }
+  if (set_writer_) {
+    set_.sim_time_s(t_s);
+    for (std::size_t i = 0; i < 4; ++i) set_.q_IB()[i] = state.q_IB()(static_cast<Eigen::Index>(i));
+    for (std::size_t i = 0; i < 3; ++i) {
+      set_.w_IB_B()[i] = state.w_IB_B()(static_cast<Eigen::Index>(i));
+      set_.h_w_B()[i] = state.h_w_B()(static_cast<Eigen::Index>(i));
+    }
+    set_writer_->Write(set_);
   }
   attitude_.sim_time_s(t_s);
   rate_.sim_time_s(t_s);
@@ -48,19 +63,23 @@ std::int64_t SensorOutput::Publish(std::uint64_t seq, double t_s, const plant::P
     w.telemetry_tx(seq);
     w.errors(0);
   }
-  wheel_writer_.Write(wheels_);
-  rate_writer_.Write(rate_);
-  attitude_writer_.Write(attitude_);
+  // In lockstep the three topics are for observers only: skip them while nobody listens.
+  const auto wanted = [this](const auto& writer) { return !set_writer_ || writer.matched() > 0; };
+  if (wanted(wheel_writer_)) wheel_writer_.Write(wheels_);
+  if (wanted(rate_writer_)) rate_writer_.Write(rate_);
+  if (wanted(attitude_writer_)) attitude_writer_.Write(attitude_);
   return mono_ns;
 }
 
-bool SensorOutput::AllMatched() const {
+bool SensorOutput::ControllerMatched() const {
+  if (set_writer_) return set_writer_->matched() > 0;
   return attitude_writer_.matched() > 0 && rate_writer_.matched() > 0 && wheel_writer_.matched() > 0;
 }
 
 std::uint64_t SensorOutput::deadline_misses() const {
   return attitude_writer_.offered_deadline_misses() + rate_writer_.offered_deadline_misses() +
-         wheel_writer_.offered_deadline_misses();
+         wheel_writer_.offered_deadline_misses() +
+         (set_writer_ ? set_writer_->offered_deadline_misses() : 0);
 }
 
 }  // namespace adcs::plant_node

@@ -9,14 +9,7 @@ WheelInput::WheelInput(dds::Participant& participant, const std::string& topic,
       reader_(participant, topic, "rt_sensor_reader",
               [this](const adcs::msg::WheelTelemetry& s, const dds::fdds::SampleInfo& info,
                      std::int64_t rx_ns) {
-                dds::SampleFault fault = dds::CheckContent(s, satellite_id_);
-                if (fault == dds::SampleFault::kNone) {
-                  fault = gate_.Accept(s.stamp().seq(), info.publication_handle);
-                }
-                if (fault != dds::SampleFault::kNone) {
-                  faults_.Count(fault);
-                  return;
-                }
+                if (!dds::Admit(s, info, satellite_id_, gate_, faults_)) return;
                 MeasuredWheels m;
                 m.rx_mono_ns = rx_ns;
                 m.usable = true;

@@ -12,7 +12,7 @@ target_compile_definitions(adcs_rig_test_support PUBLIC ADCS_SOURCE_DIR="${PROJE
 
 adcs_add_gtest(adcs_rig_tests LABEL rig TIMEOUT 240
   SOURCES lockstep_test.cpp bad_input_test.cpp failure_test.cpp
-          restart_test.cpp
+          restart_test.cpp lockstep_bad_input_test.cpp
   LIBS adcs_rig_test_support adcs_offline)
 add_dependencies(adcs_rig_tests plant_sim controller)
 

@@ -66,6 +66,46 @@ TEST(SampleCheckTest, WheelTemperatureMayBeNanButMomentumMayNot) {
   EXPECT_EQ(CheckContent(w, 1), SampleFault::kNonFinite);
 }
 
+TEST(SampleCheckTest, SensorSetIsCheckedLikeItsThreeParts) {
+  // GIVEN a valid lockstep sensor set
+  adcs::msg::SensorSet set;
+  set.satellite_id(1);
+  set.q_IB({0.5, 0.5, 0.5, 0.5});
+  EXPECT_EQ(CheckContent(set, 1), SampleFault::kNone);
+  EXPECT_EQ(CheckContent(set, 2), SampleFault::kWrongSatellite);
+  // WHEN any part of it is bad THEN the whole set is rejected, for the part's reason.
+  auto bad = set;
+  bad.h_w_B()[1] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(CheckContent(bad, 1), SampleFault::kNonFinite);
+  bad = set;
+  bad.w_IB_B()[0] = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(CheckContent(bad, 1), SampleFault::kNonFinite);
+  bad = set;
+  bad.q_IB({0.0, 0.0, 0.0, 1.0 + 2.0 * kUnitQuaternionTolerance});
+  EXPECT_EQ(CheckContent(bad, 1), SampleFault::kNotUnitQuaternion);
+}
+
+TEST(AdmitTest, CountsTheRejectionAndNeverAdvancesTheGateOnABadSample) {
+  // GIVEN a gate that accepted seq 1
+  SequenceGate gate;
+  FaultCounters faults("adcs/attitude");
+  fdds::SampleInfo info;
+  info.publication_handle = Writer(1);
+  auto a = UnitAttitude();
+  a.stamp().seq(1);
+  ASSERT_TRUE(Admit(a, info, 1, gate, faults));
+  // WHEN seq 2 arrives with a NaN THEN it is rejected and counted, and a valid seq 2 still passes.
+  a.stamp().seq(2);
+  a.q_IB()[0] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(Admit(a, info, 1, gate, faults));
+  EXPECT_EQ(faults.count(SampleFault::kNonFinite), 1U);
+  a.q_IB({0.5, 0.5, 0.5, 0.5});
+  EXPECT_TRUE(Admit(a, info, 1, gate, faults));
+  // AND a repeat of seq 2 is stale.
+  EXPECT_FALSE(Admit(a, info, 1, gate, faults));
+  EXPECT_EQ(faults.count(SampleFault::kStaleSequence), 1U);
+}
+
 TEST(SequenceGateTest, AcceptsOnlyNewerSequenceNumbersFromOneWriter) {
   SequenceGate gate;
   EXPECT_EQ(gate.Accept(5, Writer(1)), SampleFault::kNone);

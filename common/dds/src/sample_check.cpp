@@ -15,6 +15,13 @@ bool AllFinite(const std::array<double, N>& values) {
   return true;
 }
 
+// kNone when q is within kUnitQuaternionTolerance of unit norm (q finite).
+SampleFault CheckUnitNorm(const std::array<double, 4>& q) {
+  const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  return std::abs(norm - 1.0) > kUnitQuaternionTolerance ? SampleFault::kNotUnitQuaternion
+                                                         : SampleFault::kNone;
+}
+
 }  // namespace
 
 std::string_view Describe(SampleFault fault) {
@@ -51,16 +58,22 @@ SampleFault SequenceGate::Accept(std::uint64_t seq,
 SampleFault CheckContent(const adcs::msg::Attitude& s, std::uint32_t satellite_id) noexcept {
   if (s.satellite_id() != satellite_id) return SampleFault::kWrongSatellite;
   if (!AllFinite(s.q_IB()) || !std::isfinite(s.sim_time_s())) return SampleFault::kNonFinite;
-  const auto& q = s.q_IB();
-  const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-  if (std::abs(norm - 1.0) > kUnitQuaternionTolerance) return SampleFault::kNotUnitQuaternion;
-  return SampleFault::kNone;
+  return CheckUnitNorm(s.q_IB());
 }
 
 SampleFault CheckContent(const adcs::msg::BodyRate& s, std::uint32_t satellite_id) noexcept {
   if (s.satellite_id() != satellite_id) return SampleFault::kWrongSatellite;
   if (!AllFinite(s.w_IB_B()) || !std::isfinite(s.sim_time_s())) return SampleFault::kNonFinite;
   return SampleFault::kNone;
+}
+
+SampleFault CheckContent(const adcs::msg::SensorSet& s, std::uint32_t satellite_id) noexcept {
+  if (s.satellite_id() != satellite_id) return SampleFault::kWrongSatellite;
+  if (!AllFinite(s.q_IB()) || !AllFinite(s.w_IB_B()) || !AllFinite(s.h_w_B()) ||
+      !std::isfinite(s.sim_time_s())) {
+    return SampleFault::kNonFinite;
+  }
+  return CheckUnitNorm(s.q_IB());
 }
 
 SampleFault CheckContent(const adcs::msg::WheelTelemetry& s, std::uint32_t satellite_id) noexcept {

@@ -10,6 +10,7 @@
 #include "adcs/idl/attitudePubSubTypes.h"
 #include "adcs/idl/body_ratePubSubTypes.h"
 #include "adcs/idl/loop_timingPubSubTypes.h"
+#include "adcs/idl/sensor_setPubSubTypes.h"
 #include "adcs/idl/wheel_telemetryPubSubTypes.h"
 #include "adcs/idl/wheel_torque_commandPubSubTypes.h"
 
@@ -19,6 +20,9 @@ namespace adcs::idl {
 inline constexpr const char* kAttitudeTopic = "adcs/attitude";
 /// adcs::msg::BodyRate, plant_sim → controller, monitor. w_IB_B [rad/s], at the sensor rate.
 inline constexpr const char* kBodyRateTopic = "adcs/body_rate";
+/// adcs::msg::SensorSet, plant_sim → controller in lockstep only: attitude, rate and wheel
+/// momenta of one step in one sample (one delivery per step instead of three).
+inline constexpr const char* kSensorSetTopic = "adcs/sensor_set";
 /// adcs::msg::WheelTorqueCommand, controller → plant_sim, wheel_bridge. [N m] in B.
 inline constexpr const char* kWheelTorqueCommandTopic = "adcs/wheel_torque_command";
 /// adcs::msg::WheelTelemetry, plant_sim or wheel_bridge → controller, monitor.

@@ -51,6 +51,7 @@ class SequenceGate {
 /// The content checks of each topic (satellite, finiteness, unit norm); no sequence check.
 SampleFault CheckContent(const adcs::msg::Attitude& s, std::uint32_t satellite_id) noexcept;
 SampleFault CheckContent(const adcs::msg::BodyRate& s, std::uint32_t satellite_id) noexcept;
+SampleFault CheckContent(const adcs::msg::SensorSet& s, std::uint32_t satellite_id) noexcept;
 SampleFault CheckContent(const adcs::msg::WheelTelemetry& s, std::uint32_t satellite_id) noexcept;
 SampleFault CheckContent(const adcs::msg::WheelTorqueCommand& s, std::uint32_t satellite_id) noexcept;
 
@@ -76,5 +77,18 @@ class FaultCounters {
   std::array<std::atomic<std::uint64_t>, static_cast<std::size_t>(SampleFault::kCount)> counts_{};
   std::array<std::uint64_t, static_cast<std::size_t>(SampleFault::kCount)> reported_{};
 };
+
+/// The whole boundary check of one received sample: content (CheckContent), then the sequence
+/// gate, so a rejected sample never advances the gate. A rejection is counted in `faults`.
+/// True when the sample may be used.
+template <typename Sample>
+bool Admit(const Sample& s, const eprosima::fastdds::dds::SampleInfo& info, std::uint32_t satellite_id,
+           SequenceGate& gate, FaultCounters& faults) noexcept {
+  SampleFault fault = CheckContent(s, satellite_id);
+  if (fault == SampleFault::kNone) fault = gate.Accept(s.stamp().seq(), info.publication_handle);
+  if (fault == SampleFault::kNone) return true;
+  faults.Count(fault);
+  return false;
+}
 
 }  // namespace adcs::dds
