@@ -40,6 +40,12 @@ RtReport CyclicLoop::Start(Body body) {
   }
 }
 
+RtReport CyclicLoop::Start(Body body, EventBody on_event, LoopWakeup& wakeup) {
+  on_event_ = std::move(on_event);
+  wakeup_ = &wakeup;
+  return Start(std::move(body));
+}
+
 void CyclicLoop::Join() {
   if (thread_.joinable()) thread_.join();
 }
@@ -47,7 +53,11 @@ void CyclicLoop::Join() {
 void CyclicLoop::Loop(const Body& body) noexcept {
   std::int64_t next_ns = NowNs() + period_ns_;
   while (!stop_.load(std::memory_order_relaxed)) {
-    SleepUntil(next_ns);
+    if (wakeup_ == nullptr) {
+      SleepUntil(next_ns);
+    } else if (!SleepHandlingEvents(next_ns)) {
+      break;  // stopped while asleep
+    }
     const std::int64_t woke_ns = NowNs();
     const bool done = body(next_ns);
     const std::int64_t end_ns = NowNs();
@@ -62,6 +72,19 @@ void CyclicLoop::Loop(const Body& body) noexcept {
     if (done) break;
   }
   finished_.store(true, std::memory_order_release);
+}
+
+bool CyclicLoop::SleepHandlingEvents(std::int64_t deadline_ns) noexcept {
+  for (std::int64_t now_ns = NowNs(); now_ns < deadline_ns; now_ns = NowNs()) {
+    if (stop_.load(std::memory_order_relaxed)) return false;
+    if (const std::uint32_t count = wakeup_->count(); count != events_seen_) {
+      events_seen_ = count;  // notifications during a body are handled here, not lost
+      on_event_(now_ns);
+      continue;
+    }
+    wakeup_->WaitUntil(events_seen_, deadline_ns);
+  }
+  return true;
 }
 
 }  // namespace adcs::rt

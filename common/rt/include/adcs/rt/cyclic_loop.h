@@ -5,6 +5,8 @@
 /// created earlier by the caller keep SCHED_OTHER), then sleeps to absolute deadlines on
 /// CLOCK_MONOTONIC and calls the body once per period. Late cycles skip whole periods, never
 /// burst. Each cycle's timing leaves through a lock-free ring that a non-RT thread drains.
+/// Optionally a LoopWakeup wakes it between deadlines to handle fresh input at once (the
+/// event body), on the same thread, without moving the periodic deadlines.
 
 #include <atomic>
 #include <cstdint>
@@ -12,6 +14,7 @@
 #include <future>
 #include <thread>
 
+#include "adcs/rt/loop_wakeup.h"
 #include "adcs/rt/rt_setup.h"
 #include "adcs/rt/spsc_ring.h"
 #include "adcs/rt/timing_stats.h"
@@ -29,6 +32,9 @@ class CyclicLoop {
   /// The work of one cycle. Gets the intended wake-up time [ns, CLOCK_MONOTONIC]; returns true
   /// to stop the loop. Must not allocate, lock or block: it runs on the RT thread.
   using Body = std::function<bool(std::int64_t intended_wake_ns)>;
+  /// Work done when `wakeup` was notified between deadlines. Gets CLOCK_MONOTONIC now [ns].
+  /// Same rules as Body. Not timed as a cycle (the records stay periodic).
+  using EventBody = std::function<void(std::int64_t now_ns)>;
 
   /// @param period_ns  the loop period [ns] > 0 (throws std::invalid_argument otherwise).
   CyclicLoop(std::int64_t period_ns, const RtOptions& options);
@@ -39,8 +45,15 @@ class CyclicLoop {
   /// Starts the loop thread and waits until its RT set-up is done. Rethrows a set-up failure
   /// (require_rt). Returns what the thread obtained.
   RtReport Start(Body body);
-  /// Asks the loop to stop after the current cycle (async-signal-safe: one atomic store).
-  void RequestStop() noexcept { stop_.store(true, std::memory_order_relaxed); }
+  /// As Start(body), and between deadlines calls on_event after each wakeup.Notify().
+  /// `wakeup` must outlive the loop.
+  RtReport Start(Body body, EventBody on_event, LoopWakeup& wakeup);
+  /// Asks the loop to stop after the current cycle (async-signal-safe: an atomic store, and
+  /// a futex wake when a LoopWakeup is attached, so the stop does not wait for the deadline).
+  void RequestStop() noexcept {
+    stop_.store(true, std::memory_order_relaxed);
+    if (wakeup_ != nullptr) wakeup_->Notify();
+  }
   /// Waits for the loop thread to end.
   void Join();
   bool finished() const noexcept { return finished_.load(std::memory_order_acquire); }
@@ -51,9 +64,15 @@ class CyclicLoop {
 
  private:
   void Loop(const Body& body) noexcept;
+  // Sleeps to deadline_ns, calling on_event_ for each notification on the way; false when a
+  // stop was requested meanwhile.
+  bool SleepHandlingEvents(std::int64_t deadline_ns) noexcept;
 
   std::int64_t period_ns_;
   RtOptions options_;
+  EventBody on_event_;
+  LoopWakeup* wakeup_{nullptr};
+  std::uint32_t events_seen_{0};  // loop thread only
   Ring ring_;
   std::atomic<bool> stop_{false};
   std::atomic<bool> finished_{false};
