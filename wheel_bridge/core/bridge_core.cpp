@@ -5,9 +5,10 @@
 
 #include <time.h>
 
-#include <variant>
+#include <span>
 
 #include "adcs/wheel/protocol/codec.h"
+#include "adcs/wheel/protocol/signal_codec.h"
 
 namespace adcs::wheel {
 namespace {
@@ -24,12 +25,12 @@ struct SentFrame {
   bool carries_command{false};
 };
 
+// Reads the frame the encoder just built (its fields, no checks: it is our own valid frame).
 SentFrame Inspect(const can_frame& frame) noexcept {
-  const Decoded<Command> d = DecodeCommand(frame);
-  SentFrame out{static_cast<std::size_t>(d.counter) % kEchoWindow, false};
-  if (const auto* t = std::get_if<TorqueCommand>(&d.value)) out.carries_command = d.ok() && !t->failsafe;
-  if (const auto* v = std::get_if<SpeedCommand>(&d.value)) out.carries_command = d.ok() && !v->failsafe;
-  return out;
+  const std::uint64_t word = PayloadWord(std::span<const std::uint8_t, 8>(frame.data));
+  const bool torque = FindMessage(frame.can_id, nullptr) == &kTorqueCommandMsg;
+  const bool failsafe = ExtractRaw(word, torque ? sig::kTorqueFailsafe : sig::kSpeedFailsafe) != 0;
+  return SentFrame{static_cast<std::size_t>(ExtractRaw(word, sig::kCounter)) % kEchoWindow, !failsafe};
 }
 
 }  // namespace
