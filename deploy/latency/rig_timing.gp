@@ -25,7 +25,7 @@ plot for [t in topics] (ok(datadir."/".t.".jitter.ccdf") ? datadir."/".t.".jitte
 set output "timing_e2e.png"
 set title "End to end: sensor sample -> torque command -> wheels -> telemetry"
 set xlabel "latency x [µs]"
-hops = "sensor_to_command_made sensor_to_command_seen command_to_telemetry sensor_to_telemetry"
+hops = "sensor_to_command_made sensor_to_command_seen command_to_frame frame_to_telemetry command_to_telemetry sensor_to_telemetry"
 plot for [h in hops] (ok(datadir."/e2e.".h.".ccdf") ? datadir."/e2e.".h.".ccdf" : "/dev/null") u 1:2 w steps lw 2 t h
 set output "timing_loops.png"
 unset logscale x
@@ -37,6 +37,10 @@ if (words(processes) > 0) {
   plot for [p in processes] datadir."/loop_".p.".dat" u 1:3 w lp pt 7 t p." p99", \
        for [p in processes] datadir."/loop_".p.".dat" u 1:4 w lp pt 5 dt 2 t p." max"
 } else {
+  # Nothing to plot: an empty frame with the note (gnuplot refuses a plot of no points).
+  unset logscale
+  set xrange [0:1]
+  set yrange [0:1]
   set label 1 "no loop-timing samples" at graph 0.4, graph 0.5
-  plot 1/0 notitle
+  plot -1 notitle
 }

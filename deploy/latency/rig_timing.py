@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Timing data and the index page of one rig run (deploy/report/rig-report.sh): reads the run
-folder (manifest.json, metrics.json, controller_stats.json, plant_stats.json) and, when given,
-the monitor's folder (monitor_summary.json, monitor_histograms.csv, monitor_loop_timing.csv);
-writes gnuplot data under <report>/data and <report>/index.md. Times in µs on the page."""
+folder (manifest.json, metrics.json, controller_stats.json, plant_stats.json, and
+bridge_stats.json with the CAN wheels) and, when given, the monitor's folder
+(monitor_summary.json, monitor_histograms.csv, monitor_loop_timing.csv); writes gnuplot data
+under <report>/data and <report>/index.md. Times in µs on the page."""
 import argparse
 import csv
 import json
@@ -18,8 +19,38 @@ def load(path):
         return None
 
 
+# The monitor's end-to-end hops (monitor_summary.json "end_to_end"), in chain order.
+HOPS = (("sensor_to_command_made", "sensor → command made"),
+        ("sensor_to_command_seen", "sensor → command seen"),
+        ("command_to_frame", "command → CAN frame"),
+        ("frame_to_telemetry", "CAN frame → telemetry"),
+        ("command_to_telemetry", "command → telemetry"),
+        ("sensor_to_telemetry", "sensor → telemetry"))
+
+# The processes' own stats files in the run folder.
+STATS_FILES = (("controller", "controller_stats.json"), ("plant_sim", "plant_stats.json"),
+               ("wheel_bridge", "bridge_stats.json"))
+
+
 def us(ns):
     return "–" if ns is None else f"{ns / 1e3:.1f}"
+
+
+def wheel_bus_lines(bus):
+    """The wheel bus as the monitor saw it in the wheel telemetry (summary "wheel_bus")."""
+    lines = ["## Wheel bus (from the wheel telemetry)", ""]
+    if not bus.get("seen"):
+        return lines + ["No bus state in the wheel telemetry: model wheels (plant_sim's "
+                        "`adcs/wheel_telemetry`), or no bridge ran.", ""]
+    in_state = ", ".join(f"{k} {v}" for k, v in bus.get("samples_in_state", {}).items() if v)
+    return lines + [
+        "| last state | error frames | bus-off episodes | dropped on write | rejected frames | "
+        "state changes | invalid state samples |", "|---|---:|---:|---:|---:|---:|---:|",
+        f"| {bus.get('state')} | {bus.get('error_frames')} | {bus.get('bus_off_episodes')} | "
+        f"{bus.get('frames_dropped_on_write')} | {bus.get('frames_rejected')} | "
+        f"{bus.get('state_changes')} | {bus.get('invalid_state_samples')} |", "",
+        f"Telemetry samples in each state: {in_state or 'none'}. Frame counts are the bridge's "
+        "totals since it started.", ""]
 
 
 def ccdf_files(hist_csv, data_dir):
@@ -78,7 +109,7 @@ def main():
     lines += ["## Loop timing of the processes (their own stats files, every cycle)", "",
               "| process | sched | cycles | overruns | wake p50 | wake p99 | wake p99.9 | wake max | exec p50 | exec p99 | exec max |",
               "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
-    for proc, fname in (("controller", "controller_stats.json"), ("plant_sim", "plant_stats.json")):
+    for proc, fname in STATS_FILES:
         s = load(os.path.join(a.run, fname))
         if not s:
             continue
@@ -126,15 +157,25 @@ def main():
         e2e = summary.get("end_to_end", {})
         lines += ["", "## End to end (from the stamps the samples carry)", "",
                   "| hop | count | p50 | p99 | p99.9 | max |", "|---|---:|---:|---:|---:|---:|"]
-        for hop in ("sensor_to_command_made", "sensor_to_command_seen", "command_to_telemetry",
-                    "sensor_to_telemetry"):
+        for hop, label in HOPS:
             h = e2e.get(hop, {})
-            lines.append(f"| {hop.replace('_', ' ')} | {h.get('count', 0)} | {us(h.get('p50'))} | "
-                         f"{us(h.get('p99'))} | {us(h.get('p999'))} | {us(h.get('max'))} |")
-        lines += ["", f"Commands answering nothing: {e2e.get('unanswered_commands', 0)}, answering the "
+            q = h if h.get("count") else {}  # no samples: no percentiles
+            lines.append(f"| {label} | {h.get('count', 0)} | {us(q.get('p50'))} | "
+                         f"{us(q.get('p99'))} | {us(q.get('p999'))} | {us(q.get('max'))} |")
+        lag = e2e.get("answer_lag_samples", {})
+        lines += ["", "Telemetry hops come from the first telemetry that answers each command "
+                  "(`answers`); the CAN hops need the bridge's `adcs/wheel_telemetry_bus`.", "",
+                  f"Commands answering nothing: {e2e.get('unanswered_commands', 0)}, answering the "
                   f"same attitude twice: {e2e.get('repeated_answers', 0)}, in safe mode: "
-                  f"{e2e.get('safe_mode_commands', 0)}.", "",
-                  "![age](timing_age.png)", "", "![jitter](timing_jitter.png)", "",
+                  f"{e2e.get('safe_mode_commands', 0)}, overtaken (a newer one answered first): "
+                  f"{e2e.get('commands_overtaken', 0)}. Telemetry answering nothing: "
+                  f"{e2e.get('telemetry_answering_nothing', 0)}, an older command: "
+                  f"{e2e.get('telemetry_answering_older', 0)}, a command the monitor did not see: "
+                  f"{e2e.get('telemetry_unjoined', 0)}. Answer lag (attitude samples newer than the one "
+                  f"answered): p50 "
+                  f"{lag.get('p50', '–')}, max {lag.get('max', '–')}.", ""]
+        lines += wheel_bus_lines(summary.get("wheel_bus", {}))
+        lines += ["![age](timing_age.png)", "", "![jitter](timing_jitter.png)", "",
                   "![end to end](timing_e2e.png)", "", "![loops](timing_loops.png)", ""]
     else:
         lines += ["No monitor data for this run (start `monitor --out <dir>` alongside and pass "
