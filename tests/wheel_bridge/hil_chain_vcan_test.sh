@@ -6,6 +6,8 @@
 # completed, the bridge sent command frames and received telemetry, the plant applied the
 # measured wheels, and the satellite converged: PD-SMC with the power-rate law (Table 3 gains,
 # 2 % settling 33 s offline) ends the 60 s nominal case within 0.1 deg of the reference.
+# The run has --monitor: the monitor watches the bridge's adcs/wheel_telemetry_bus and must
+# record the CAN hops (command → frame, frame → telemetry) and see the bus error active.
 #
 # Usage: hil_chain_vcan_test.sh <with-vcan.sh> <deploy/hil> <bin dir with the four executables>
 set -uo pipefail
@@ -17,7 +19,7 @@ trap 'rm -rf "$out_dir"' EXIT
 
 "$WRAPPER" "$HIL" run --wheels emulator --can vcan0 --clock realtime --rate-hz 100 \
   --duration "$DURATION_S" --controller "$CONTROLLER" --priority 0 --plant-priority 0 \
-  --build-dir "$BIN" --out "$out_dir"
+  --build-dir "$BIN" --out "$out_dir" --monitor
 rc=$?
 run_dir="$(ls -d "$out_dir"/*/ 2>/dev/null | head -1)"
 if [[ $rc -ne 0 || -z "$run_dir" ]]; then
@@ -61,10 +63,30 @@ if not end_deg < start_deg: fail.append(f"attitude error did not shrink: {start_
 if not end_csv_deg < start_deg: fail.append(f"CSV attitude error did not shrink: {start_deg:.2f} -> {end_csv_deg:.2f} deg")
 CONVERGED_DEG = 0.1  # offline, this case ends at 1e-4 deg; the chain adds CAN quantisation and lag
 if not end_deg < CONVERGED_DEG: fail.append(f"did not converge: final attitude error {end_deg:.4f} deg")
+# The monitor watched the bridge's telemetry and joined it exactly to the commands it answers.
+monitor_cmd = manifest["commands"].get("monitor", "")
+if "--wheel-telemetry-topic adcs/wheel_telemetry_bus" not in monitor_cmd:
+    fail.append(f"monitor not started on the bridge's telemetry: '{monitor_cmd}'")
+summary = load("monitor/monitor_summary.json")
+e2e, bus = summary["end_to_end"], summary["wheel_bus"]
+MIN_HOPS = 100  # of ~6000 commands; under user-mode Linux many are overtaken, none may be missing
+for hop in ("command_to_frame", "frame_to_telemetry", "command_to_telemetry", "sensor_to_telemetry"):
+    h = e2e[hop]
+    if h["count"] < MIN_HOPS: fail.append(f"monitor recorded only {h['count']} {hop} hops")
+    # One host, one CLOCK_MONOTONIC: a later event never has an earlier stamp.
+    if h["negative"] != 0: fail.append(f"{hop}: {h['negative']} negative durations")
+if not bus["seen"]: fail.append("monitor saw no wheel bus state")
+if bus["samples_in_state"]["error_active"] < MIN_HOPS:
+    fail.append(f"bus error active in only {bus['samples_in_state']['error_active']} samples: {bus}")
 print(f"attitude error {start_deg:.2f} deg -> {end_deg:.2f} deg; bridge tx {bridge['bus']['tx_sent']} "
       f"frames, rx {bridge['bus']['rx_frames']}, motion {motion}, rejected {bridge['rejected_frames']}; plant used {used} measured samples, "
       f"{plant['measured_wheels']['stale_episodes']} stale episode(s)")
+print("monitor hops (count, p50 us): " + ", ".join(
+      f"{hop} {e2e[hop]['count']} {e2e[hop]['p50'] / 1e3:.0f}" for hop in
+      ("command_to_frame", "frame_to_telemetry", "command_to_telemetry", "sensor_to_telemetry")) +
+      f"; overtaken {e2e['commands_overtaken']}, answering older {e2e['telemetry_answering_older']}, "
+      f"nothing {e2e['telemetry_answering_nothing']}; bus {bus['state']}, rejected {bus['frames_rejected']}")
 for m in fail: print("FAIL:", m)
-if not fail: print("PASS: the wheel chain ran end to end on vcan0 and the satellite converged")
+if not fail: print("PASS: the wheel chain ran end to end on vcan0, the satellite converged, the monitor recorded the CAN hops")
 sys.exit(1 if fail else 0)
 PY
