@@ -58,6 +58,36 @@ TEST(BridgeCoreTest, ZeroTorqueUntilFirstCommandThenLimited) {
   EXPECT_TRUE(core.encoder().limited()[1]);
 }
 
+TEST(BridgeCoreTest, ANewCommandGoesOutOnArrivalAndOncePerPeriod) {
+  // GIVEN a bridge past its first cycle, with no command yet: nothing to send early
+  BridgeCore core(Config(), WheelProfile{}, 0);
+  core.Cycle(0);
+  EXPECT_EQ(core.CommandFrames(kPeriod_ns / 4).count, 0);
+  // WHEN a command arrives between cycles THEN its frames go out at once,
+  core.OnCommand(Cmd(1, 0.2, 0.0, -0.2), kPeriod_ns / 2);
+  CycleFrames f = core.CommandFrames(kPeriod_ns / 2);
+  ASSERT_EQ(f.count, 3);
+  EXPECT_EQ(f.wheel_frames, 3);
+  EXPECT_NEAR(DecodeTorque(f.frames[0]).torque_cmd_nm, 0.2, kTorqueTol_Nm);
+  // a second command in the same period waits (one frame per wheel per period),
+  core.OnCommand(Cmd(2, 0.4, 0.0, -0.4), 3 * kPeriod_ns / 4);
+  EXPECT_EQ(core.CommandFrames(3 * kPeriod_ns / 4).count, 0);
+  // the period's cycle sends no wheel frame again,
+  f = core.Cycle(kPeriod_ns);
+  EXPECT_EQ(f.wheel_frames, 0);
+  EXPECT_EQ(f.count, 0);
+  // and the next period carries the waiting command.
+  f = core.CommandFrames(kPeriod_ns + kPeriod_ns / 10);
+  ASSERT_EQ(f.wheel_frames, 3);
+  EXPECT_NEAR(DecodeTorque(f.frames[0]).torque_cmd_nm, 0.4, kTorqueTol_Nm);
+  EXPECT_EQ(core.status().early_sends, 2U);
+  // WHEN no command comes in a period THEN the cycle holds the last one.
+  core.Cycle(2 * kPeriod_ns);
+  f = core.Cycle(3 * kPeriod_ns);
+  ASSERT_EQ(f.wheel_frames, 3);
+  EXPECT_NEAR(DecodeTorque(f.frames[2]).torque_cmd_nm, -0.4, kTorqueTol_Nm);
+}
+
 TEST(BridgeCoreTest, WatchdogZeroesWithinOneDeadlineAndRecovers) {
   // GIVEN a valid command at t = 0
   BridgeCore core(Config(), WheelProfile{}, 0);

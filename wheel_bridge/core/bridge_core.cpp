@@ -63,11 +63,8 @@ CommandVerdict BridgeCore::OnCommand(const TorqueCommandSet& command, std::int64
   return CommandVerdict::kAccepted;
 }
 
-CycleFrames BridgeCore::Cycle(std::int64_t now_ns) noexcept {
-  ++counters_.cycles;
-  receiver_.CheckTimeouts(now_ns);
+void BridgeCore::AppendWheelFrames(std::int64_t now_ns, CycleFrames& out) noexcept {
   failsafe_ = watchdog_.Expired(now_ns);
-  CycleFrames out{};
   const auto wheels = encoder_.Encode(last_command_.torque_cmd_nm, failsafe_, receiver_.telemetry());
   const CommandStamp stamp{last_command_.source_seq, last_command_.stamp_mono_ns,
                            last_command_.stamp_real_ns};
@@ -79,6 +76,19 @@ CycleFrames BridgeCore::Cycle(std::int64_t now_ns) noexcept {
         sent.carries_command ? FrameOrigin{stamp, command_first_tx_ns_} : FrameOrigin{};
     out.frames[static_cast<std::size_t>(out.count++)] = wheels[k];
   }
+  out.wheel_frames = static_cast<int>(wheels.size());
+  wheel_frames_due_ = false;
+}
+
+CycleFrames BridgeCore::Cycle(std::int64_t now_ns) noexcept {
+  ++counters_.cycles;
+  receiver_.CheckTimeouts(now_ns);
+  CycleFrames out{};
+  if (wheel_frames_due_) {
+    AppendWheelFrames(now_ns, out);
+  } else {
+    failsafe_ = watchdog_.Expired(now_ns);  // frames went out early in this period
+  }
   if (now_ns >= next_heartbeat_ns_) {
     BridgeHeartbeat hb{};
     hb.state = failsafe_ ? BridgeState::kFailsafe : BridgeState::kRunning;
@@ -88,6 +98,16 @@ CycleFrames BridgeCore::Cycle(std::int64_t now_ns) noexcept {
     // Next heartbeat one period later; skip missed periods rather than burst.
     next_heartbeat_ns_ += config_.heartbeat_period_ns *
                           (1 + (now_ns - next_heartbeat_ns_) / config_.heartbeat_period_ns);
+  }
+  wheel_frames_due_ = true;  // the next period's frames
+  return out;
+}
+
+CycleFrames BridgeCore::CommandFrames(std::int64_t now_ns) noexcept {
+  CycleFrames out{};
+  if (wheel_frames_due_ && have_command_) {
+    ++counters_.early_sends;
+    AppendWheelFrames(now_ns, out);
   }
   return out;
 }
@@ -129,7 +149,7 @@ FrameOrigin BridgeCore::answers() const noexcept {
   return oldest;
 }
 
-void BridgeCore::RunCycle(CanSocket& socket, std::int64_t now_ns) noexcept {
+bool BridgeCore::RunCycle(CanSocket& socket, std::int64_t now_ns) noexcept {
   ReceivedFrame rx{};
   int n = 0;
   for (; n < config_.max_rx_frames_per_cycle; ++n) {
@@ -138,14 +158,22 @@ void BridgeCore::RunCycle(CanSocket& socket, std::int64_t now_ns) noexcept {
     OnReceive(s, rx, now_ns);
   }
   if (n == config_.max_rx_frames_per_cycle) ++counters_.rx_drain_limited;
-  const CycleFrames frames = Cycle(now_ns);
+  return Send(socket, Cycle(now_ns));
+}
+
+bool BridgeCore::RunCommand(CanSocket& socket, std::int64_t now_ns) noexcept {
+  return Send(socket, CommandFrames(now_ns));
+}
+
+bool BridgeCore::Send(CanSocket& socket, const CycleFrames& frames) noexcept {
   bool wheel_frame_written = false;
   for (int i = 0; i < frames.count; ++i) {
     const SendStatus s = socket.Send(frames.frames[static_cast<std::size_t>(i)]);
     OnSend(s);
-    if (i < kWheelCount && s == SendStatus::kSent) wheel_frame_written = true;
+    if (i < frames.wheel_frames && s == SendStatus::kSent) wheel_frame_written = true;
   }
   if (wheel_frame_written) OnFramesWritten(MonotonicNowNs());
+  return wheel_frame_written;
 }
 
 BridgeStatus BridgeCore::status() const noexcept {

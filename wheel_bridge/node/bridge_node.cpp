@@ -46,7 +46,7 @@ BridgeNode::BridgeNode(const BridgeOptions& options)
   participant_ = std::make_unique<dds::Participant>(dds::ParticipantOptions{
       options.rig.participant.domain_id, options.rig.participant.profile, "wheel_bridge"});
   commands_ = std::make_unique<CommandInput>(*participant_, "rt_command_reader",
-                                             options.rig.satellite_id);
+                                             options.rig.satellite_id, command_wakeup_);
   telemetry_writer_ = std::make_unique<dds::Writer<adcs::msg::WheelTelemetryPubSubType>>(
       *participant_, options.telemetry_topic, "rt_sensor_writer");
   sample_.satellite_id(options.rig.satellite_id);
@@ -62,23 +62,39 @@ BridgeNode::~BridgeNode() {
   loop_.reset();
 }
 
+void BridgeNode::TakeNewCommand(std::int64_t now_ns) noexcept {
+  const std::uint64_t stores = commands_->latest().stores();
+  if (stores == command_stores_seen_) return;
+  command_stores_seen_ = stores;
+  if (const auto c = commands_->latest().Load()) {
+    // The DDS gate already checked the seq per writer; the slot's store count is the
+    // bridge's own strictly increasing sequence (a restarted controller starts at 1 again).
+    const CommandVerdict verdict = core_->OnCommand(
+        TorqueCommandSet{c->wheel_torque_cmd_nm, c->source_mono_ns, stores, c->seq,
+                         c->source_real_ns},
+        now_ns);
+    if (verdict == CommandVerdict::kAccepted) unwritten_command_rx_ns_ = c->rx_mono_ns;
+  }
+}
+
+void BridgeNode::RecordCommandWritten(bool wheel_frames_written, LatencyRecord& latency) noexcept {
+  if (!wheel_frames_written || unwritten_command_rx_ns_ < 0) return;
+  latency.command_to_frame_ns = rt::NowNs() - unwritten_command_rx_ns_;
+  unwritten_command_rx_ns_ = -1;
+}
+
+void BridgeNode::OnCommandEvent(std::int64_t now_ns) noexcept {
+  TakeNewCommand(now_ns);
+  if (unwritten_command_rx_ns_ < 0) return;
+  LatencyRecord latency{};
+  RecordCommandWritten(core_->RunCommand(*socket_, now_ns), latency);
+  if (latency.command_to_frame_ns >= 0) latency_ring_.TryPush(latency);
+}
+
 bool BridgeNode::Cycle(std::int64_t now_ns) noexcept {
   LatencyRecord latency{};
-  const std::uint64_t stores = commands_->latest().stores();
-  std::int64_t command_rx_ns = -1;
-  if (stores != command_stores_seen_) {
-    if (const auto c = commands_->latest().Load()) {
-      // The DDS gate already checked the seq per writer; the slot's store count is the
-      // bridge's own strictly increasing sequence (a restarted controller starts at 1 again).
-      core_->OnCommand(TorqueCommandSet{c->wheel_torque_cmd_nm, c->source_mono_ns, stores, c->seq,
-                                        c->source_real_ns},
-                       now_ns);
-      command_rx_ns = c->rx_mono_ns;
-    }
-    command_stores_seen_ = stores;
-  }
-  core_->RunCycle(*socket_, now_ns);
-  if (command_rx_ns >= 0) latency.command_to_frame_ns = rt::NowNs() - command_rx_ns;
+  TakeNewCommand(now_ns);
+  RecordCommandWritten(core_->RunCycle(*socket_, now_ns), latency);
 
   sample_.stamp().seq(sample_.stamp().seq() + 1);
   sample_.stamp().mono_ns(rt::NowNs());
@@ -187,7 +203,9 @@ void BridgeNode::Run() {
   timing_ = std::make_unique<dds::TimingReporter>(*participant_, "wheel_bridge",
                                                   options_.rig.satellite_id, period_ns, 1 << 20);
   loop_ = std::make_unique<rt::CyclicLoop>(period_ns, options_.rig.rt);
-  rt_report_ = loop_->Start([this](std::int64_t now_ns) { return Cycle(now_ns); });
+  rt_report_ = loop_->Start([this](std::int64_t now_ns) { return Cycle(now_ns); },
+                            [this](std::int64_t now_ns) { OnCommandEvent(now_ns); },
+                            command_wakeup_);
   timing_->SetRtReport(rt_report_);
   spdlog::info("wheel_bridge: loop thread {}", rt_report_.Describe());
   Supervise();
@@ -217,6 +235,7 @@ nlohmann::json BridgeNode::Stats() const {
   j["mode"] = ToString(profile_.mode);
   j["rate_hz"] = options_.rig.rate_hz;
   j["cycles"] = s.cycles;
+  j["early_sends"] = s.early_sends;
   j["commands_accepted"] = s.commands_accepted;
   j["failsafe_at_exit"] = s.failsafe;
   j["watchdog"] = {{"trips", s.watchdog_trips}, {"recoveries", s.watchdog_recoveries}};

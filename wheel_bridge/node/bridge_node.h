@@ -5,8 +5,11 @@
 /// All CAN logic (watchdog, profiles, bad frames, bus faults) is the BridgeCore; this class
 /// only wires it to DDS, to the socket and to the timing/latency statistics.
 ///
+/// A new command wakes the loop thread at once (rt::LoopWakeup): its frames are written
+/// between periods when this period's have not gone out yet (BridgeCore::CommandFrames).
+///
 /// Latencies measured in the loop (pushed to a lock-free ring, summarised after the run):
-///   command → frame: CLOCK_MONOTONIC after the cycle's frames were written − the command
+///   command → frame: CLOCK_MONOTONIC after the command's frames were written − the command
 ///     sample's receive time (listener thread);
 ///   frame → sample: CLOCK_REALTIME after the telemetry sample was written − the kernel
 ///     receive timestamp (SO_TIMESTAMPNS) of the newest WheelMotion frame it contains.
@@ -24,6 +27,7 @@
 #include "adcs/dds/rig_options.h"
 #include "adcs/dds/timing_reporter.h"
 #include "adcs/rt/cyclic_loop.h"
+#include "adcs/rt/loop_wakeup.h"
 #include "adcs/rt/spsc_ring.h"
 #include "adcs/wheel/can/can_socket.h"
 #include "adcs/wheel/core/bridge_core.h"
@@ -59,7 +63,12 @@ class BridgeNode {
   void Run();
 
  private:
-  bool Cycle(std::int64_t now_ns) noexcept;  // RT thread
+  bool Cycle(std::int64_t now_ns) noexcept;  // RT thread, once per period
+  void OnCommandEvent(std::int64_t now_ns) noexcept;  // RT thread, woken by a new command
+  // Hands a newly stored command (if any) to the core; RT thread.
+  void TakeNewCommand(std::int64_t now_ns) noexcept;
+  // After a send: records command → frame for the command waiting to be written.
+  void RecordCommandWritten(bool wheel_frames_written, LatencyRecord& latency) noexcept;
   void Supervise();                          // non-RT: drain rings, log once a second
   nlohmann::json Stats() const;
 
@@ -68,6 +77,7 @@ class BridgeNode {
   std::unique_ptr<CanSocket> socket_;
   std::unique_ptr<BridgeCore> core_;
   std::unique_ptr<dds::Participant> participant_;
+  rt::LoopWakeup command_wakeup_;
   std::unique_ptr<CommandInput> commands_;
   std::unique_ptr<dds::Writer<adcs::msg::WheelTelemetryPubSubType>> telemetry_writer_;
   std::unique_ptr<dds::TimingReporter> timing_;
@@ -78,6 +88,7 @@ class BridgeNode {
   // RT-loop state.
   adcs::msg::WheelTelemetry sample_;
   std::uint64_t command_stores_seen_{0};
+  std::int64_t unwritten_command_rx_ns_{-1};  // receive time of a command not yet on the bus
   std::uint64_t rejected_seen_{0};
   std::uint64_t motion_frames_seen_{0};
   // Published by the loop for the supervisor (relaxed atomics: counters only).

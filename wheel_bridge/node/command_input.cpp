@@ -3,20 +3,13 @@
 namespace adcs::wheel {
 
 CommandInput::CommandInput(dds::Participant& participant, const std::string& reader_profile,
-                           std::uint32_t satellite_id)
+                           std::uint32_t satellite_id, rt::LoopWakeup& wakeup)
     : satellite_id_(satellite_id),
+      wakeup_(wakeup),
       reader_(participant, idl::kWheelTorqueCommandTopic, reader_profile,
               [this](const adcs::msg::WheelTorqueCommand& s, const dds::fdds::SampleInfo& info,
                      std::int64_t rx_ns) {
-                // Content first, then the sequence gate: a rejected sample never advances it.
-                dds::SampleFault fault = dds::CheckContent(s, satellite_id_);
-                if (fault == dds::SampleFault::kNone) {
-                  fault = gate_.Accept(s.stamp().seq(), info.publication_handle);
-                }
-                if (fault != dds::SampleFault::kNone) {
-                  faults_.Count(fault);
-                  return;
-                }
+                if (!dds::Admit(s, info, satellite_id_, gate_, faults_)) return;
                 ReceivedTorqueCommand c{};
                 c.seq = s.stamp().seq();
                 c.source_mono_ns = s.stamp().mono_ns();
@@ -25,6 +18,7 @@ CommandInput::CommandInput(dds::Participant& participant, const std::string& rea
                 c.wheel_torque_cmd_nm = s.wheel_torque_cmd_nm();
                 c.safe_mode = s.safe_mode();
                 slot_.Store(c);
+                wakeup_.Notify();
               }) {}
 
 }  // namespace adcs::wheel

@@ -2,7 +2,8 @@
 /// @file
 /// The bridge's input: the wheel torque command reader. Its listener validates each sample
 /// (satellite, NaN/Inf, sequence per writer; adcs/dds/sample_check.h), and keeps the newest in
-/// a lock-free slot that the bridge loop reads without waiting.
+/// a lock-free slot that the bridge loop reads without waiting, then wakes the loop (so the
+/// command's frames go out at once, not at the next period).
 
 #include <array>
 #include <cstdint>
@@ -11,6 +12,7 @@
 #include "adcs/dds/latest_slot.h"
 #include "adcs/dds/sample_check.h"
 #include "adcs/idl/topics.h"
+#include "adcs/rt/loop_wakeup.h"
 
 namespace adcs::wheel {
 
@@ -28,8 +30,9 @@ struct ReceivedTorqueCommand {
 class CommandInput {
  public:
   /// @param reader_profile  data_reader profile of the QoS file (rt_command_reader).
+  /// @param wakeup          notified after each accepted command; must outlive this reader.
   CommandInput(dds::Participant& participant, const std::string& reader_profile,
-               std::uint32_t satellite_id);
+               std::uint32_t satellite_id, rt::LoopWakeup& wakeup);
 
   const dds::LatestSlot<ReceivedTorqueCommand>& latest() const { return slot_; }
   int matched() const { return reader_.matched(); }
@@ -38,6 +41,7 @@ class CommandInput {
 
  private:
   std::uint32_t satellite_id_;
+  rt::LoopWakeup& wakeup_;
   dds::LatestSlot<ReceivedTorqueCommand> slot_;
   dds::FaultCounters faults_{idl::kWheelTorqueCommandTopic};
   dds::SequenceGate gate_;

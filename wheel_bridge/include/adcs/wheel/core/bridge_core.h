@@ -4,6 +4,13 @@
 /// a real vcan socket. The DDS process hands it torque commands (OnCommand) and publishes
 /// telemetry() / status(); RunCycle does the CAN side of one cycle.
 ///
+/// When frames go out: once per period, per wheel. A new command is sent at once on arrival
+/// (CommandFrames / RunCommand, called by the loop's early wake-up) if this period's wheel
+/// frames have not gone out yet; otherwise, or with no new command, the periodic Cycle sends
+/// them (the held command, or fail safe). So the command → frame latency is the wake-up and
+/// encode time, not up to one period of waiting, and the bus load stays one frame per wheel
+/// per period. A second command within one period waits for the next period.
+///
 /// Safety: no valid command within watchdog_deadline_ns → the next cycle's frames are
 /// zero-torque frames with the Failsafe bit (so zero torque is on the bus within one deadline
 /// plus one period of the last valid command), the heartbeat says kFailsafe, and normal
@@ -49,6 +56,7 @@ struct BridgeStatus {
   std::uint64_t commands_not_newer{0};
   std::uint64_t cycles{0};
   std::uint64_t rx_drain_limited{0};   ///< Cycles that left frames queued (drain bound hit).
+  std::uint64_t early_sends{0};        ///< Periods whose wheel frames went out on command arrival.
   BusState bus_state{BusState::kActive};
   BusFaultCounters bus{};
 };
@@ -64,10 +72,11 @@ struct FrameOrigin {
 /// Command frames remembered per wheel: the range of the echo (CmdCounter, 7 bits).
 inline constexpr std::size_t kEchoWindow = 128;
 
-/// The frames one cycle sends: one per wheel, plus the heartbeat when due.
+/// The frames one cycle sends: one per wheel (first, when due), plus the heartbeat when due.
 struct CycleFrames {
   std::array<can_frame, kWheelCount + 1> frames{};
   int count{0};
+  int wheel_frames{0};  ///< frames[0 .. wheel_frames) are wheel command frames
 };
 
 class BridgeCore {
@@ -77,8 +86,13 @@ class BridgeCore {
 
   /// A torque command from the controller at now_ns. Accepted ones feed the watchdog.
   CommandVerdict OnCommand(const TorqueCommandSet& command, std::int64_t now_ns) noexcept;
-  /// The frames to send in the cycle at now_ns (watchdog evaluated here).
+  /// The frames to send in the periodic cycle at now_ns (watchdog evaluated here): this
+  /// period's wheel frames unless CommandFrames sent them already, and the heartbeat when due.
+  /// Opens the next period.
   CycleFrames Cycle(std::int64_t now_ns) noexcept;
+  /// The wheel frames for the newest command, at now_ns between cycles: empty when this
+  /// period's frames went out already or no command was ever accepted.
+  CycleFrames CommandFrames(std::int64_t now_ns) noexcept;
   /// A read result and, for kFrame/kErrorFrame, the frame.
   void OnReceive(ReceiveStatus status, const ReceivedFrame& rx, std::int64_t now_ns) noexcept;
   /// The result of sending one frame.
@@ -88,8 +102,11 @@ class BridgeCore {
   void OnFramesWritten(std::int64_t tx_mono_ns) noexcept;
 
   /// One whole cycle on a socket: drain received frames (bounded), then send this cycle's
-  /// frames. A frame the kernel cannot queue is dropped and counted, never retried.
-  void RunCycle(CanSocket& socket, std::int64_t now_ns) noexcept;
+  /// frames. A frame the kernel cannot queue is dropped and counted, never retried. True when
+  /// wheel frames were written.
+  bool RunCycle(CanSocket& socket, std::int64_t now_ns) noexcept;
+  /// CommandFrames sent on the socket; true when wheel frames were written.
+  bool RunCommand(CanSocket& socket, std::int64_t now_ns) noexcept;
 
   const WheelTelemetrySet& telemetry() const noexcept { return receiver_.telemetry(); }
   /// What wheel k (0..2) applied when it sent its last motion frame: the origin of the command
@@ -104,6 +121,9 @@ class BridgeCore {
   const WheelProfile& profile() const noexcept { return profile_; }
 
  private:
+  void AppendWheelFrames(std::int64_t now_ns, CycleFrames& out) noexcept;
+  bool Send(CanSocket& socket, const CycleFrames& frames) noexcept;
+
   BridgeCoreConfig config_;
   WheelProfile profile_;
   std::int64_t start_ns_;
@@ -120,6 +140,7 @@ class BridgeCore {
   TorqueCommandSet last_command_{};
   bool have_command_{false};
   bool failsafe_{true};
+  bool wheel_frames_due_{true};  ///< this period's wheel frames are still to be sent
   std::uint8_t heartbeat_counter_{0};
   BridgeStatus counters_{};
 };
