@@ -12,11 +12,18 @@ run="$(ls -d "$out"/*/ | head -n 1)"
 for f in metrics.json monitor/monitor_summary.json report/index.md report/trajectory_rates.png; do
   [[ -s "$run/$f" ]] || { echo "missing $f in $run" >&2; exit 1; }
 done
-# The monitor saw the sensor stream of the 5 s lockstep run (500 control steps at 100 Hz).
-python3 - "$run/monitor/monitor_summary.json" <<'PY'
+# The monitor saw the sensor stream of the 5 s lockstep run (500 control steps at 100 Hz) from
+# its start (the launcher lets plant_sim meet the monitor before the steps begin), and with
+# model wheels it watched plant_sim's adcs/wheel_telemetry, as before.
+python3 - "$run/monitor/monitor_summary.json" "$run/manifest.json" <<'PY'
 import json, sys
 attitude = json.load(open(sys.argv[1]))["topics"]["attitude"]
-assert attitude["received"] > 0, f"monitor received no attitude samples: {attitude}"
+STEPS = 500
+MIN_SEEN_FRACTION = 0.9  # best-effort readers may drop a few samples on a loaded machine
+assert attitude["received"] >= MIN_SEEN_FRACTION * STEPS, \
+    f"monitor received {attitude['received']} of {STEPS} attitude samples: {attitude}"
+monitor_cmd = json.load(open(sys.argv[2]))["commands"]["monitor"]
+assert "--wheel-telemetry-topic" not in monitor_cmd, f"model wheels, yet: {monitor_cmd}"
 print(f"monitor: {attitude['received']} attitude samples, {attitude['lost']} lost")
 PY
 echo "hil --monitor: run, monitor summary and report present"
