@@ -22,6 +22,11 @@ int main(int argc, char** argv) {
   app.add_option("--answer-timeout", options.answer_timeout_s,
                  "lockstep: give up when a step is not answered within this [s]")
       ->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--wait-for-observers", options.wait_for_observers,
+                 "lockstep: before the first step, wait until this many readers (e.g. the "
+                 "monitor) matched each of attitude, body rate and wheel telemetry; they are "
+                 "written only while someone reads them")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
   const std::map<std::string, adcs::plant_node::WheelSource> sources{
       {"model", adcs::plant_node::WheelSource::kModel}, {"bus", adcs::plant_node::WheelSource::kBus}};
   app.add_option("--wheel-source", options.wheel_source,

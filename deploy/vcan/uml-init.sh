@@ -14,6 +14,11 @@ setup() {
   mkdir -p /dev/shm /dev/pts
   mount -t tmpfs -o mode=1777 tmpfs /dev/shm       # Fast DDS shared-memory transport
   mount -t devpts devpts /dev/pts
+  # What udev/systemd would make: bash process substitution needs /dev/fd.
+  [[ -e /dev/fd ]] || ln -s /proc/self/fd /dev/fd
+  [[ -e /dev/stdin ]] || ln -s /proc/self/fd/0 /dev/stdin
+  [[ -e /dev/stdout ]] || ln -s /proc/self/fd/1 /dev/stdout
+  [[ -e /dev/stderr ]] || ln -s /proc/self/fd/2 /dev/stderr
   mount -t tmpfs tmpfs /run
   local m
   m="$(cat "$job/modules")/kernel"

@@ -85,18 +85,22 @@ PlantNode::~PlantNode() {
 void PlantNode::WaitForController() {
   const auto end = std::chrono::steady_clock::now() +
                    std::chrono::duration<double>(options_.rig.discovery_timeout_s);
+  const int observers = Lockstep(options_) ? options_.wait_for_observers : 0;
   while (!sensors_->ControllerMatched() || commands_->matched() == 0 ||
-         (wheels_ && wheels_->matched() == 0)) {
+         (wheels_ && wheels_->matched() == 0) || !sensors_->ReadersMatched(observers)) {
     if (rt::StopRequested().load()) return;
     if (std::chrono::steady_clock::now() > end) {
       throw DiscoveryTimeout(fmt::format(
           "no controller appeared on DDS domain {} within {:.1f} s (sensor readers matched: {}, "
-          "command writers matched: {}{})", options_.rig.participant.domain_id,
+          "command writers matched: {}{}{})", options_.rig.participant.domain_id,
           options_.rig.discovery_timeout_s, sensors_->ControllerMatched() ? "all" : "not all",
           commands_->matched(),
           wheels_ ? fmt::format(", measured-wheel writers on '{}' matched: {}",
                                 options_.measured_wheel_topic, wheels_->matched())
-                  : std::string()));
+                  : std::string(),
+          sensors_->ReadersMatched(observers)
+              ? std::string()
+              : fmt::format("; fewer than {} observer(s) on the sensor topics", observers)));
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }

@@ -50,6 +50,9 @@ struct PlantOptions {
   double duration_s{0.0};
   /// Lockstep: how long to wait for the answer to one step before giving up [s].
   double answer_timeout_s{5.0};
+  /// Lockstep: readers (observers such as the monitor) to wait for on each sensor topic
+  /// before the first step, within the discovery timeout; 0 = none.
+  int wait_for_observers{0};
   /// The plant's own wheel model, or the wheels measured on the bus (realtime clock only).
   WheelSource wheel_source{WheelSource::kModel};
   /// Bus mode: the topic of wheel_bridge's measured telemetry.

@@ -76,6 +76,11 @@ bool SensorOutput::ControllerMatched() const {
   return attitude_writer_.matched() > 0 && rate_writer_.matched() > 0 && wheel_writer_.matched() > 0;
 }
 
+bool SensorOutput::ReadersMatched(int count) const {
+  return attitude_writer_.matched() >= count && rate_writer_.matched() >= count &&
+         wheel_writer_.matched() >= count;
+}
+
 std::uint64_t SensorOutput::deadline_misses() const {
   return attitude_writer_.offered_deadline_misses() + rate_writer_.offered_deadline_misses() +
          wheel_writer_.offered_deadline_misses() +

@@ -37,6 +37,8 @@ class SensorOutput {
 
   /// The controller's readers matched: the sensor set's in lockstep, else all three topics'.
   bool ControllerMatched() const;
+  /// Each of attitude, body rate and wheel telemetry has at least `count` readers.
+  bool ReadersMatched(int count) const;
   std::uint64_t deadline_misses() const;
 
  private:
