@@ -99,9 +99,13 @@ for rate in 100 1000; do
       [[ "$load" == stress-ng ]] && start_stress
       if [[ "$policy" == fifo ]]; then prio=80; plant_prio=70; cpol=(--policy=fifo -p 80); else prio=0; plant_prio=0; cpol=(--policy=other); fi
       echo "rig-bench: latency $rate Hz $policy $load" >&2
-      cyclictest -q -m -D "$seconds" -i "$interval_us" "${cpol[@]}" -h 50000 --histfile="$work/hist" >/dev/null 2>&1
-      read -r c50 c99 c999 cmax < <(cyclic_percentiles "$work/hist")
+      # cyclictest runs alongside the rig (same moments, same load), a little longer than the
+      # controller's loop so that it covers the whole of it.
+      cyclictest -q -m -D "$((seconds + 3))" -i "$interval_us" "${cpol[@]}" -h 50000 \
+        --histfile="$work/hist" >/dev/null 2>&1 & cyclic_pid=$!
       run="$(hil --clock realtime --rate-hz "$rate" --duration "$seconds" --priority "$prio" --plant-priority "$plant_prio")" || exit 1
+      wait "$cyclic_pid"
+      read -r c50 c99 c999 cmax < <(cyclic_percentiles "$work/hist")
       read -r r50 r99 r999 rmax < <(json_percentiles "$run/controller_stats.json" timing.wake_latency_ns)
       got="$(json_value "$run/controller_stats.json" sched)"
       [[ "$load" == stress-ng ]] && stop_stress
