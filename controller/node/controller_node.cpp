@@ -171,7 +171,6 @@ void ControllerNode::Supervise() {
       if (loop_) timing_->Report(DeadlineMisses());
       WithInputs([](auto& in) {
         for (auto [key, counters] : in.fault_counters()) counters->ReportChanges();
-        return 0;
       });
     }
   }

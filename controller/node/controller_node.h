@@ -67,8 +67,9 @@ class ControllerNode {
   std::uint64_t Rejected() const;        // samples rejected, over the inputs of the clock mode
   /// Calls f(inputs) with the inputs of the clock mode: LockstepInput or SensorInputs.
   template <typename F>
-  auto WithInputs(F&& f) const {
-    return lockstep_input_ ? f(*lockstep_input_) : f(*inputs_);
+  decltype(auto) WithInputs(F&& f) const {
+    if (lockstep_input_) return f(*lockstep_input_);
+    return f(*inputs_);
   }
 
   ControllerOptions options_;
