@@ -18,7 +18,7 @@ add_dependencies(adcs_rig_tests plant_sim controller)
 
 # The pure pieces of common/dds and common/rt (no processes): label unit.
 adcs_add_gtest(adcs_rig_unit_tests LABEL unit
-  SOURCES sample_check_test.cpp lockfree_test.cpp loop_wakeup_test.cpp
+  SOURCES sample_check_test.cpp lockfree_test.cpp loop_wakeup_test.cpp cyclic_loop_phase_test.cpp
   LIBS adcs_dds adcs_rt)
 
 # The controller's RT thread allocates nothing (own binary: it replaces global operator new).

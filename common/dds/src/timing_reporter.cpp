@@ -69,7 +69,8 @@ nlohmann::json TimingReporter::RunJson(std::uint64_t ring_dropped) const {
   return {{"period_ns", period_ns_},   {"cycles", run.cycles},
           {"overruns", run.overruns},  {"wake_latency_ns", ToJson(run.wake_latency)},
           {"exec_ns", ToJson(run.exec)}, {"sched", rt_.Describe()},
-          {"memory_locked", rt_.memory_locked}, {"ring_dropped", ring_dropped}};
+          {"memory_locked", rt_.memory_locked}, {"timer_slack_ns", rt_.timer_slack_ns},
+          {"fair_slice_ns", rt_.fair_slice_ns}, {"ring_dropped", ring_dropped}};
 }
 
 }  // namespace adcs::dds

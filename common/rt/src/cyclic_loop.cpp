@@ -8,9 +8,22 @@
 
 namespace adcs::rt {
 
-CyclicLoop::CyclicLoop(std::int64_t period_ns, const RtOptions& options)
-    : period_ns_(period_ns), options_(options) {
+std::int64_t FirstDeadlineNs(std::int64_t now_ns, std::int64_t period_ns, LoopPhase phase) {
+  const std::int64_t earliest_ns = now_ns + period_ns;
+  if (phase.grid_ns == 0) return earliest_ns;
+  const std::int64_t behind_ns = (earliest_ns - phase.offset_ns) % phase.grid_ns;  // ≥ 0 here
+  return behind_ns == 0 ? earliest_ns : earliest_ns + phase.grid_ns - behind_ns;
+}
+
+CyclicLoop::CyclicLoop(std::int64_t period_ns, const RtOptions& options, LoopPhase phase)
+    : period_ns_(period_ns), options_(options), phase_(phase) {
   if (period_ns <= 0) throw std::invalid_argument("CyclicLoop: period must be > 0 ns");
+  if (phase.grid_ns < 0 || (phase.grid_ns > 0 && phase.grid_ns % period_ns != 0)) {
+    throw std::invalid_argument("CyclicLoop: the phase grid must be 0 or a multiple of the period");
+  }
+  if (phase.grid_ns > 0 && (phase.offset_ns < 0 || phase.offset_ns >= phase.grid_ns)) {
+    throw std::invalid_argument("CyclicLoop: the phase offset must lie in [0, grid)");
+  }
 }
 
 CyclicLoop::~CyclicLoop() {
@@ -51,7 +64,7 @@ void CyclicLoop::Join() {
 }
 
 void CyclicLoop::Loop(const Body& body) noexcept {
-  std::int64_t next_ns = NowNs() + period_ns_;
+  std::int64_t next_ns = FirstDeadlineNs(NowNs(), period_ns_, phase_);
   while (!stop_.load(std::memory_order_relaxed)) {
     if (wakeup_ == nullptr) {
       SleepUntil(next_ns);

@@ -4,8 +4,12 @@
 #include <sched.h>
 #include <spdlog/spdlog.h>
 #include <sys/mman.h>
+#include <sys/prctl.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 #include <stdexcept>
 
@@ -29,6 +33,44 @@ const char* MlockAdvice(int err) {
     default:
       return "See mlockall(2).";
   }
+}
+
+// The kernel's struct sched_attr (linux/sched/types.h, which clashes with glibc's sched.h);
+// glibc 2.36 has no wrapper for sched_getattr/sched_setattr.
+struct SchedAttr {
+  std::uint32_t size;
+  std::uint32_t sched_policy;
+  std::uint64_t sched_flags;
+  std::int32_t sched_nice;
+  std::uint32_t sched_priority;
+  std::uint64_t sched_runtime;  // SCHED_OTHER on EEVDF: the slice [ns]
+  std::uint64_t sched_deadline;
+  std::uint64_t sched_period;
+  std::uint32_t sched_util_min;
+  std::uint32_t sched_util_max;
+};
+
+bool GetSchedAttr(SchedAttr& attr) {
+  attr = SchedAttr{};
+  return syscall(SYS_sched_getattr, 0, &attr, sizeof(attr), 0) == 0;
+}
+
+// Asks for a fair-scheduler slice on the calling SCHED_OTHER thread, keeping its nice value.
+// Returns the slice the kernel then reports (0 when it reports none).
+std::int64_t SetFairSlice(std::int64_t slice_ns) {
+  SchedAttr attr{};
+  if (!GetSchedAttr(attr)) return 0;
+  if (slice_ns > 0) {
+    attr.size = sizeof(attr);
+    attr.sched_flags = 0;
+    attr.sched_runtime = static_cast<std::uint64_t>(slice_ns);
+    if (syscall(SYS_sched_setattr, 0, &attr, 0) != 0) {
+      spdlog::warn("fair-scheduler slice {} ns refused: {}. Running with the default slice.",
+                   slice_ns, std::strerror(errno));
+    }
+    GetSchedAttr(attr);
+  }
+  return static_cast<std::int64_t>(attr.sched_runtime);
 }
 
 }  // namespace
@@ -71,11 +113,17 @@ RtReport ApplyRt(const RtOptions& options) {
               "inside a container allow --cap-add=SYS_NICE.");
     }
   }
+  if (prctl(PR_SET_TIMERSLACK, options.timer_slack_ns, 0, 0, 0) != 0) {
+    // Only an out-of-range value fails; the thread keeps its slack, which the report shows.
+    spdlog::warn("timer slack {} ns refused: {}", options.timer_slack_ns, std::strerror(errno));
+  }
+  report.timer_slack_ns = prctl(PR_GET_TIMERSLACK, 0, 0, 0, 0);
   sched_param now{};
   int policy = SCHED_OTHER;
   pthread_getschedparam(pthread_self(), &policy, &now);
   report.policy = policy;
   report.priority = now.sched_priority;
+  if (policy == SCHED_OTHER) report.fair_slice_ns = SetFairSlice(options.fair_slice_ns);
   return report;
 }
 

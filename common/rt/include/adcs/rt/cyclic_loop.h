@@ -7,6 +7,8 @@
 /// burst. Each cycle's timing leaves through a lock-free ring that a non-RT thread drains.
 /// Optionally a LoopWakeup wakes it between deadlines to handle fresh input at once (the
 /// event body), on the same thread, without moving the periodic deadlines.
+/// A LoopPhase puts the deadlines at a fixed phase on CLOCK_MONOTONIC, so that loops of several
+/// processes on one host keep a fixed order (the plant samples, then the controller reads).
 
 #include <atomic>
 #include <cstdint>
@@ -20,6 +22,17 @@
 #include "adcs/rt/timing_stats.h"
 
 namespace adcs::rt {
+
+/// Where a loop's deadlines sit on CLOCK_MONOTONIC: the first one at offset_ns + k·grid_ns, the
+/// rest one period apart. grid_ns = 0: one period after Start, at no particular phase.
+struct LoopPhase {
+  std::int64_t grid_ns{0};    ///< > 0 and a multiple of the period, or 0 (unaligned)
+  std::int64_t offset_ns{0};  ///< in [0, grid_ns)
+};
+
+/// The earliest t ≥ now_ns + period_ns with t ≡ phase.offset_ns (mod phase.grid_ns); with an
+/// unaligned phase, now_ns + period_ns. CLOCK_MONOTONIC [ns].
+std::int64_t FirstDeadlineNs(std::int64_t now_ns, std::int64_t period_ns, LoopPhase phase);
 
 class CyclicLoop {
  public:
@@ -36,8 +49,10 @@ class CyclicLoop {
   /// Same rules as Body. Not timed as a cycle (the records stay periodic).
   using EventBody = std::function<void(std::int64_t now_ns)>;
 
-  /// @param period_ns  the loop period [ns] > 0 (throws std::invalid_argument otherwise).
-  CyclicLoop(std::int64_t period_ns, const RtOptions& options);
+  /// @param period_ns  the loop period [ns] > 0.
+  /// @param phase      where the deadlines sit (see LoopPhase).
+  /// Throws std::invalid_argument for a period ≤ 0 or a phase that breaks LoopPhase's rules.
+  CyclicLoop(std::int64_t period_ns, const RtOptions& options, LoopPhase phase = {});
   ~CyclicLoop();
   CyclicLoop(const CyclicLoop&) = delete;
   CyclicLoop& operator=(const CyclicLoop&) = delete;
@@ -70,6 +85,7 @@ class CyclicLoop {
 
   std::int64_t period_ns_;
   RtOptions options_;
+  LoopPhase phase_;
   EventBody on_event_;
   LoopWakeup* wakeup_{nullptr};
   std::uint32_t events_seen_{0};  // loop thread only

@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// Real-time set-up of the calling thread: mlockall, optional CPU affinity, SCHED_FIFO. Each
+/// Real-time set-up of the calling thread: mlockall, optional CPU affinity, SCHED_FIFO, timer
+/// slack, and under SCHED_OTHER a short fair-scheduler slice. Each
 /// step that the system refuses warns once with a sentence saying what to fix, and the process
 /// carries on (a development laptop still runs); with require_rt the refusal is fatal.
 
@@ -19,6 +20,16 @@ struct RtOptions {
   bool lock_memory{true};
   /// Throw instead of warning when any of the above is refused.
   bool require_rt{false};
+  /// The thread's timer slack [ns] (prctl PR_SET_TIMERSLACK): how late the kernel may fire its
+  /// sleep to batch timers. Linux gives every SCHED_OTHER thread 50 µs, which lands in every
+  /// wake-up; SCHED_FIFO threads have none. 1 ns is the least; 0 restores the default.
+  long timer_slack_ns{1};
+  /// SCHED_OTHER only: the slice asked of the fair scheduler [ns] (sched_setattr
+  /// sched_runtime; Linux ≥ 6.12's EEVDF honours it within 0.1..100 ms, older kernels ignore
+  /// it; no privilege needed). A loop that runs ~35 µs a cycle then waits behind a CPU hog at
+  /// wake-up several times as often as one that runs ~2 µs (cyclictest); a short slice gives it
+  /// an early virtual deadline, so it preempts like the thin one. 0 = the kernel's default.
+  std::int64_t fair_slice_ns{100'000};
 };
 
 /// What was actually obtained (goes into the run manifest and LoopTiming).
@@ -28,6 +39,11 @@ struct RtReport {
   /// SCHED_* value actually in force on the thread (SCHED_OTHER = 0, SCHED_FIFO = 1).
   int policy{0};
   int priority{0};
+  /// Timer slack in force on the thread [ns] (the kernel ignores it under SCHED_FIFO).
+  long timer_slack_ns{0};
+  /// The thread's fair-scheduler slice [ns] as the kernel reports it (sched_getattr); 0 under
+  /// SCHED_FIFO or where the kernel does not report one.
+  std::int64_t fair_slice_ns{0};
   /// "SCHED_FIFO 80" / "SCHED_OTHER 0".
   std::string Describe() const;
 };
