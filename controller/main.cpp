@@ -16,6 +16,9 @@ int main(int argc, char** argv) {
   app.add_option("--stats", options.stats_file, "write counters and loop timing (JSON) here");
   app.add_option("--duration", options.duration_s, "stop after this long [s]; 0 = until signal")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_option("--phase-us", options.phase_us,
+                 "realtime: wake this long after each sensor instant of the plant [µs]")
+      ->capture_default_str()->check(CLI::Range(0, 999));
   CLI11_PARSE(app, argc, argv);
 
   adcs::rt::InstallStopHandlers();

@@ -182,7 +182,10 @@ void ControllerNode::Run() {
     const std::int64_t period_ns = dds::PeriodNs(options_.rig.rate_hz);
     timing_ = std::make_unique<dds::TimingReporter>(*participant_, "controller",
                                                     options_.rig.satellite_id, period_ns, 1 << 20);
-    loop_ = std::make_unique<rt::CyclicLoop>(period_ns, options_.rig.rt);
+    // The plant samples at multiples of the period (same host, same CLOCK_MONOTONIC): waking
+    // phase_us after each, the loop reads a sample of known age and never races its write.
+    const rt::LoopPhase after_sensors{period_ns, options_.phase_us * 1000};
+    loop_ = std::make_unique<rt::CyclicLoop>(period_ns, options_.rig.rt, after_sensors);
     rt_report_ = loop_->Start([this](std::int64_t now_ns) { return Cycle(now_ns); });
     timing_->SetRtReport(rt_report_);
     spdlog::info("controller: loop thread {} ({}), memory {}", rt_report_.Describe(),

@@ -220,7 +220,10 @@ bool PlantNode::RunRealtime() {
   timing_ = std::make_unique<dds::TimingReporter>(*participant_, "plant_sim",
                                                   options_.rig.satellite_id, plant_step_ns,
                                                   static_cast<std::size_t>(total_steps_));
-  loop_ = std::make_unique<rt::CyclicLoop>(plant_step_ns, options_.rig.rt);
+  // Step 0, and so every sensor instant, on a multiple of the control period: a controller on
+  // this host with the same period wakes at a fixed phase after each sample.
+  const rt::LoopPhase sensor_instants{plant_step_ns * steps_per_period_, 0};
+  loop_ = std::make_unique<rt::CyclicLoop>(plant_step_ns, options_.rig.rt, sensor_instants);
   rt_report_ = loop_->Start([this](std::int64_t now_ns) { return Cycle(now_ns); });
   timing_->SetRtReport(rt_report_);
   spdlog::info("plant_sim: loop thread {}, memory {}", rt_report_.Describe(),
