@@ -89,7 +89,8 @@ stop_stress() { kill "$stress_pid" 2>/dev/null; wait "$stress_pid" 2>/dev/null; 
 kernel="$(uname -srm)"; cpu="$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //')"
 echo "rig-bench: $(nproc) CPUs ($cpu), $kernel, ${seconds} s per latency row; work dir $work" >&2
 
-# ---- 1. Wake-up latency: controller loop vs cyclictest, same period and priority.
+# ---- 1. Wake-up latency: controller loop vs cyclictest, same period, priority, timer slack and
+# (SCHED_OTHER) slice.
 lat_table="| Rate | Policy | Load | cyclictest p50 / p99 / p99.9 / max [µs] | controller loop p50 / p99 / p99.9 / max [µs] | p99 ratio (target ≤ 1.2) |
 |---|---|---|---|---|---|"
 for rate in 100 1000; do
@@ -103,6 +104,7 @@ for rate in 100 1000; do
       # controller's loop so that it covers the whole of it.
       cyclictest -q -m -D "$((seconds + 3))" -i "$interval_us" "${cpol[@]}" -h 50000 \
         --histfile="$work/hist" >/dev/null 2>&1 & cyclic_pid=$!
+      "$REPO/deploy/bench/match_loop_thread.py" "$cyclic_pid" "$policy"
       run="$(hil --clock realtime --rate-hz "$rate" --duration "$seconds" --priority "$prio" --plant-priority "$plant_prio")" || exit 1
       wait "$cyclic_pid"
       read -r c50 c99 c999 cmax < <(cyclic_percentiles "$work/hist")

@@ -12,7 +12,8 @@ usage() {
   cat <<'USAGE'
 Usage: deploy/latency/campaign.sh [options]
 
-Each row runs the subject loop and cyclictest (same period, same priority and policy) at the
+Each row runs the subject loop and cyclictest (same period, priority and policy, and the loop
+threads' timer slack and SCHED_OTHER slice: deploy/bench/match_loop_thread.py) at the
 same time for --seconds, idle or under stress-ng, and records wake-up latency (time woken -
 intended wake-up, CLOCK_MONOTONIC) p50/p99/p99.9/max of both.
 
@@ -123,6 +124,8 @@ run_row() {  # rate transport load sched domain dir
   cyclictest -m -N -v -d 0 -i "$period_us" -p "$prio" --policy "$policy" -D "$((seconds + 2))" \
     >"$dir/cyclictest.txt" 2>"$dir/cyclictest.log" &
   local cyclic_pid=$!
+  # Its thread gets the loop threads' timer slack (and SCHED_OTHER slice): same settings.
+  "$REPO/deploy/bench/match_loop_thread.py" "$cyclic_pid" "$policy" 2>>"$dir/cyclictest.log"
   if [[ "$subject" == controller ]]; then
     "$REPO/deploy/hil" run --clock realtime --rate-hz "$rate" --duration "$seconds" \
       --transport "$transport" --domain "$domain" --priority "$prio" --build-dir "$build_dir" \
