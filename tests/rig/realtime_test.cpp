@@ -38,6 +38,12 @@ TEST(RealtimeTest, ShortNominalCaseConvergesWithoutDeadlineMisses) {
   EXPECT_EQ(plant["command_deadline_misses"], 0) << plant.dump(2);
   EXPECT_EQ(plant["sensor_offered_deadline_misses"], 0) << plant.dump(2);
   EXPECT_EQ(plant["recorded_steps"], 40000);
+  // The controller answered each sample about --phase-us (500 µs) after the plant took it: its
+  // loop wakes at that phase after the plant's sensor instants. A loop at no particular phase
+  // answers anywhere in the 10 ms period, 5 ms at the median.
+  const auto answer_ns = plant["loop_round_trip_ns"];
+  EXPECT_GE(answer_ns["p50"].get<double>(), 500e3) << answer_ns.dump();
+  EXPECT_LT(answer_ns["p50"].get<double>(), 1500e3) << answer_ns.dump();
   const auto controller = nlohmann::json::parse(ReadFile(run + "/controller_stats.json"));
   EXPECT_GE(controller["commands"].get<int>(), 3900);
   EXPECT_EQ(controller["deadline_misses"], 0) << controller.dump(2);
