@@ -42,31 +42,6 @@ hil() { "$REPO/deploy/hil" run --build-dir "$build_dir" --out "$work/runs" --dom
           >"$work/hil.out" 2>&1 || { echo "rig-bench: hil failed:" >&2; cat "$work/hil.out" >&2; exit 1; }
         domain=$((domain + 1)); sed -n 's/^hil: run folder: //p' "$work/hil.out" | tail -1; }
 
-# Percentiles [µs] from a cyclictest histogram file (1 µs buckets, overflows counted).
-cyclic_percentiles() {
-  python3 - "$1" <<'PY'
-import sys
-buckets, overflow, maxv = [], 0, None
-for line in open(sys.argv[1]):
-    if line.startswith("# Histogram Overflows"):
-        overflow = int(line.split(":")[1].split()[0])
-    elif line.startswith("# Max Latencies"):
-        maxv = int(line.split(":")[1].split()[0])
-    elif line[:1].isdigit():
-        us, n = line.split()[:2]
-        buckets.append((int(us), int(n)))
-total = sum(n for _, n in buckets) + overflow
-def pct(q):
-    need, acc = q * total, 0
-    for us, n in buckets:
-        acc += n
-        if acc >= need:
-            return us
-    return maxv
-print(f"{pct(0.5)} {pct(0.99)} {pct(0.999)} {maxv}")
-PY
-}
-
 # Percentiles [µs] from a JSON file's path (e.g. timing.wake_latency_ns).
 json_percentiles() {
   python3 - "$1" "$2" <<'PY'
@@ -107,7 +82,7 @@ for rate in 100 1000; do
       "$REPO/deploy/bench/match_loop_thread.py" "$cyclic_pid" "$policy"
       run="$(hil --clock realtime --rate-hz "$rate" --duration "$seconds" --priority "$prio" --plant-priority "$plant_prio")" || exit 1
       wait "$cyclic_pid"
-      read -r c50 c99 c999 cmax < <(cyclic_percentiles "$work/hist")
+      read -r c50 c99 c999 cmax _ < <("$REPO/deploy/bench/latency_stats.py" hist "$work/hist")
       read -r r50 r99 r999 rmax < <(json_percentiles "$run/controller_stats.json" timing.wake_latency_ns)
       got="$(json_value "$run/controller_stats.json" sched)"
       [[ "$load" == stress-ng ]] && stop_stress

@@ -24,6 +24,7 @@ struct ProbeOptions {
   adcs::rt::RtOptions rt;
   std::uint32_t satellite_id{1};
   double rate_hz{1000.0}, seconds{10.0};
+  double spin_us{0.0};  // busy work per cycle [µs], standing in for a control law
   std::size_t raw_limit{1'000'000};
 };
 
@@ -63,8 +64,11 @@ int Run(const ProbeOptions& o) {
   const auto total_cycles = static_cast<std::uint64_t>(o.seconds * o.rate_hz);
   adcs::rt::CyclicLoop loop(period_ns, o.rt);
   std::uint64_t run_cycles = 0;
+  const auto spin_ns = static_cast<std::int64_t>(std::llround(o.spin_us * 1e3));
   const adcs::rt::RtReport got = loop.Start([&](std::int64_t) {
     cycle.Run();
+    for (const std::int64_t until_ns = adcs::rt::NowNs() + spin_ns; adcs::rt::NowNs() < until_ns;) {
+    }
     return ++run_cycles >= total_cycles || adcs::rt::StopRequested().load(std::memory_order_relaxed);
   });
   spdlog::info("latency_probe: {} Hz for {} s, loop thread {}, memory locked {}", o.rate_hz, o.seconds,
@@ -107,7 +111,8 @@ int Run(const ProbeOptions& o) {
   const adcs::rt::TimingStats::Window run = stats.Run();
   const nlohmann::json summary = {
       {"process", o.name}, {"rate_hz", o.rate_hz}, {"period_ns", period_ns}, {"transport", o.participant.profile},
-      {"sched", got.Describe()}, {"memory_locked", got.memory_locked}, {"cycles", run.cycles},
+      {"sched", got.Describe()}, {"memory_locked", got.memory_locked},
+      {"timer_slack_ns", got.timer_slack_ns}, {"fair_slice_ns", got.fair_slice_ns}, {"cycles", run.cycles},
       {"overruns", run.overruns}, {"ring_dropped", loop.records().dropped()},
       {"commands_written", cycle.commands()}, {"attitude_samples_seen", cycle.attitude_samples()},
       {"wake_latency_ns", ToJson(run.wake_latency)}, {"exec_ns", ToJson(run.exec)}};
@@ -131,6 +136,8 @@ int main(int argc, char** argv) {
   app.add_option("--seconds", o.seconds, "run time [s]")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--priority", o.rt.fifo_priority, "SCHED_FIFO priority 1..99, 0 = SCHED_OTHER")->check(CLI::Range(0, 99))->capture_default_str();
   app.add_option("--cpu", o.rt.cpu, "pin the loop thread to this CPU (-1 = no pinning)")->capture_default_str();
+  app.add_option("--fair-slice-ns", o.rt.fair_slice_ns, "SCHED_OTHER: fair-scheduler slice to ask for [ns], 0 = kernel default")->check(CLI::Range(std::int64_t{0}, std::int64_t{100'000'000}))->capture_default_str();
+  app.add_option("--spin-us", o.spin_us, "busy work per cycle after the DDS write [us] (a control law's compute)")->check(CLI::Range(0.0, 1e6))->capture_default_str();
   app.add_flag("--require-rt", o.rt.require_rt, "fail instead of warning when SCHED_FIFO/mlockall is refused");
   app.add_option("--raw-limit", o.raw_limit, "cycles written to probe_wake.csv")->capture_default_str();
   app.add_option("--name", o.name, "process name in adcs/loop_timing")->capture_default_str();

@@ -40,6 +40,10 @@ void AddRigOptions(CLI::App& app, RigOptions& o) {
       ->capture_default_str()->check(CLI::Range(0, 99));
   app.add_option("--cpu", o.rt.cpu, "pin the loop thread to this CPU; -1 = no pinning")
       ->capture_default_str();
+  app.add_option("--fair-slice-ns", o.rt.fair_slice_ns,
+                 "SCHED_OTHER loop thread: the fair-scheduler slice to ask for (Linux >= 6.12) "
+                 "[ns]; 0 = the kernel's default")
+      ->capture_default_str()->check(CLI::Range(std::int64_t{0}, std::int64_t{100'000'000}));
   app.add_flag("--no-mlock{false},--mlock{true}", o.rt.lock_memory, "lock memory (default on)");
   app.add_flag("--require-rt", o.rt.require_rt,
                "fail instead of warning when mlockall, affinity or SCHED_FIFO is refused");

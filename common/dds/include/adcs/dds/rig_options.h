@@ -32,7 +32,8 @@ struct RigOptions {
 };
 
 /// Adds --qos, --transport, --domain, --satellite, --clock, --rate-hz, --discovery-timeout,
-/// --priority, --cpu, --no-mlock, --require-rt, --log-level to app.
+/// --priority, --dds-priority, --cpu, --fair-slice-ns, --no-mlock, --require-rt, --log-level
+/// to app.
 void AddRigOptions(CLI::App& app, RigOptions& options);
 
 /// Applies --log-level, resolves and loads the QoS file (throws with a clear message when it
