@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   app.add_option("--phase-us", options.phase_us,
                  "realtime: wake this long after each sensor instant of the plant [µs]")
-      ->capture_default_str()->check(CLI::Range(0, 999));
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
   CLI11_PARSE(app, argc, argv);
 
   adcs::rt::InstallStopHandlers();

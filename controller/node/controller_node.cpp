@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <fstream>
+#include <stdexcept>
 #include <thread>
 
 #include "adcs/control/controller_config.h"
@@ -36,6 +37,12 @@ nlohmann::json FaultJson(const dds::FaultCounters& f) {
 }  // namespace
 
 ControllerNode::ControllerNode(const ControllerOptions& options) : options_(options) {
+  if (const std::int64_t period_ns = dds::PeriodNs(options.rig.rate_hz);
+      options.phase_us * 1000 >= period_ns) {
+    throw std::invalid_argument(fmt::format(
+        "--phase-us {} must be less than the control period ({} us at {} Hz)",
+        options.phase_us, period_ns / 1000, options.rig.rate_hz));
+  }
   const control::ControllerConfig preset = control::LoadControllerConfig(options.controller_file);
   const plant::Scenario scenario = plant::LoadScenario(options.scenario_file);
   const double period_s = static_cast<double>(dds::PeriodNs(options.rig.rate_hz)) * 1e-9;

@@ -39,8 +39,8 @@ struct ControllerOptions {
   /// Stop after this long [s]; 0 = run until SIGINT/SIGTERM.
   double duration_s{0.0};
   /// Realtime clock: the loop wakes this long after each sensor instant of a plant on the same
-  /// host [µs], 0..999 (< the shortest period, 1 ms). 500: past the sample's delivery (the
-  /// UDPv4 one-way p99 is ~75 µs here) and halfway between the plant's 1 ms steps.
+  /// host [µs], less than the control period. 500: past the sample's delivery (the UDPv4
+  /// one-way p99 is ~75 µs here) and halfway between the plant's 1 ms steps.
   std::int64_t phase_us{500};
 };
 

@@ -11,6 +11,7 @@
 set -u -o pipefail
 REPO="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 seconds=4 long="" build_dir="" out=""
+phase_us=500  # the controller's wake-up phase after the plant's sensor instants (its default)
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --long) long=1; seconds=30; shift ;;
@@ -77,10 +78,12 @@ for rate in 100 1000; do
       echo "rig-bench: latency $rate Hz $policy $load" >&2
       # cyclictest runs alongside the rig (same moments, same load), a little longer than the
       # controller's loop so that it covers the whole of it.
+      # --secaligned: its wake-ups on the controller's grid (whole second + phase + k·period),
+      # so both sit at one phase to the VM's own periodic stalls (see deploy/RIG.md).
       cyclictest -q -m -D "$((seconds + 3))" -i "$interval_us" "${cpol[@]}" -h 50000 \
-        --histfile="$work/hist" >/dev/null 2>&1 & cyclic_pid=$!
+        --secaligned="$phase_us" --histfile="$work/hist" >/dev/null 2>&1 & cyclic_pid=$!
       "$REPO/deploy/bench/match_loop_thread.py" "$cyclic_pid" "$policy"
-      run="$(hil --clock realtime --rate-hz "$rate" --duration "$seconds" --priority "$prio" --plant-priority "$plant_prio")" || exit 1
+      run="$(hil --clock realtime --rate-hz "$rate" --duration "$seconds" --priority "$prio" --plant-priority "$plant_prio" --phase-us "$phase_us")" || exit 1
       wait "$cyclic_pid"
       read -r c50 c99 c999 cmax _ < <("$REPO/deploy/bench/latency_stats.py" hist "$work/hist")
       read -r r50 r99 r999 rmax < <(json_percentiles "$run/controller_stats.json" timing.wake_latency_ns)

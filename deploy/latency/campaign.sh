@@ -24,6 +24,8 @@ Options (defaults in brackets):
   --loads "L ..."      idle and/or stress ["idle stress"]
   --scheds "S ..."     fifo and/or other ["fifo other"]
   --priority N         SCHED_FIFO priority of the subject and of cyclictest [80]
+  --phase-us N         the subject wakes N µs after each multiple of its period on
+                       CLOCK_MONOTONIC, and so does cyclictest (--secaligned) [500]
   --subject NAME       controller: the real rig (deploy/hil: plant_sim + controller, realtime
                        clock), its loop's numbers from controller_stats.json;
                        probe: monitor's latency_probe (common/rt CyclicLoop, the controller's
@@ -39,6 +41,7 @@ USAGE
 
 seconds=10 rates="100 1000" transports="adcs_shm adcs_udp_loopback" loads="idle stress"
 scheds="fifo other" priority=80 subject=controller build_dir="" out="" domain_base=80
+phase_us=500
 report_only=""
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -52,6 +55,7 @@ while [[ $# -gt 0 ]]; do
     --loads) loads="$2" ;;
     --scheds) scheds="$2" ;;
     --priority) priority="$2" ;;
+    --phase-us) phase_us="$2" ;;
     --subject) subject="$2" ;;
     --build-dir) build_dir="$2" ;;
     --out) out="$2" ;;
@@ -121,7 +125,9 @@ run_row() {  # rate transport load sched domain dir
     >"$dir/monitor.log" 2>&1 &
   local monitor_pid=$!
   # cyclictest: one thread, absolute sleeps on CLOCK_MONOTONIC, every value in ns (-N -v).
+  # --secaligned: cyclictest wakes on the subject's grid (whole second + phase + k·period).
   cyclictest -m -N -v -d 0 -i "$period_us" -p "$prio" --policy "$policy" -D "$((seconds + 2))" \
+    --secaligned="$phase_us" \
     >"$dir/cyclictest.txt" 2>"$dir/cyclictest.log" &
   local cyclic_pid=$!
   # Its thread gets the loop threads' timer slack (and SCHED_OTHER slice): same settings.
@@ -129,7 +135,7 @@ run_row() {  # rate transport load sched domain dir
   if [[ "$subject" == controller ]]; then
     "$REPO/deploy/hil" run --clock realtime --rate-hz "$rate" --duration "$seconds" \
       --transport "$transport" --domain "$domain" --priority "$prio" --build-dir "$build_dir" \
-      --qos "$qos" --out "$dir" >"$dir/hil.log" 2>&1
+      --qos "$qos" --phase-us "$phase_us" --out "$dir" >"$dir/hil.log" 2>&1
     local rc=$?
     local run; run="$(ls -td "$dir"/*/ 2>/dev/null | grep -v '/monitor/$' | head -1)"
     [[ -n "$run" && -f "$run/controller_stats.json" ]] && cp "$run/controller_stats.json" "$dir/subject.json"
@@ -139,7 +145,7 @@ run_row() {  # rate transport load sched domain dir
       --rate-hz "$rate" --seconds "$((seconds + 3))" >"$dir/publisher.log" 2>&1 &
     local pub_pid=$!
     "$build_dir/latency_probe" --qos "$qos" --transport "$transport" --domain "$domain" \
-      --rate-hz "$rate" --seconds "$seconds" --priority "$prio" --out "$dir" \
+      --rate-hz "$rate" --seconds "$seconds" --priority "$prio" --phase-us "$phase_us" --out "$dir" \
       >"$dir/probe.log" 2>&1 || echo "campaign: row $dir: latency_probe failed (see $dir/probe.log)" >&2
     wait "$pub_pid" 2>/dev/null
     [[ -f "$dir/probe_summary.json" ]] && cp "$dir/probe_summary.json" "$dir/subject.json"

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 
 #include "adcs/dds/qos_file.h"
 #include "adcs/monitor/probe_loop.h"
@@ -25,6 +26,7 @@ struct ProbeOptions {
   std::uint32_t satellite_id{1};
   double rate_hz{1000.0}, seconds{10.0};
   double spin_us{0.0};  // busy work per cycle [µs], standing in for a control law
+  std::int64_t phase_us{500};  // deadlines this long after multiples of the period (the controller's)
   std::size_t raw_limit{1'000'000};
 };
 
@@ -62,7 +64,8 @@ int Run(const ProbeOptions& o) {
   adcs::dds::Writer<adcs::msg::LoopTimingPubSubType> timing(dds, adcs::idl::kLoopTimingTopic, "timing_writer");
   const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 / o.rate_hz));
   const auto total_cycles = static_cast<std::uint64_t>(o.seconds * o.rate_hz);
-  adcs::rt::CyclicLoop loop(period_ns, o.rt);
+  if (o.phase_us * 1000 >= period_ns) throw std::invalid_argument("--phase-us must be less than the period");
+  adcs::rt::CyclicLoop loop(period_ns, o.rt, {period_ns, o.phase_us * 1000});
   std::uint64_t run_cycles = 0;
   const auto spin_ns = static_cast<std::int64_t>(std::llround(o.spin_us * 1e3));
   const adcs::rt::RtReport got = loop.Start([&](std::int64_t) {
@@ -137,6 +140,7 @@ int main(int argc, char** argv) {
   app.add_option("--priority", o.rt.fifo_priority, "SCHED_FIFO priority 1..99, 0 = SCHED_OTHER")->check(CLI::Range(0, 99))->capture_default_str();
   app.add_option("--cpu", o.rt.cpu, "pin the loop thread to this CPU (-1 = no pinning)")->capture_default_str();
   app.add_option("--fair-slice-ns", o.rt.fair_slice_ns, "SCHED_OTHER: fair-scheduler slice to ask for [ns], 0 = kernel default")->check(CLI::Range(std::int64_t{0}, std::int64_t{100'000'000}))->capture_default_str();
+  app.add_option("--phase-us", o.phase_us, "wake this long after each multiple of the period on CLOCK_MONOTONIC [us], as the controller does")->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--spin-us", o.spin_us, "busy work per cycle after the DDS write [us] (a control law's compute)")->check(CLI::Range(0.0, 1e6))->capture_default_str();
   app.add_flag("--require-rt", o.rt.require_rt, "fail instead of warning when SCHED_FIFO/mlockall is refused");
   app.add_option("--raw-limit", o.raw_limit, "cycles written to probe_wake.csv")->capture_default_str();
