@@ -150,7 +150,21 @@ bool PlantNode::RunLockstep() {
   return true;
 }
 
-bool PlantNode::Cycle(std::int64_t now_ns) noexcept {
+bool PlantNode::Cycle(std::int64_t intended_ns) noexcept {
+  // The plant keeps the wall clock's pace: after a late cycle (the loop skipped whole periods)
+  // it integrates the missed steps at once, so simulated time stays equal to the time since
+  // step 0 and the sensor instants stay on the control-period grid the controller wakes on.
+  if (first_cycle_ns_ < 0) first_cycle_ns_ = intended_ns;
+  const long due_steps = static_cast<long>((intended_ns - first_cycle_ns_) / plant_step_ns_) + 1;
+  if (const long behind = due_steps - plant_->step_count(); behind > 1) {
+    caught_up_steps_.fetch_add(static_cast<std::uint64_t>(behind - 1), std::memory_order_relaxed);
+  }
+  bool done = false;
+  while (!done && plant_->step_count() < due_steps) done = Step(intended_ns);
+  return done;
+}
+
+bool PlantNode::Step(std::int64_t now_ns) noexcept {
   const long step = plant_->step_count();
   if (step % steps_per_period_ == 0) {
     sensors_->Publish(static_cast<std::uint64_t>(step / steps_per_period_ + 1), plant_->time_s(),
@@ -217,6 +231,7 @@ void PlantNode::AdvanceWithBusWheels(std::int64_t now_ns) noexcept {
 
 bool PlantNode::RunRealtime() {
   const auto plant_step_ns = static_cast<std::int64_t>(std::llround(scenario_.plant_step_s * 1e9));
+  plant_step_ns_ = plant_step_ns;
   timing_ = std::make_unique<dds::TimingReporter>(*participant_, "plant_sim",
                                                   options_.rig.satellite_id, plant_step_ns,
                                                   static_cast<std::size_t>(total_steps_));
@@ -231,6 +246,7 @@ bool PlantNode::RunRealtime() {
   auto next_report = std::chrono::steady_clock::now() + std::chrono::seconds(1);
   std::uint64_t episodes_logged = 0;
   std::uint64_t wheel_episodes_logged = 0;
+  std::uint64_t caught_up_logged = 0;
   const auto drain = [this] {
     while (const auto s = trajectory_ring_->TryPop()) Record(*s);
     while (const auto rtt = round_trip_ring_->TryPop()) round_trips_ns_.push_back(*rtt);
@@ -252,6 +268,11 @@ bool PlantNode::RunRealtime() {
     }
     if (std::chrono::steady_clock::now() >= next_report) {
       next_report += std::chrono::seconds(1);
+      if (const auto c = caught_up_steps_.load(); c != caught_up_logged) {
+        spdlog::warn("plant_sim: {} late plant step(s) integrated at once to keep the wall "
+                     "clock's pace ({} in all)", c - caught_up_logged, c);
+        caught_up_logged = c;
+      }
       timing_->Report(commands_->deadline_misses());
       commands_->faults().ReportChanges();
       if (wheels_) wheels_->faults().ReportChanges();
@@ -281,6 +302,7 @@ void PlantNode::Finish(bool completed, double wall_s) {
   stats["commands_used"] = commands_used_.load();
   stats["zero_torque_episodes"] = safe_episodes_.load();
   stats["zero_torque_steps"] = safe_steps_.load();
+  stats["caught_up_steps"] = caught_up_steps_.load();
   stats["command_deadline_misses"] = commands_->deadline_misses();
   stats["sensor_offered_deadline_misses"] = sensors_->deadline_misses();
   stats["rejected_commands"] = commands_->faults().total();

@@ -85,7 +85,9 @@ class PlantNode {
 
   bool RunRealtime();
   bool RunLockstep();
-  bool Cycle(std::int64_t now_ns) noexcept;  // one plant step on the RT thread
+  // One loop cycle on the RT thread: the plant steps due by intended_ns, usually one.
+  bool Cycle(std::int64_t intended_ns) noexcept;
+  bool Step(std::int64_t now_ns) noexcept;  // one plant step on the RT thread
   void AdvanceWithBusWheels(std::int64_t now_ns) noexcept;  // bus mode, on the RT thread
   void Record(const plant::TrajectorySample& s);
   void WaitForController();
@@ -126,6 +128,9 @@ class PlantNode {
   std::atomic<std::uint64_t> wheel_samples_used_{0};
   std::int64_t last_wheel_rx_ns_{0};
   std::uint64_t recorded_{0};
+  std::int64_t plant_step_ns_{0};
+  std::int64_t first_cycle_ns_{-1};  // intended time of step 0 [ns, CLOCK_MONOTONIC]
+  std::atomic<std::uint64_t> caught_up_steps_{0};
 };
 
 }  // namespace adcs::plant_node
