@@ -43,6 +43,19 @@ TEST(RigFailureTest, UnknownTransportProfileIsAClearError) {
       << o.log;
 }
 
+TEST(RigFailureTest, APhaseNotLessThanThePeriodIsAClearError) {
+  // GIVEN a 1 kHz controller asked to wake 1000 µs after each sensor instant (a whole period)
+  const Outcome o = RunToEnd({BinPath("controller"), "--rate-hz", "1000", "--phase-us", "1000",
+                              "--domain", "108", "--scenario",
+                              SourcePath("deploy/scenarios/nominal.yaml"), "--controller",
+                              SourcePath("deploy/controllers/pd_smc.yaml")},
+                             "bad_phase");
+  // THEN it refuses at start, before any discovery, naming the limit.
+  EXPECT_EQ(o.rc, 1) << o.log;
+  EXPECT_NE(o.log.find("--phase-us 1000 must be less than the control period (1000 us at 1000 Hz)"),
+            std::string::npos) << o.log;
+}
+
 TEST(RigFailureTest, MissingScenarioIsAClearError) {
   const Outcome o = RunToEnd({BinPath("plant_sim"), "--scenario", "/nonexistent/scenario.yaml",
                               "--domain", "108", "--out", FreshDir("missing_scenario_out")},
