@@ -9,7 +9,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <stdexcept>
 
 #include "adcs/dds/qos_file.h"
 #include "adcs/monitor/probe_loop.h"
@@ -64,7 +63,6 @@ int Run(const ProbeOptions& o) {
   adcs::dds::Writer<adcs::msg::LoopTimingPubSubType> timing(dds, adcs::idl::kLoopTimingTopic, "timing_writer");
   const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 / o.rate_hz));
   const auto total_cycles = static_cast<std::uint64_t>(o.seconds * o.rate_hz);
-  if (o.phase_us * 1000 >= period_ns) throw std::invalid_argument("--phase-us must be less than the period");
   adcs::rt::CyclicLoop loop(period_ns, o.rt, {period_ns, o.phase_us * 1000});
   std::uint64_t run_cycles = 0;
   const auto spin_ns = static_cast<std::int64_t>(std::llround(o.spin_us * 1e3));

@@ -1,9 +1,11 @@
 // Where a periodic loop's deadlines sit (common/rt/cyclic_loop.h, LoopPhase) and what the loop
 // thread's RT set-up obtains for its sleeps (timer slack).
 #include <gtest/gtest.h>
+#include <sys/utsname.h>
 
 #include <array>
 #include <atomic>
+#include <cstdio>
 #include <stdexcept>
 
 #include "adcs/rt/clock.h"
@@ -13,6 +15,14 @@ namespace adcs::rt {
 namespace {
 
 constexpr std::int64_t kMs = 1'000'000;
+
+bool KernelAtLeast(int major, int minor) {
+  utsname u{};
+  int got_major = 0;
+  int got_minor = 0;
+  if (uname(&u) != 0 || std::sscanf(u.release, "%d.%d", &got_major, &got_minor) != 2) return false;
+  return got_major > major || (got_major == major && got_minor >= minor);
+}
 
 RtOptions PlainThread() {
   RtOptions o;
@@ -89,9 +99,8 @@ TEST(CyclicLoopPhaseTest, ASchedOtherLoopThreadGetsTheFairSliceAskedFor) {
   CyclicLoop loop(kMs, options);
   const RtReport got = loop.Start([](std::int64_t) { return true; });
   loop.Join();
-  // Kernels before 6.12 (CFS) report no slice; EEVDF reports the one in force.
-  if (got.fair_slice_ns == 0) GTEST_SKIP() << "this kernel reports no fair-scheduler slice";
-  EXPECT_EQ(got.fair_slice_ns, 300'000);
+  // Linux ≥ 6.12 (EEVDF) reports the slice in force; older kernels (CFS) report none.
+  EXPECT_EQ(got.fair_slice_ns, KernelAtLeast(6, 12) ? 300'000 : 0);
 }
 
 }  // namespace
