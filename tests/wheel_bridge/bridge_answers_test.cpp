@@ -36,11 +36,18 @@ std::array<std::uint8_t, kWheelCount> CycleWritten(BridgeCore& core, std::int64_
   return counters;
 }
 
-// The wheels' side: motion frames with consecutive counters per wheel and a command echo.
+// The wheels' side: motion frames with consecutive counters per wheel and a command echo. A
+// wheel's first frames are the run that makes it present (TelemetryReceiver::kPresenceRun);
+// the bridge holds back all but the run's last, so a wheel's first Echo sends the rest first.
 class Wheels {
  public:
   void Echo(BridgeCore& core, std::size_t k, std::uint8_t echo, bool valid, std::int64_t now_ns) {
     const auto wheel = static_cast<std::uint8_t>(k);
+    for (; sent_[k] < TelemetryReceiver::kPresenceRun - 1; ++sent_[k]) {
+      const ReceivedFrame held{EncodeWheelMotion(WheelMotion{wheel, 1.0, 0.0, 0, false}, next_[k]++), 0};
+      core.OnReceive(ReceiveStatus::kFrame, held, now_ns);
+    }
+    ++sent_[k];
     const ReceivedFrame rx{EncodeWheelMotion(WheelMotion{wheel, 1.0, 0.0, echo, valid}, next_[k]++), 0};
     core.OnReceive(ReceiveStatus::kFrame, rx, now_ns);
   }
@@ -50,6 +57,7 @@ class Wheels {
 
  private:
   std::array<std::uint8_t, kWheelCount> next_{};
+  std::array<int, kWheelCount> sent_{};
 };
 
 TEST(BridgeAnswersTest, TelemetryAnswersTheCommandWhoseFrameTheWheelsEcho) {

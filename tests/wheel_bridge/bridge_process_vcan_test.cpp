@@ -1,5 +1,5 @@
 // The wheel_bridge process with real Fast DDS (domain 140, UDPv4 loopback), a real
-// wheel_emulator process and can-utils on vcan0.
+// wheel_emulator process, can-utils and a babbling CAN socket on vcan0.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -11,6 +11,7 @@
 #include <fstream>
 #include <memory>
 #include <mutex>
+#include <random>
 #include <thread>
 #include <vector>
 
@@ -18,6 +19,8 @@
 #include "adcs/dds/qos_file.h"
 #include "adcs/idl/topics.h"
 #include "adcs/rt/clock.h"
+#include "adcs/wheel/can/can_socket.h"
+#include "adcs/wheel/core/telemetry_receiver.h"
 #include "adcs/wheel/protocol/codec.h"
 #include "adcs/wheel/protocol/signal_table.h"
 #include "vcan_peer.h"
@@ -114,13 +117,14 @@ class FakeController {
 
 // telemetry_timeout_ms: long in the cansend test, where each cansend is a process start.
 std::unique_ptr<test::Child> StartBridge(const std::string& stats, const std::string& log,
-                                         int telemetry_timeout_ms) {
+                                         int telemetry_timeout_ms,
+                                         const std::string& profile = "torque_mode.yaml") {
   return std::make_unique<test::Child>(
       std::vector<std::string>{ADCS_WHEEL_BRIDGE, "--domain", std::to_string(kDomain),
                                "--qos", ADCS_DEPLOY_DIR "/qos/adcs_qos.xml", "--priority", "0",
                                "--no-mlock", "--rate-hz", "200", "--watchdog-ms", "100",
                                "--telemetry-timeout-ms", std::to_string(telemetry_timeout_ms), "--profile",
-                               ADCS_DEPLOY_DIR "/wheels/torque_mode.yaml", "--stats", stats},
+                               ADCS_DEPLOY_DIR "/wheels/" + profile, "--stats", stats},
       log);
 }
 
@@ -131,20 +135,25 @@ TEST(WheelBridgeProcessTest, CansendTelemetryAppearsOnTheTopicAndBadFramesAreCou
   const std::string log = test::TempPath(".log");
   auto bridge = StartBridge(stats, log, 10000);
   ASSERT_TRUE(controller.WaitForBridge()) << Slurp(log);
-  // WHEN cansend puts a motion frame of wheel 2 and one frame of each bad class on vcan0
-  ASSERT_EQ(test::CanSend(EncodeWheelMotion(WheelMotion{2, 1234.5, -0.75}, 1)), 0);
-  can_frame bad_crc = EncodeWheelMotion(WheelMotion{2, 1.0, 0.0}, 2);
+  // WHEN cansend puts wheel 2's presence run of motion frames (counters 1..6) and one frame of
+  // each bad class on vcan0
+  constexpr int kRun = TelemetryReceiver::kPresenceRun;
+  for (int c = 1; c <= kRun; ++c) {
+    ASSERT_EQ(test::CanSend(EncodeWheelMotion(WheelMotion{2, 1234.5, -0.75}, static_cast<std::uint8_t>(c))), 0);
+  }
+  const auto next = static_cast<std::uint8_t>(kRun + 1);
+  can_frame bad_crc = EncodeWheelMotion(WheelMotion{2, 1.0, 0.0}, next);
   bad_crc.data[7] ^= 0xFF;
-  can_frame short_frame = EncodeWheelMotion(WheelMotion{2, 1.0, 0.0}, 2);
+  can_frame short_frame = EncodeWheelMotion(WheelMotion{2, 1.0, 0.0}, next);
   short_frame.len = 3;
-  can_frame unknown = EncodeWheelMotion(WheelMotion{2, 1.0, 0.0}, 2);
+  can_frame unknown = EncodeWheelMotion(WheelMotion{2, 1.0, 0.0}, next);
   unknown.can_id = 0x19F;
-  can_frame out_of_range = EncodeWheelMotion(WheelMotion{2, 1.0, 0.0}, 2);
+  can_frame out_of_range = EncodeWheelMotion(WheelMotion{2, 1.0, 0.0}, next);
   out_of_range.data[5] = 0x80;  // torque raw -32768 < -3 N m
   out_of_range.data[7] = FrameCrc(out_of_range.can_id, out_of_range.data);
   for (const can_frame& f : {bad_crc, short_frame, unknown, out_of_range,
-                             EncodeWheelMotion(WheelMotion{2, 1.0, 0.0}, 1),     // repeated
-                             EncodeWheelMotion(WheelMotion{2, 1.0, 0.0}, 0)}) {  // stale
+                             EncodeWheelMotion(WheelMotion{2, 1.0, 0.0}, kRun),        // repeated
+                             EncodeWheelMotion(WheelMotion{2, 1.0, 0.0}, kRun - 1)}) {  // stale
     ASSERT_EQ(test::CanSend(f), 0);
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
@@ -162,7 +171,171 @@ TEST(WheelBridgeProcessTest, CansendTelemetryAppearsOnTheTopicAndBadFramesAreCou
                              "repeated_counter", "stale_counter"}) {
     EXPECT_EQ(j["rejected_frames"][reason], 1) << reason << "\n" << j.dump(2);
   }
-  EXPECT_EQ(j["wheels"][2]["motion_frames"], 1);
+  EXPECT_EQ(j["wheels"][2]["motion_frames"], 1);  // the run's last frame; the others were held
+  EXPECT_EQ(j["wheels"][2]["fresh"], true);
+}
+
+// The wheel ids' telemetry frames 0x180..0x182 and 0x190..0x192, random contents (fixed seed):
+// half plain noise (random DLC, mostly 8; passes the CRC at 1/256), half with a correct CRC
+// (random counters and signals: the worst a babbling node can do short of a real stream).
+std::vector<can_frame> RandomWheelFrames(std::uint32_t seed, int n) {
+  std::mt19937 rng(seed);
+  std::vector<can_frame> frames(static_cast<std::size_t>(n));
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    can_frame& f = frames[i];
+    const auto k = static_cast<canid_t>(rng() % kWheelCount);
+    f.can_id = (rng() % 4 == 0 ? kWheelHealthMsg.base_id : kWheelMotionMsg.base_id) + k;
+    const bool valid_crc = i % 2 == 1;
+    f.len = static_cast<std::uint8_t>(valid_crc || rng() % 4 != 0 ? 8 : rng() % 9);
+    for (std::uint8_t b = 0; b < f.len; ++b) f.data[b] = static_cast<std::uint8_t>(rng());
+    if (valid_crc) f.data[7] = FrameCrc(f.can_id, f.data);
+  }
+  return frames;
+}
+
+// The command frames (0x100..0x11F) the bridge writes, read on a second socket in a thread.
+class CommandCapture {
+ public:
+  CommandCapture() : socket_(Options()), thread_([this] { Run(); }) {}
+  ~CommandCapture() { Stop(); }
+  std::vector<can_frame> Stop() {
+    stop_.store(true);
+    if (thread_.joinable()) thread_.join();
+    return frames_;
+  }
+
+ private:
+  static CanSocketOptions Options() {
+    CanSocketOptions o{};
+    o.filters = {can_filter{kTorqueCommandMsg.base_id, 0x7E0U}};
+    o.error_mask = 0;
+    return o;
+  }
+  void Run() {
+    ReceivedFrame rx{};
+    while (!stop_.load()) {
+      if (socket_.ReceiveFor(rx, std::chrono::milliseconds(20)) == ReceiveStatus::kFrame) {
+        frames_.push_back(rx.frame);
+      }
+    }
+  }
+  CanSocket socket_;
+  std::atomic<bool> stop_{false};
+  std::vector<can_frame> frames_;
+  std::thread thread_;
+};
+
+struct FloodResult {
+  std::vector<adcs::msg::WheelTelemetry> samples;  // every sample published during the flood
+  std::vector<can_frame> command_frames;           // every command frame seen on the bus
+  nlohmann::json stats;
+};
+
+// Runs the real wheel_bridge process with `profile`, no wheel on the bus, a controller
+// commanding (0.1, -0.1, 0) N m at 100 Hz, while a babbler sends 20 000 random frames on the
+// wheel ids (bursts of 100 every 10 ms: the bridge's drain, 64 frames per 5 ms cycle, keeps up
+// on a host that keeps time; frames a lagging guest drops only make the flood smaller).
+FloodResult FloodTheBridge(const std::string& profile) {
+  FakeController controller;
+  const std::string stats = test::TempPath(".json");
+  const std::string log = test::TempPath(".log");
+  auto bridge = StartBridge(stats, log, 50, profile);
+  EXPECT_TRUE(controller.WaitForBridge()) << Slurp(log);
+  std::atomic<bool> commanding{true};
+  std::thread commands([&] {
+    while (commanding.load()) controller.Command(0.1, 1);
+  });
+  CommandCapture capture;
+  controller.Record();
+  CanSocketOptions babbler_options{};
+  babbler_options.filters = {can_filter{test::kEndMarkerId - 1, CAN_SFF_MASK}};  // reads nothing
+  babbler_options.error_mask = 0;
+  CanSocket babbler(babbler_options);
+  const std::vector<can_frame> flood = RandomWheelFrames(11, 20'000);
+  for (std::size_t i = 0; i < flood.size(); ++i) {
+    while (babbler.Send(flood[i]) != SendStatus::kSent) std::this_thread::sleep_for(std::chrono::microseconds(100));
+    if (i % 100 == 99) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  // Samples keep coming after the flood: the bridge drains what is queued.
+  const std::uint64_t seen = controller.samples();
+  controller.WaitFor([&](const adcs::msg::WheelTelemetry&) { return controller.samples() > seen + 20; });
+  commanding.store(false);
+  commands.join();
+  FloodResult r;
+  r.command_frames = capture.Stop();
+  r.samples = controller.Recorded();
+  EXPECT_EQ(bridge->Stop(SIGTERM), 0) << Slurp(log);
+  r.stats = nlohmann::json::parse(Slurp(stats));
+  return r;
+}
+
+// What every published sample must show while no wheel is on the bus: each wheel TIMEOUT (so
+// plant_sim --wheel-source bus refuses the sample), and nothing of the noise in its values.
+void ExpectNoWheelOnTheTopic(const FloodResult& r) {
+  ASSERT_GT(r.samples.size(), 20U);
+  for (const auto& t : r.samples) {
+    for (std::size_t k = 0; k < kWheelCount; ++k) {
+      const adcs::msg::WheelState& w = t.wheels()[k];
+      ASSERT_NE(w.faults() & adcs::msg::WHEEL_FAULT_TIMEOUT, 0U) << "wheel " << k;
+      ASSERT_EQ(w.applied_torque_nm(), 0.0) << "wheel " << k;
+      ASSERT_EQ(w.speed_radps(), 0.0) << "wheel " << k;
+      ASSERT_EQ(w.momentum_nms(), 0.0) << "wheel " << k;
+      ASSERT_EQ(w.answers_seq(), 0U) << "wheel " << k;
+    }
+  }
+  EXPECT_GT(r.samples.back().frames_rejected(), 0U);  // the noise did reach the bridge
+  for (std::size_t k = 0; k < kWheelCount; ++k) {
+    EXPECT_EQ(r.stats["wheels"][k]["fresh"], false) << r.stats.dump(2);
+    EXPECT_EQ(r.stats["wheels"][k]["motion_frames"], 0) << r.stats.dump(2);
+    EXPECT_EQ(r.stats["wheels"][k]["health_frames"], 0) << r.stats.dump(2);
+  }
+  EXPECT_GT(r.stats["rejected_frames"]["bad_crc"].get<int>(), 0) << r.stats.dump(2);
+  EXPECT_GT(r.stats["commands_accepted"].get<int>(), 0) << r.stats.dump(2);
+}
+
+TEST(WheelBridgeProcessTest, BabbleWithNoWheelNeverReachesTheTopicOrTheSpeedReferences) {
+  // GIVEN the speed-mode wheel_bridge process, commanded, and no wheel on vcan0
+  // WHEN a babbler floods the wheel ids with 20 000 random frames
+  const FloodResult r = FloodTheBridge("speed_mode.yaml");
+  // THEN every published sample has every wheel timed out and no value from the noise,
+  ExpectNoWheelOnTheTopic(r);
+  // AND every SpeedCommand the bridge wrote holds (Failsafe 1) at 0 rad/s: nothing was
+  // seeded from the noise
+  std::size_t speed_frames = 0;
+  for (const can_frame& f : r.command_frames) {
+    const auto d = DecodeCommand(f);
+    ASSERT_TRUE(d.ok()) << ToString(d.status);
+    const auto* c = std::get_if<SpeedCommand>(&d.value);
+    ASSERT_NE(c, nullptr) << "a speed-mode bridge sent id " << f.can_id;
+    EXPECT_TRUE(c->failsafe);
+    EXPECT_EQ(c->speed_ref_rad_s, 0.0);
+    ++speed_frames;
+  }
+  EXPECT_GT(speed_frames, 30U);
+}
+
+TEST(WheelBridgeProcessTest, BabbleWithNoWheelNeverReachesTheTopicInTorqueMode) {
+  // GIVEN the torque-mode wheel_bridge process, commanded, and no wheel on vcan0
+  // WHEN a babbler floods the wheel ids with 20 000 random frames
+  const FloodResult r = FloodTheBridge("torque_mode.yaml");
+  // THEN no sample offers plant_sim a measured wheel torque: every wheel TIMEOUT, values 0
+  ExpectNoWheelOnTheTopic(r);
+  // AND the TorqueCommand frames carry the controller's torque or the fail-safe zero only
+  const double commanded_nm[kWheelCount] = {0.1, -0.1, 0.0};
+  std::size_t commanded = 0;
+  for (const can_frame& f : r.command_frames) {
+    const auto d = DecodeCommand(f);
+    ASSERT_TRUE(d.ok()) << ToString(d.status);
+    const auto* c = std::get_if<TorqueCommand>(&d.value);
+    ASSERT_NE(c, nullptr) << "a torque-mode bridge sent id " << f.can_id;
+    if (c->failsafe) {
+      EXPECT_EQ(c->torque_cmd_nm, 0.0);
+    } else {
+      EXPECT_NEAR(c->torque_cmd_nm, commanded_nm[c->wheel], 1e-4);
+      ++commanded;
+    }
+  }
+  EXPECT_GT(commanded, 30U);
 }
 
 TEST(WheelBridgeProcessTest, FullChainFollowsCommandsAndWatchdogZeroesWhenControllerStops) {

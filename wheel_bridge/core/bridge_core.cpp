@@ -43,7 +43,8 @@ BridgeCore::BridgeCore(const BridgeCoreConfig& config, const WheelProfile& profi
       next_heartbeat_ns_(start_ns),
       watchdog_(config.watchdog_deadline_ns),
       encoder_(profile, static_cast<double>(config.command_period_ns) * 1e-9),
-      receiver_(profile.rotor_inertia_kgm2, config.telemetry_timeout_ns) {}
+      receiver_(profile.rotor_inertia_kgm2, config.telemetry_timeout_ns,
+                SpeedPlausibility::FromProfile(profile)) {}
 
 CommandVerdict BridgeCore::OnCommand(const TorqueCommandSet& command, std::int64_t now_ns) noexcept {
   if (!std::all_of(command.torque_cmd_nm.begin(), command.torque_cmd_nm.end(),
@@ -65,7 +66,8 @@ CommandVerdict BridgeCore::OnCommand(const TorqueCommandSet& command, std::int64
 
 void BridgeCore::AppendWheelFrames(std::int64_t now_ns, CycleFrames& out) noexcept {
   failsafe_ = watchdog_.Expired(now_ns);
-  const auto wheels = encoder_.Encode(last_command_.torque_cmd_nm, failsafe_, receiver_.telemetry());
+  const auto wheels =
+      encoder_.Encode(last_command_.torque_cmd_nm, failsafe_, receiver_.telemetry(), now_ns);
   const CommandStamp stamp{last_command_.source_seq, last_command_.stamp_mono_ns,
                            last_command_.stamp_real_ns};
   for (std::size_t k = 0; k < wheels.size(); ++k) {
@@ -119,6 +121,7 @@ void BridgeCore::OnReceive(ReceiveStatus status, const ReceivedFrame& rx, std::i
   } else if (status == ReceiveStatus::kFrame) {
     bus_.OnValidFrame();
     if (receiver_.OnFrame(rx, now_ns) != FrameStatus::kOk) return;
+    if (!receiver_.last_frame_used()) return;  // held back: the wheel is not present yet
     std::uint8_t k = 0;
     if (FindMessage(rx.frame.can_id, &k) != &kWheelMotionMsg) return;
     const WheelReading& w = receiver_.telemetry().wheels[k];
@@ -183,6 +186,14 @@ BridgeStatus BridgeCore::status() const noexcept {
   s.watchdog_recoveries = watchdog_.recoveries();
   s.bus_state = bus_.state();
   s.bus = bus_.counters();
+  for (std::size_t k = 0; k < kWheelCount; ++k) {
+    const PresenceCounters& p = receiver_.presence(k);
+    s.wheel_presences += p.presences;
+    s.frames_held += p.held_frames;
+    s.presence_run_restarts += p.run_restarts;
+    s.implausible_speeds += p.implausible_speed;
+    s.seeds_rejected += encoder_.seeds_rejected()[k];
+  }
   return s;
 }
 

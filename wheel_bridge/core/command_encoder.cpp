@@ -8,11 +8,27 @@
 namespace adcs::wheel {
 
 CommandEncoder::CommandEncoder(const WheelProfile& profile, double command_period_s) noexcept
-    : profile_(profile), command_period_s_(command_period_s) {}
+    : profile_(profile),
+      command_period_s_(command_period_s),
+      plausibility_(SpeedPlausibility::FromProfile(profile)) {}
+
+bool CommandEncoder::TrackSpeed(std::size_t k, const WheelReading& measured,
+                                std::int64_t now_ns) noexcept {
+  const bool plausible =
+      speed_known_[k]
+          ? plausibility_.Plausible(measured.speed_rad_s, known_speed_rad_s_[k], now_ns - known_ns_[k])
+          : plausibility_.Plausible(measured.speed_rad_s);
+  if (plausible) {
+    known_speed_rad_s_[k] = measured.speed_rad_s;
+    known_ns_[k] = now_ns;
+    speed_known_[k] = true;
+  }
+  return plausible;
+}
 
 std::array<can_frame, kWheelCount> CommandEncoder::Encode(
     const std::array<double, kWheelCount>& torque_cmd_nm, bool failsafe,
-    const WheelTelemetrySet& telemetry) noexcept {
+    const WheelTelemetrySet& telemetry, std::int64_t now_ns) noexcept {
   std::array<can_frame, kWheelCount> frames{};
   for (std::size_t k = 0; k < frames.size(); ++k) {
     const auto wheel = static_cast<std::uint8_t>(k);
@@ -25,12 +41,19 @@ std::array<can_frame, kWheelCount> CommandEncoder::Encode(
       continue;
     }
     const WheelReading& measured = telemetry.wheels[k];
+    const bool plausible = measured.fresh && TrackSpeed(k, measured, now_ns);
     if (failsafe) {
       seeded_[k] = false;  // re-seed from the measured speed when commands return
     } else {
+      // Seeds come only from a present wheel; one seeded before keeps its reference through a
+      // telemetry timeout (commands still reach it, as torque frames do in torque mode).
       if (!seeded_[k] && measured.fresh) {
-        speed_ref_rad_s_[k] = measured.speed_rad_s;
-        seeded_[k] = true;
+        if (plausible) {
+          speed_ref_rad_s_[k] = measured.speed_rad_s;
+          seeded_[k] = true;
+        } else {
+          ++seeds_rejected_[k];  // never used: the wheel stays held
+        }
       }
       if (seeded_[k]) {
         // Δω = T·dt / I_w: the speed a momentum step T·dt gives (one formula, wheel_model.h).
@@ -40,7 +63,7 @@ std::array<can_frame, kWheelCount> CommandEncoder::Encode(
             std::clamp(speed_ref_rad_s_[k], -profile_.max_speed_rad_s, profile_.max_speed_rad_s);
       }
     }
-    // Without a measured speed to start from, a speed wheel is held (fail safe).
+    // Without a trusted measured speed to start from, a speed wheel is held (fail safe).
     const bool hold = failsafe || !seeded_[k];
     frames[k] = EncodeSpeedCommand(SpeedCommand{wheel, speed_ref_rad_s_[k], hold}, counter);
   }

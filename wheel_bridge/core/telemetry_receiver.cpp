@@ -1,30 +1,88 @@
 #include "adcs/wheel/core/telemetry_receiver.h"
 
+#include <algorithm>
+#include <cmath>
 #include <variant>
 
 #include "adcs/wheel/protocol/codec.h"
 
 namespace adcs::wheel {
 
+SpeedPlausibility SpeedPlausibility::FromProfile(const WheelProfile& profile) noexcept {
+  return SpeedPlausibility{profile.max_speed_rad_s,
+                           profile.torque_limit_nm / profile.rotor_inertia_kgm2};
+}
+
+bool SpeedPlausibility::Plausible(double speed_rad_s) const noexcept {
+  return std::abs(speed_rad_s) <= max_speed_rad_s + kSlack_rad_s;  // false for NaN
+}
+
+bool SpeedPlausibility::Plausible(double speed_rad_s, double last_rad_s,
+                                  std::int64_t dt_ns) const noexcept {
+  const double dt_s = static_cast<double>(std::max<std::int64_t>(dt_ns, 0)) * 1e-9;
+  const double reach_rad_s = kAccelMargin * max_accel_rad_s2 * dt_s + kSlack_rad_s;
+  return Plausible(speed_rad_s) && std::abs(speed_rad_s - last_rad_s) <= reach_rad_s;
+}
+
 TelemetryReceiver::TelemetryReceiver(double rotor_inertia_kgm2, std::int64_t timeout_ns) noexcept
-    : rotor_inertia_kgm2_(rotor_inertia_kgm2), timeout_ns_(timeout_ns) {}
+    : TelemetryReceiver(rotor_inertia_kgm2, timeout_ns, SpeedPlausibility{}) {}
+
+TelemetryReceiver::TelemetryReceiver(double rotor_inertia_kgm2, std::int64_t timeout_ns,
+                                     const SpeedPlausibility& plausibility) noexcept
+    : rotor_inertia_kgm2_(rotor_inertia_kgm2), timeout_ns_(timeout_ns), plausibility_(plausibility) {}
 
 FrameStatus TelemetryReceiver::Reject(FrameStatus status) noexcept {
   ++telemetry_.rejected[static_cast<std::size_t>(status)];
   return status;
 }
 
+bool TelemetryReceiver::AdvanceRun(std::size_t k, const WheelMotion& m, std::uint8_t counter,
+                                   std::int64_t now_ns) noexcept {
+  PresenceCounters& p = presence_[k];
+  const WheelReading& w = telemetry_.wheels[k];
+  const bool plausible =
+      speed_known_[k] ? plausibility_.Plausible(m.speed_rad_s, w.speed_rad_s, now_ns - last_motion_ns_[k])
+                      : plausibility_.Plausible(m.speed_rad_s);
+  if (!plausible) {
+    ++p.implausible_speed;  // not the wheel's frame: dropped, the run goes on without it
+    return false;
+  }
+  if (run_length_[k] > 0 && counter == static_cast<std::uint8_t>(run_counter_[k] + 1)) {
+    ++run_length_[k];
+  } else {
+    if (run_length_[k] > 0) ++p.run_restarts;
+    run_length_[k] = 1;
+  }
+  run_counter_[k] = counter;
+  if (run_length_[k] < kPresenceRun) {
+    ++p.held_frames;
+    return false;
+  }
+  run_length_[k] = 0;
+  ++p.presences;
+  // The counter check takes over from the run's last frame; health starts afresh too.
+  motion_counters_[k].Reset();
+  static_cast<void>(motion_counters_[k].Check(counter));
+  health_counters_[k].Reset();
+  return true;
+}
+
 FrameStatus TelemetryReceiver::OnFrame(const ReceivedFrame& rx, std::int64_t now_ns) noexcept {
+  last_frame_used_ = false;
   const Decoded<Telemetry> d = DecodeTelemetry(rx.frame);
   if (!d.ok()) return Reject(d.status);
 
   if (const auto* m = std::get_if<WheelMotion>(&d.value)) {
-    CounterTracker& tracker = motion_counters_[m->wheel];
-    const std::uint64_t lost_before = tracker.lost();
-    const FrameStatus s = tracker.Check(d.counter);
-    if (s != FrameStatus::kOk) return Reject(s);
     WheelReading& w = telemetry_.wheels[m->wheel];
-    w.lost_frames += tracker.lost() - lost_before;
+    if (!w.fresh) {
+      if (!AdvanceRun(m->wheel, *m, d.counter, now_ns)) return FrameStatus::kOk;  // held back
+    } else {
+      CounterTracker& tracker = motion_counters_[m->wheel];
+      const std::uint64_t lost_before = tracker.lost();
+      const FrameStatus s = tracker.Check(d.counter);
+      if (s != FrameStatus::kOk) return Reject(s);
+      w.lost_frames += tracker.lost() - lost_before;
+    }
     w.speed_rad_s = m->speed_rad_s;
     w.momentum_nms = rotor_inertia_kgm2_ * m->speed_rad_s;  // h = I_w ω (inverse of WheelSpeed)
     w.torque_nm = m->torque_nm;
@@ -34,14 +92,20 @@ FrameStatus TelemetryReceiver::OnFrame(const ReceivedFrame& rx, std::int64_t now
     w.fresh = true;
     ++w.motion_frames;
     last_motion_ns_[m->wheel] = now_ns;
+    speed_known_[m->wheel] = true;
+    last_frame_used_ = true;
     return FrameStatus::kOk;
   }
   const auto& h = std::get<WheelHealth>(d.value);
+  WheelReading& w = telemetry_.wheels[h.wheel];
+  if (!w.fresh) {
+    ++presence_[h.wheel].held_frames;  // health of a wheel that is not present: held back
+    return FrameStatus::kOk;
+  }
   CounterTracker& tracker = health_counters_[h.wheel];
   const std::uint64_t lost_before = tracker.lost();
   const FrameStatus s = tracker.Check(d.counter);
   if (s != FrameStatus::kOk) return Reject(s);
-  WheelReading& w = telemetry_.wheels[h.wheel];
   w.lost_frames += tracker.lost() - lost_before;
   w.current_a = h.current_a;
   w.temperature_degc = h.temperature_degc;
@@ -49,6 +113,7 @@ FrameStatus TelemetryReceiver::OnFrame(const ReceivedFrame& rx, std::int64_t now
   w.last_cmd_counter = h.last_cmd_counter;
   w.wheel_rx_errors = h.rx_error_count;
   ++w.health_frames;
+  last_frame_used_ = true;
   return FrameStatus::kOk;
 }
 
@@ -60,6 +125,7 @@ void TelemetryReceiver::CheckTimeouts(std::int64_t now_ns) noexcept {
       ++w.timeouts;
       motion_counters_[k].Reset();
       health_counters_[k].Reset();
+      run_length_[k] = 0;  // re-armed: presence needs a new run
     }
   }
 }

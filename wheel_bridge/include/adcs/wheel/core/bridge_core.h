@@ -15,6 +15,9 @@
 /// zero-torque frames with the Failsafe bit (so zero torque is on the bus within one deadline
 /// plus one period of the last valid command), the heartbeat says kFailsafe, and normal
 /// frames resume with the first valid command. Rejected commands and frames are counted.
+/// A wheel is fresh (present) only after a run of in-sequence telemetry frames, at first
+/// contact and after every telemetry timeout (telemetry_receiver.h); until then its frames are
+/// held back, and a speed-mode wheel is held, never seeded from them (command_encoder.h).
 /// Nothing here allocates, locks, logs or throws after construction.
 ///
 /// Which command the telemetry answers (exact, from the protocol's command echo, see
@@ -57,6 +60,12 @@ struct BridgeStatus {
   std::uint64_t cycles{0};
   std::uint64_t rx_drain_limited{0};   ///< Cycles that left frames queued (drain bound hit).
   std::uint64_t early_sends{0};        ///< Periods whose wheel frames went out on command arrival.
+  // Presence and plausibility (telemetry_receiver.h, command_encoder.h), summed over wheels:
+  std::uint64_t wheel_presences{0};       ///< Times a wheel became present (a full run).
+  std::uint64_t frames_held{0};           ///< Valid frames of wheels not present: held back.
+  std::uint64_t presence_run_restarts{0}; ///< Held motion frames out of sequence.
+  std::uint64_t implausible_speeds{0};    ///< Held motion frames with an implausible speed.
+  std::uint64_t seeds_rejected{0};        ///< Implausible speed-mode seeds, never used.
   BusState bus_state{BusState::kActive};
   BusFaultCounters bus{};
 };
@@ -109,6 +118,8 @@ class BridgeCore {
   bool RunCommand(CanSocket& socket, std::int64_t now_ns) noexcept;
 
   const WheelTelemetrySet& telemetry() const noexcept { return receiver_.telemetry(); }
+  /// How wheel k (0..2) became present, and the frames held back until it was.
+  const PresenceCounters& presence(std::size_t k) const noexcept { return receiver_.presence(k); }
   /// What wheel k (0..2) applied when it sent its last motion frame: the origin of the command
   /// frame it echoed; none (first_tx_mono_ns 0) when it echoed none, or before any motion frame.
   const FrameOrigin& applied(std::size_t k) const noexcept { return applied_[k]; }
