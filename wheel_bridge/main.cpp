@@ -23,6 +23,9 @@ int main(int argc, char** argv) {
       ->capture_default_str()->check(CLI::Range(1.0, 10000.0));
   app.add_option("--telemetry-topic", options.telemetry_topic, "topic of the wheel telemetry")
       ->capture_default_str();
+  app.add_option("--answer-timeout", options.answer_timeout_s,
+                 "lockstep: longest wait for the wheels' answer to a command [s]")
+      ->capture_default_str()->check(CLI::Range(0.01, 600.0));
   app.add_option("--stats", options.stats_file, "write counters, timing and latencies (JSON) here");
   app.add_option("--duration", options.duration_s, "stop after this long [s]; 0 = until signal")
       ->capture_default_str()->check(CLI::NonNegativeNumber);

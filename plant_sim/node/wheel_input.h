@@ -7,7 +7,12 @@
 /// lost that wheel's telemetry, or the bus) is kept but marked unusable: the loop fails safe.
 
 #include <array>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
 #include <cstdint>
+#include <mutex>
+#include <optional>
 #include <string>
 
 #include "adcs/dds/endpoints.h"
@@ -31,13 +36,21 @@ struct MeasuredWheels {
   std::array<double, 3> momentum_nms{};
   /// False when a wheel reported a telemetry timeout: do not apply.
   bool usable{false};
+  /// seq of the torque command the wheels were applying (WheelTelemetry.answers); 0 = none.
+  std::uint64_t answers_seq{0};
 };
 
 class WheelInput {
  public:
-  WheelInput(dds::Participant& participant, const std::string& topic, std::uint32_t satellite_id);
+  /// @param reader_profile  rt_sensor_reader (realtime) or lockstep_reader.
+  WheelInput(dds::Participant& participant, const std::string& topic,
+             const std::string& reader_profile, std::uint32_t satellite_id);
 
   const dds::LatestSlot<MeasuredWheels>& latest() const { return slot_; }
+  /// Lockstep: waits until a usable sample answering command `seq` arrived; nothing on
+  /// timeout or stop.
+  std::optional<MeasuredWheels> WaitForAnswer(std::uint64_t seq, std::chrono::milliseconds timeout,
+                                              const std::atomic<bool>& stop);
   int matched() const { return reader_.matched(); }
   std::uint64_t deadline_misses() const { return reader_.deadline_misses(); }
   /// Data older than this is stale [ns] (the rt_sensor_reader deadline).
@@ -49,6 +62,8 @@ class WheelInput {
   dds::LatestSlot<MeasuredWheels> slot_;
   dds::FaultCounters faults_;
   dds::SequenceGate gate_;
+  std::mutex mutex_;  // lockstep hand-over only; the realtime loop reads the slot
+  std::condition_variable arrived_;
   dds::Reader<adcs::msg::WheelTelemetryPubSubType> reader_;
 };
 

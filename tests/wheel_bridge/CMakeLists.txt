@@ -16,7 +16,8 @@ target_compile_definitions(wheel_bridge_core_test PRIVATE ADCS_DEPLOY_DIR="${PRO
 # vcan tests: one binary, one with-vcan.sh run (one user-mode Linux boot where the host kernel
 # has no CAN). Not discovered per test: that would boot once per test case.
 add_executable(wheel_bridge_vcan_test
-  vcan_peer.cpp can_socket_vcan_test.cpp bridge_core_vcan_test.cpp emulator_vcan_test.cpp)
+  vcan_peer.cpp can_socket_vcan_test.cpp bridge_core_vcan_test.cpp emulator_vcan_test.cpp
+  babble_vcan_test.cpp)
 target_link_libraries(wheel_bridge_vcan_test PRIVATE adcs_wheel_bridge_core adcs_wheel_emulator
   adcs_rt GTest::gtest_main adcs_warnings)
 target_compile_definitions(wheel_bridge_vcan_test PRIVATE
@@ -61,5 +62,5 @@ if(TARGET wheel_bridge AND TARGET plant_sim AND TARGET controller)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_chain_vcan_test.sh
             ${PROJECT_SOURCE_DIR}/deploy/vcan/with-vcan.sh ${PROJECT_SOURCE_DIR}/deploy/hil
             $<TARGET_FILE_DIR:plant_sim>)
-  set_tests_properties(vcan.hil_wheel_chain PROPERTIES LABELS vcan TIMEOUT 600 RESOURCE_LOCK vcan0)
+  set_tests_properties(vcan.hil_wheel_chain PROPERTIES LABELS vcan TIMEOUT 1200 RESOURCE_LOCK vcan0)
 endif()

@@ -1,25 +1,36 @@
 #!/usr/bin/env bash
 # vcan test of the whole wheel chain through the launcher: plant_sim (--wheel-source bus) ⇄
-# controller → wheel_bridge ⇄ vcan0 ⇄ wheel_emulator, run by `deploy/hil run --wheels emulator`
-# on the nominal scenario inside deploy/vcan/with-vcan.sh (host vcan0 or user-mode Linux).
-# Asserts only functional results (timing inside user-mode Linux is not meaningful): the run
-# completed, the bridge sent command frames and received telemetry, the plant applied the
-# measured wheels, and the satellite converged: PD-SMC with the power-rate law (Table 3 gains,
-# 2 % settling 33 s offline) ends the 60 s nominal case within 0.1 deg of the reference.
-# The run has --monitor: the monitor watches the bridge's adcs/wheel_telemetry_bus and must
-# record the CAN hops (command → frame, frame → telemetry) and see the bus error active.
+# controller → wheel_bridge ⇄ vcan0 ⇄ wheel_emulator, run by `deploy/hil run --wheels emulator
+# --clock lockstep` on the nominal scenario inside deploy/vcan/with-vcan.sh (host vcan0 or
+# user-mode Linux). Lockstep paces the chain by simulated time: each control period the plant
+# waits for the command, the bridge sends its frames, the emulator steps one period on them and
+# answers, and the plant integrates with the wheels' answer. So the outcome does not depend on
+# how fast the guest runs that day; the chain's realtime behaviour is a benchmark
+# (deploy/bench/wheel-chain-realtime.sh), not a test.
+# Asserts: the run completed; every one of the N control periods was answered by the wheels
+# (plant used exactly N measured samples, the bridge answered N commands and missed none);
+# the satellite converged: PD-SMC with the power-rate law (Table 3 gains, 2 % settling 33 s
+# offline) ends the 60 s nominal case within 0.1 deg of the reference. The run has --monitor:
+# the monitor watches the bridge's adcs/wheel_telemetry_bus and must record the CAN hops
+# (command → frame, frame → telemetry) and see the bus error active.
 #
 # Usage: hil_chain_vcan_test.sh <with-vcan.sh> <deploy/hil> <bin dir with the four executables>
 set -uo pipefail
 readonly WRAPPER="$1" HIL="$2" BIN="$3"
 readonly DURATION_S=60
+# 50 Hz: 3000 lockstep steps. Each step crosses six process hops inside the guest, which cost
+# milliseconds each under user-mode Linux; the nominal case converges at 50 Hz as at 100 Hz
+# (0.00076 deg after 60 s, 2 % settling 33.2 s, in both).
+readonly RATE_HZ=50
 readonly CONTROLLER="$(cd "$(dirname "$0")/../.." && pwd)/deploy/controllers/pd_smc_modified.yaml"
+# --discovery-timeout 60: how long each process waits for its peers, not a figure under test;
+# inside user-mode Linux on a loaded host each process takes seconds to start and discover.
 out_dir="$(mktemp -d /tmp/adcs-hil-chain-test.XXXXXX)"
 trap 'rm -rf "$out_dir"' EXIT
 
-"$WRAPPER" "$HIL" run --wheels emulator --can vcan0 --clock realtime --rate-hz 100 \
+ADCS_VCAN_TIMEOUT_S=1150 "$WRAPPER" "$HIL" run --wheels emulator --can vcan0 --clock lockstep --rate-hz "$RATE_HZ" \
   --duration "$DURATION_S" --controller "$CONTROLLER" --priority 0 --plant-priority 0 \
-  --build-dir "$BIN" --out "$out_dir" --monitor
+  --build-dir "$BIN" --out "$out_dir" --monitor --discovery-timeout 60
 rc=$?
 run_dir="$(ls -d "$out_dir"/*/ 2>/dev/null | head -1)"
 if [[ $rc -ne 0 || -z "$run_dir" ]]; then
@@ -27,9 +38,9 @@ if [[ $rc -ne 0 || -z "$run_dir" ]]; then
   for f in "$run_dir"/*.log; do [[ -f "$f" ]] && { echo "== $f"; tail -20 "$f"; }; done
   exit 1
 fi
-python3 - "$run_dir" "$DURATION_S" <<'PY'
+python3 - "$run_dir" "$DURATION_S" "$RATE_HZ" <<'PY'
 import csv, json, math, os, sys
-run, duration_s = sys.argv[1], float(sys.argv[2])
+run, duration_s, rate_hz = sys.argv[1], float(sys.argv[2]), float(sys.argv[3])
 fail = []
 def load(name):
     with open(os.path.join(run, name)) as f:
@@ -46,11 +57,19 @@ if bridge["commands_accepted"] < 100: fail.append(f"bridge accepted {bridge['com
 motion = [w["motion_frames"] for w in bridge["wheels"]]
 if min(motion) < 100: fail.append(f"bridge received too little wheel telemetry: {motion}")
 if bridge["bus"]["rx_frames"] < 100: fail.append(f"bridge rx_frames {bridge['bus']['rx_frames']}")
-# Rejected frames are not asserted: inside user-mode Linux late frames give stale counters,
-# which the bridge rightly counts and drops (printed below for the record).
-# The plant applied the measured wheels for most of the run (100 Hz telemetry).
+# Lockstep: every control period used the wheels' answer to its own command, and the bridge
+# answered every command it accepted.
+periods = round(duration_s * rate_hz)
 used = plant["measured_wheels"]["samples_used"]
-if used < 0.5 * duration_s * 100: fail.append(f"plant used only {used} measured-wheel samples")
+if plant["control_steps"] != periods: fail.append(f"plant ran {plant['control_steps']} control steps, not {periods}")
+if used != periods: fail.append(f"plant used {used} measured-wheel samples, not one per period ({periods})")
+if bridge.get("clock") != "lockstep": fail.append(f"bridge clock {bridge.get('clock')}")
+lock = bridge.get("lockstep", {})
+if lock.get("unanswered", -1) != 0: fail.append(f"bridge: {lock.get('unanswered')} commands unanswered by the wheels")
+if lock.get("answered", 0) < periods: fail.append(f"bridge answered {lock.get('answered')} commands, fewer than {periods}")
+# Nothing on the bus was rejected: in lockstep the emulator answers each frame in order.
+rejected_total = sum(bridge["rejected_frames"].values())
+if rejected_total != 0: fail.append(f"bridge rejected {rejected_total} frames: {bridge['rejected_frames']}")
 # Attitude error: start (first CSV row) vs end (metrics), both 2·asin(|q_e vector|).
 with open(os.path.join(run, "trajectory.csv")) as f:
     rows = list(csv.DictReader(f))
@@ -69,7 +88,9 @@ if "--wheel-telemetry-topic adcs/wheel_telemetry_bus" not in monitor_cmd:
     fail.append(f"monitor not started on the bridge's telemetry: '{monitor_cmd}'")
 summary = load("monitor/monitor_summary.json")
 e2e, bus = summary["end_to_end"], summary["wheel_bus"]
-MIN_HOPS = 100  # of ~6000 commands; under user-mode Linux many are overtaken, none may be missing
+# Of the commands: the monitor's reliable lockstep readers keep the last sample only, so a
+# slow monitor can miss a few joins; 90 % is far above what a broken join gives (0).
+MIN_HOPS = int(0.9 * periods)
 for hop in ("command_to_frame", "frame_to_telemetry", "command_to_telemetry", "sensor_to_telemetry"):
     h = e2e[hop]
     if h["count"] < MIN_HOPS: fail.append(f"monitor recorded only {h['count']} {hop} hops")

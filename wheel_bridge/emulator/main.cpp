@@ -15,6 +15,32 @@ std::atomic<adcs::rt::CyclicLoop*> g_loop{nullptr};
 void OnSignal(int) {
   if (auto* loop = g_loop.load()) loop->RequestStop();
 }
+std::atomic<bool> g_stop{false};
+void OnLockstepSignal(int) { g_stop = true; }
+
+// Lockstep: paced by the command frames until SIGINT/SIGTERM. Returns the exit code.
+int RunLockstep(const adcs::wheel::EmulatorConfig& config, adcs::wheel::CanSocket& socket,
+                adcs::wheel::WheelEmulator& emulator, double rate_hz) {
+  const double steps = 1.0 / (rate_hz * config.step_s);
+  if (std::abs(steps - std::round(steps)) > 1e-6 || steps < 1.0) {
+    spdlog::error("wheel_emulator: --rate-hz {}: the control period is not a whole number of "
+                  "emulator steps of {} s (step_s in the config)", rate_hz, config.step_s);
+    return 1;
+  }
+  // Idle repeats: often enough that a bridge sees the wheels present within a second, rare
+  // enough not to wake the bridge during a slow step.
+  constexpr std::int64_t kIdle_ns = 100'000'000;
+  spdlog::info("wheel_emulator: lockstep, {} step(s) of {} s per command frame",
+               std::llround(steps), config.step_s);
+  std::signal(SIGINT, OnLockstepSignal);
+  std::signal(SIGTERM, OnLockstepSignal);
+  while (!g_stop.load()) {
+    emulator.LockstepCycle(socket, kIdle_ns, static_cast<std::uint64_t>(std::llround(steps)));
+  }
+  spdlog::info("wheel_emulator: {}", adcs::wheel::DescribeRun(emulator, socket.counters()));
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -24,6 +50,8 @@ int main(int argc, char** argv) {
   std::string interface;
   std::string profile_path;
   double duration_s{0.0};
+  std::string clock{"realtime"};
+  double rate_hz{100.0};
   adcs::rt::RtOptions rt{};
   rt.lock_memory = false;
   app.add_option("-c,--config", config_path, "Emulator YAML")->capture_default_str();
@@ -31,6 +59,12 @@ int main(int argc, char** argv) {
   app.add_option("-p,--profile", profile_path, "Wheel profile YAML (overrides the config)");
   app.add_option("-d,--duration", duration_s, "Run time [s]; 0 = until SIGINT/SIGTERM")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--clock", clock,
+                 "realtime: a loop at step_s; lockstep: each command frame advances its wheel "
+                 "by one control period (1 / --rate-hz), then the wheel answers")
+      ->check(CLI::IsMember({"realtime", "lockstep"}))->capture_default_str();
+  app.add_option("--rate-hz", rate_hz, "lockstep: the control rate the commands come at [Hz]")
+      ->check(CLI::Range(1.0, 10000.0))->capture_default_str();
   app.add_option("--priority", rt.fifo_priority, "SCHED_FIFO priority, 0 = SCHED_OTHER")
       ->check(CLI::Range(0, 99))->capture_default_str();
   app.add_option("--cpu", rt.cpu, "CPU to pin the loop to, -1 = none")->capture_default_str();
@@ -56,6 +90,7 @@ int main(int argc, char** argv) {
                  config.motion_period_s, config.health_period_s);
 
     const auto cycles = static_cast<std::uint64_t>(std::llround(duration_s / config.step_s));
+    if (clock == "lockstep") return RunLockstep(config, socket, emulator, rate_hz);
     adcs::rt::CyclicLoop loop(std::llround(config.step_s * 1e9), rt);
     g_loop = &loop;
     std::signal(SIGINT, OnSignal);

@@ -1,6 +1,7 @@
 #include "adcs/wheel/emulator/wheel_emulator.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <variant>
 
@@ -34,30 +35,30 @@ void WheelEmulator::RejectCommand(int wheel, FrameStatus status) noexcept {
   if (s.rx_errors < 255) ++s.rx_errors;
 }
 
-void WheelEmulator::OnCommandFrame(const can_frame& frame, double t_s) noexcept {
+int WheelEmulator::OnCommandFrame(const can_frame& frame, double t_s) noexcept {
   const Decoded<Command> d = DecodeCommand(frame);
   std::uint8_t instance = 0;
   const MessageSpec* msg = FindMessage(frame.can_id & CAN_SFF_MASK, &instance);
   const int wheel = (msg != nullptr && msg->instances == kWheelCount) ? instance : -1;
   if (!d.ok()) {
     RejectCommand(d.status == FrameStatus::kUnknownId ? -1 : wheel, d.status);
-    return;
+    return -1;
   }
   if (std::holds_alternative<BridgeHeartbeat>(d.value)) {
     if (heartbeat_counter_.Check(d.counter) == FrameStatus::kOk) ++counters_.heartbeats;
-    return;
+    return -1;
   }
   const bool is_speed = std::holds_alternative<SpeedCommand>(d.value);
   if (is_speed != (config_.profile.mode == WheelMode::kSpeed)) {
     ++counters_.wrong_mode;
     RejectCommand(wheel, FrameStatus::kUnknownId);
-    return;
+    return -1;
   }
   WheelState& s = state_[static_cast<std::size_t>(wheel)];
   const FrameStatus c = (is_speed ? s.speed_counter : s.torque_counter).Check(d.counter);
   if (c != FrameStatus::kOk) {
     RejectCommand(wheel, c);
-    return;
+    return -1;
   }
   SimulatedWheel& w = wheels_[static_cast<std::size_t>(wheel)];
   bool failsafe = false;
@@ -76,6 +77,7 @@ void WheelEmulator::OnCommandFrame(const can_frame& frame, double t_s) noexcept 
   s.last_cmd_counter = d.counter;
   s.last_command_s = t_s;
   ++counters_.commands_accepted;
+  return wheel;
 }
 
 void WheelEmulator::ReceiveCommands(CanSocket& socket, double t_s) noexcept {
@@ -124,6 +126,33 @@ void WheelEmulator::SendTelemetry(CanSocket& socket, int wheel, can_frame frame,
   if (active(FaultKind::kRepeat)) Send(socket, frame);
 }
 
+void WheelEmulator::SendWheelFrames(CanSocket& socket, int k, bool stuck, bool health,
+                                    double t_s) noexcept {
+  WheelState& s = state_[static_cast<std::size_t>(k)];
+  const SimulatedWheel& w = wheels_[static_cast<std::size_t>(k)];
+  const auto wheel = static_cast<std::uint8_t>(k);
+  SendTelemetry(socket, k,
+                EncodeWheelMotion(WheelMotion{wheel, w.speed_rad_s(), w.torque_nm(),
+                                              s.last_cmd_counter, !s.watchdog_tripped},
+                                  s.motion_counter++),
+                t_s);
+  if (!health) return;
+  WheelHealth h{};
+  h.wheel = wheel;
+  h.current_a = w.torque_nm() / config_.torque_constant_nm_per_a;
+  h.temperature_degc = config_.temperature_degc;
+  h.status.enabled = true;
+  h.status.torque_limited = w.limited();
+  h.status.watchdog_tripped = s.watchdog_tripped;
+  h.status.stuck = stuck;
+  h.status.speed_mode = config_.profile.mode == WheelMode::kSpeed;
+  h.status.cmd_rejected = s.cmd_rejected;
+  h.status.fault = stuck;
+  h.last_cmd_counter = s.last_cmd_counter;
+  h.rx_error_count = s.rx_errors;
+  SendTelemetry(socket, k, EncodeWheelHealth(h, s.health_counter++), t_s);
+}
+
 void WheelEmulator::Cycle(CanSocket& socket) noexcept {
   const double t_s = time_s();
   const std::uint64_t n = counters_.cycles++;
@@ -138,32 +167,54 @@ void WheelEmulator::Cycle(CanSocket& socket) noexcept {
     const bool stuck = config_.fault(FaultKind::kStuck).ActiveFor(k, t_s);
     if (stuck) ++counters_.faults_injected[static_cast<std::size_t>(FaultKind::kStuck)];
     w.Step(config_.step_s, stuck);
-    const auto wheel = static_cast<std::uint8_t>(k);
-    if (n % motion_every_ == 0) {
-      SendTelemetry(socket, k,
-                    EncodeWheelMotion(WheelMotion{wheel, w.speed_rad_s(), w.torque_nm(),
-                                                  s.last_cmd_counter, !s.watchdog_tripped},
-                                      s.motion_counter++),
-                    t_s);
-    }
-    if (n % health_every_ == 0) {
-      WheelHealth h{};
-      h.wheel = wheel;
-      h.current_a = w.torque_nm() / config_.torque_constant_nm_per_a;
-      h.temperature_degc = config_.temperature_degc;
-      h.status.enabled = true;
-      h.status.torque_limited = w.limited();
-      h.status.watchdog_tripped = s.watchdog_tripped;
-      h.status.stuck = stuck;
-      h.status.speed_mode = config_.profile.mode == WheelMode::kSpeed;
-      h.status.cmd_rejected = s.cmd_rejected;
-      h.status.fault = stuck;
-      h.last_cmd_counter = s.last_cmd_counter;
-      h.rx_error_count = s.rx_errors;
-      SendTelemetry(socket, k, EncodeWheelHealth(h, s.health_counter++), t_s);
-    }
+    if (n % motion_every_ == 0) SendWheelFrames(socket, k, stuck, n % health_every_ == 0, t_s);
   }
   SendDelayed(socket, t_s);
+}
+
+void WheelEmulator::StepWheel(CanSocket& socket, int k, std::uint64_t steps_per_command) noexcept {
+  WheelState& s = state_[static_cast<std::size_t>(k)];
+  SimulatedWheel& w = wheels_[static_cast<std::size_t>(k)];
+  s.watchdog_tripped = false;  // commanded just now, in this wheel's own time
+  bool stuck = false;
+  bool health = false;
+  for (std::uint64_t i = 0; i < steps_per_command; ++i) {
+    const double t_s = static_cast<double>(s.steps) * config_.step_s;
+    stuck = config_.fault(FaultKind::kStuck).ActiveFor(k, t_s);
+    if (stuck) ++counters_.faults_injected[static_cast<std::size_t>(FaultKind::kStuck)];
+    w.Step(config_.step_s, stuck);
+    health = health || s.steps % health_every_ == 0;
+    ++s.steps;
+  }
+  ++counters_.lockstep_steps;
+  const double t_s = static_cast<double>(s.steps) * config_.step_s;
+  SendWheelFrames(socket, k, stuck, health, t_s);
+  SendDelayed(socket, t_s);
+}
+
+void WheelEmulator::LockstepCycle(CanSocket& socket, std::int64_t idle_ns,
+                                  std::uint64_t steps_per_command) noexcept {
+  ++counters_.cycles;
+  ReceivedFrame rx{};
+  ReceiveStatus r = socket.ReceiveFor(rx, std::chrono::nanoseconds(idle_ns));
+  if (r == ReceiveStatus::kEmpty) {
+    ++counters_.lockstep_idle;
+    for (int k = 0; k < kWheelCount; ++k) {
+      const WheelState& s = state_[static_cast<std::size_t>(k)];
+      const double t_s = static_cast<double>(s.steps) * config_.step_s;
+      SendWheelFrames(socket, k, config_.fault(FaultKind::kStuck).ActiveFor(k, t_s), true, t_s);
+    }
+    return;
+  }
+  // Every frame already queued, each accepted command stepping its wheel in arrival order.
+  for (int i = 0; i < 64 && r != ReceiveStatus::kEmpty; ++i) {
+    if (r == ReceiveStatus::kFrame) {
+      // The time only feeds the realtime watchdog, which lockstep does not use.
+      const int k = OnCommandFrame(rx.frame, 0.0);
+      if (k >= 0) StepWheel(socket, k, steps_per_command);
+    }
+    r = socket.Receive(rx);
+  }
 }
 
 }  // namespace adcs::wheel

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <thread>
@@ -26,6 +27,8 @@ CanSocketOptions SocketOptions(const std::string& interface) {
 
 std::int64_t Ms(double ms) { return static_cast<std::int64_t>(ms * 1e6); }
 
+bool Lockstep(const BridgeOptions& o) { return o.rig.clock == dds::ClockMode::kLockstep; }
+
 nlohmann::json PercentileJson(std::vector<std::int64_t>& samples) {
   const rt::Percentiles p = rt::Summarize(samples);
   return {{"count", p.count}, {"p50", p.p50_ns}, {"p99", p.p99_ns}, {"p999", p.p999_ns},
@@ -41,20 +44,27 @@ BridgeNode::BridgeNode(const BridgeOptions& options)
   config.command_period_ns = period_ns;
   config.watchdog_deadline_ns = Ms(options.watchdog_ms);
   config.telemetry_timeout_ns = Ms(options.telemetry_timeout_ms);
+  if (Lockstep(options)) {
+    config.watchdog_deadline_ns = std::max(config.watchdog_deadline_ns, Ms(options.answer_timeout_s * 1e3));
+    config.telemetry_timeout_ns = std::max(config.telemetry_timeout_ns, Ms(options.answer_timeout_s * 1e3));
+  }
   socket_ = std::make_unique<CanSocket>(SocketOptions(options.interface));
   core_ = std::make_unique<BridgeCore>(config, profile_, rt::NowNs());
   participant_ = std::make_unique<dds::Participant>(dds::ParticipantOptions{
       options.rig.participant.domain_id, options.rig.participant.profile, "wheel_bridge"});
-  commands_ = std::make_unique<CommandInput>(*participant_, "rt_command_reader",
-                                             options.rig.satellite_id, command_wakeup_);
+  commands_ = std::make_unique<CommandInput>(
+      *participant_, Lockstep(options) ? "lockstep_reader" : "rt_command_reader",
+      options.rig.satellite_id, command_wakeup_);
   telemetry_writer_ = std::make_unique<dds::Writer<adcs::msg::WheelTelemetryPubSubType>>(
-      *participant_, options.telemetry_topic, "rt_sensor_writer");
+      *participant_, options.telemetry_topic,
+      Lockstep(options) ? "lockstep_writer" : "rt_sensor_writer");
   sample_.satellite_id(options.rig.satellite_id);
   command_to_frame_ns_.reserve(1 << 20);
   frame_to_sample_ns_.reserve(1 << 20);
-  spdlog::info("wheel_bridge: {} profile '{}' ({} mode), {:.1f} Hz, watchdog {} ms, "
+  spdlog::info("wheel_bridge: {} profile '{}' ({} mode), {:.1f} Hz, {}, watchdog {} ms, "
                "telemetry on '{}'", options.interface, profile_.name, ToString(profile_.mode),
-               options.rig.rate_hz, options.watchdog_ms, options.telemetry_topic);
+               options.rig.rate_hz, Lockstep(options) ? "lockstep" : "realtime",
+               static_cast<double>(config.watchdog_deadline_ns) * 1e-6, options.telemetry_topic);
 }
 
 BridgeNode::~BridgeNode() {
@@ -73,7 +83,10 @@ void BridgeNode::TakeNewCommand(std::int64_t now_ns) noexcept {
         TorqueCommandSet{c->wheel_torque_cmd_nm, c->source_mono_ns, stores, c->seq,
                          c->source_real_ns},
         now_ns);
-    if (verdict == CommandVerdict::kAccepted) unwritten_command_rx_ns_ = c->rx_mono_ns;
+    if (verdict == CommandVerdict::kAccepted) {
+      unwritten_command_rx_ns_ = c->rx_mono_ns;
+      accepted_seq_ = c->seq;
+    }
   }
 }
 
@@ -95,7 +108,12 @@ bool BridgeNode::Cycle(std::int64_t now_ns) noexcept {
   LatencyRecord latency{};
   TakeNewCommand(now_ns);
   RecordCommandWritten(core_->RunCycle(*socket_, now_ns), latency);
+  PublishTelemetry(latency);
+  PublishMirror();
+  return rt::StopRequested().load(std::memory_order_relaxed);
+}
 
+void BridgeNode::PublishTelemetry(LatencyRecord& latency) noexcept {
   sample_.stamp().seq(sample_.stamp().seq() + 1);
   sample_.stamp().mono_ns(rt::NowNs());
   sample_.stamp().real_ns(rt::RealNowNs());
@@ -115,8 +133,77 @@ bool BridgeNode::Cycle(std::int64_t now_ns) noexcept {
   if (latency.command_to_frame_ns >= 0 || latency.frame_to_sample_ns >= 0) {
     latency_ring_.TryPush(latency);
   }
-  PublishMirror();
-  return rt::StopRequested().load(std::memory_order_relaxed);
+}
+
+void BridgeNode::DrainReceived(std::int64_t now_ns) noexcept {
+  ReceivedFrame rx{};
+  for (int n = 0; n < 64; ++n) {
+    const ReceiveStatus s = socket_->Receive(rx);
+    if (s == ReceiveStatus::kEmpty) return;
+    core_->OnReceive(s, rx, now_ns);
+  }
+}
+
+bool BridgeNode::AwaitAnswer(std::uint64_t seq, std::int64_t deadline_ns) noexcept {
+  const auto answered = [&] {
+    const WheelTelemetrySet& t = core_->telemetry();
+    return core_->answers().command.seq == seq &&
+           std::all_of(t.wheels.begin(), t.wheels.end(), [](const WheelReading& w) { return w.fresh; });
+  };
+  while (!answered()) {
+    const std::int64_t now_ns = rt::NowNs();
+    if (now_ns >= deadline_ns || rt::StopRequested().load()) return false;
+    ReceivedFrame rx{};
+    const auto wait = std::chrono::nanoseconds(std::min<std::int64_t>(deadline_ns - now_ns, 50'000'000));
+    const ReceiveStatus s = socket_->ReceiveFor(rx, wait);
+    if (s != ReceiveStatus::kEmpty) core_->OnReceive(s, rx, rt::NowNs());
+  }
+  return true;
+}
+
+void BridgeNode::RunLockstep() {
+  spdlog::info("wheel_bridge: lockstep: one telemetry sample per command, once the wheels "
+               "answered it (answer timeout {:.1f} s)", options_.answer_timeout_s);
+  const auto start = std::chrono::steady_clock::now();
+  auto next_report = start + std::chrono::seconds(1);
+  const std::int64_t answer_timeout_ns = Ms(options_.answer_timeout_s * 1e3);
+  std::uint64_t unanswered_logged = 0;
+  std::uint32_t seen = command_wakeup_.count();
+  while (!rt::StopRequested().load() &&
+         !(options_.duration_s > 0.0 && std::chrono::steady_clock::now() - start >
+                                            std::chrono::duration<double>(options_.duration_s))) {
+    command_wakeup_.WaitUntil(seen, rt::NowNs() + 20'000'000);
+    seen = command_wakeup_.count();  // before the slot is read: a later command ends the next wait
+    const std::int64_t now_ns = rt::NowNs();
+    DrainReceived(now_ns);
+    TakeNewCommand(now_ns);
+    if (unwritten_command_rx_ns_ >= 0) {
+      LatencyRecord latency{};
+      RecordCommandWritten(core_->RunCycle(*socket_, now_ns), latency);
+      if (AwaitAnswer(accepted_seq_, now_ns + answer_timeout_ns)) {
+        ++lockstep_answered_;
+        PublishTelemetry(latency);
+      } else {
+        ++lockstep_unanswered_;
+      }
+    }
+    PublishMirror();
+    if (std::chrono::steady_clock::now() >= next_report) {
+      next_report += std::chrono::seconds(1);
+      commands_->faults().ReportChanges();
+      LogChanges();
+      if (lockstep_unanswered_ != unanswered_logged) {
+        spdlog::warn("wheel_bridge: the wheels did not answer {} command(s) within {:.1f} s "
+                     "({} in total)", lockstep_unanswered_ - unanswered_logged,
+                     options_.answer_timeout_s, lockstep_unanswered_);
+        unanswered_logged = lockstep_unanswered_;
+      }
+    }
+  }
+  while (const auto r = latency_ring_.TryPop()) {
+    if (r->command_to_frame_ns >= 0) command_to_frame_ns_.push_back(r->command_to_frame_ns);
+    if (r->frame_to_sample_ns >= 0) frame_to_sample_ns_.push_back(r->frame_to_sample_ns);
+  }
 }
 
 void BridgeNode::PublishMirror() noexcept {
@@ -199,6 +286,11 @@ void BridgeNode::Supervise() {
 }
 
 void BridgeNode::Run() {
+  if (Lockstep(options_)) {
+    RunLockstep();
+    WriteStats();
+    return;
+  }
   const std::int64_t period_ns = dds::PeriodNs(options_.rig.rate_hz);
   timing_ = std::make_unique<dds::TimingReporter>(*participant_, "wheel_bridge",
                                                   options_.rig.satellite_id, period_ns, 1 << 20);
@@ -218,6 +310,10 @@ void BridgeNode::Run() {
                "{} tx dropped)", s.cycles, s.commands_accepted, s.watchdog_trips,
                core_->telemetry().rejected_total(), ToString(s.bus_state), s.bus.error_frames,
                s.bus.bus_off, s.bus.recoveries, s.bus.dropped_on_write());
+  WriteStats();
+}
+
+void BridgeNode::WriteStats() const {
   if (!options_.stats_file.empty()) {
     std::ofstream out(options_.stats_file);
     out << Stats().dump(2) << "\n";
@@ -236,6 +332,10 @@ nlohmann::json BridgeNode::Stats() const {
   j["rate_hz"] = options_.rig.rate_hz;
   j["cycles"] = s.cycles;
   j["early_sends"] = s.early_sends;
+  j["clock"] = Lockstep(options_) ? "lockstep" : "realtime";
+  if (Lockstep(options_)) {
+    j["lockstep"] = {{"answered", lockstep_answered_}, {"unanswered", lockstep_unanswered_}};
+  }
   j["commands_accepted"] = s.commands_accepted;
   j["failsafe_at_exit"] = s.failsafe;
   j["watchdog"] = {{"trips", s.watchdog_trips}, {"recoveries", s.watchdog_recoveries}};
@@ -246,13 +346,22 @@ nlohmann::json BridgeNode::Stats() const {
   }
   j["rejected_frames"] = rejected;
   nlohmann::json wheels = nlohmann::json::array();
-  for (const WheelReading& w : t.wheels) {
+  for (std::size_t k = 0; k < t.wheels.size(); ++k) {
+    const WheelReading& w = t.wheels[k];
+    const PresenceCounters& p = core_->presence(k);
     wheels.push_back({{"speed_rad_s", w.speed_rad_s}, {"torque_nm", w.torque_nm},
                       {"fresh", w.fresh}, {"motion_frames", w.motion_frames},
                       {"health_frames", w.health_frames}, {"lost_frames", w.lost_frames},
-                      {"timeouts", w.timeouts}, {"wheel_rx_errors", w.wheel_rx_errors}});
+                      {"timeouts", w.timeouts}, {"wheel_rx_errors", w.wheel_rx_errors},
+                      {"presences", p.presences}, {"held_frames", p.held_frames},
+                      {"run_restarts", p.run_restarts}, {"implausible_speed", p.implausible_speed},
+                      {"seeds_rejected", core_->encoder().seeds_rejected()[k]}});
   }
   j["wheels"] = wheels;
+  // A wheel counts as present only after a run of in-sequence frames (telemetry_receiver.h).
+  j["presence"] = {{"wheel_presences", s.wheel_presences}, {"frames_held", s.frames_held},
+                   {"run_restarts", s.presence_run_restarts},
+                   {"implausible_speeds", s.implausible_speeds}, {"seeds_rejected", s.seeds_rejected}};
   const CanSocketCounters& c = socket_->counters();
   j["bus"] = {{"state", ToString(s.bus_state)}, {"error_frames", s.bus.error_frames},
               {"bus_off", s.bus.bus_off}, {"down", s.bus.down},

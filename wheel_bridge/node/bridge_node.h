@@ -8,6 +8,13 @@
 /// A new command wakes the loop thread at once (rt::LoopWakeup): its frames are written
 /// between periods when this period's have not gone out yet (BridgeCore::CommandFrames).
 ///
+/// Lockstep (--clock lockstep, with wheel_emulator --clock lockstep): no periodic loop. Each
+/// command's frames go out on arrival, the bridge then waits for the wheels' answer (every
+/// wheel fresh and echoing that command) and publishes one telemetry sample, which plant_sim
+/// waits for before it integrates the period. The wall-clock watchdog and telemetry timeout
+/// are stretched to the answer timeout: in lockstep a slow host is not a fault, and the
+/// plant's answer timeout is the liveness check.
+///
 /// Latencies measured in the loop (pushed to a lock-free ring, summarised after the run):
 ///   command → frame: CLOCK_MONOTONIC after the command's frames were written − the command
 ///     sample's receive time (listener thread);
@@ -50,6 +57,7 @@ struct BridgeOptions {
   std::string telemetry_topic{idl::kWheelTelemetryTopic};
   std::string stats_file;             ///< Counters, timing, latencies (JSON) at exit.
   double duration_s{0.0};             ///< 0 = until SIGINT/SIGTERM.
+  double answer_timeout_s{5.0};       ///< Lockstep: longest wait for the wheels' answer [s].
 };
 
 class BridgeNode {
@@ -64,6 +72,13 @@ class BridgeNode {
 
  private:
   bool Cycle(std::int64_t now_ns) noexcept;  // RT thread, once per period
+  void RunLockstep();                         // lockstep instead of the loop
+  // Lockstep: reads frames until the wheels answer command `seq` or deadline_ns passes.
+  bool AwaitAnswer(std::uint64_t seq, std::int64_t deadline_ns) noexcept;
+  // Lockstep: handles the frames already received, sending nothing.
+  void DrainReceived(std::int64_t now_ns) noexcept;
+  // Writes the telemetry sample of the core's state; records frame → sample.
+  void PublishTelemetry(LatencyRecord& latency) noexcept;
   void OnCommandEvent(std::int64_t now_ns) noexcept;  // RT thread, woken by a new command
   // Hands a newly stored command (if any) to the core; RT thread.
   void TakeNewCommand(std::int64_t now_ns) noexcept;
@@ -71,6 +86,7 @@ class BridgeNode {
   void RecordCommandWritten(bool wheel_frames_written, LatencyRecord& latency) noexcept;
   void Supervise();                          // non-RT: drain rings, log once a second
   nlohmann::json Stats() const;
+  void WriteStats() const;  // the stats file, when asked for
 
   BridgeOptions options_;
   WheelProfile profile_;
@@ -88,6 +104,9 @@ class BridgeNode {
   // RT-loop state.
   adcs::msg::WheelTelemetry sample_;
   std::uint64_t command_stores_seen_{0};
+  std::uint64_t accepted_seq_{0};             // controller seq of the last accepted command
+  std::uint64_t lockstep_answered_{0};
+  std::uint64_t lockstep_unanswered_{0};
   std::int64_t unwritten_command_rx_ns_{-1};  // receive time of a command not yet on the bus
   std::uint64_t rejected_seen_{0};
   std::uint64_t motion_frames_seen_{0};

@@ -6,6 +6,14 @@
 /// through the configured fault injection. Each motion frame echoes the counter of the last
 /// command frame the wheel accepted (CmdValid 0 while its watchdog holds it: no command yet or
 /// none within command_timeout_s). No allocation, logging or throwing in Cycle().
+///
+/// Lockstep (LockstepCycle, wheel_emulator --clock lockstep): the wheels are paced by the
+/// commands, not by a clock. Each accepted command frame for wheel k advances that wheel by one
+/// control period (steps_per_command steps of step_s) and then sends its motion frame, which
+/// echoes that command: the answer the bridge waits for. With no frame for the idle time every
+/// wheel repeats its motion frame unchanged (no physics step), so the bridge sees the wheels
+/// present before the first command. Wheel k's time is its own steps × step_s; its watchdog
+/// and fault windows use it, so a run depends only on the commands, never on the wall clock.
 
 #include <array>
 #include <cstdint>
@@ -28,6 +36,8 @@ struct EmulatorCounters {
   std::uint64_t watchdog_trips{0};
   std::uint64_t telemetry_sent{0};
   std::uint64_t telemetry_send_failed{0};
+  std::uint64_t lockstep_steps{0};   ///< Lockstep: command frames that advanced a wheel.
+  std::uint64_t lockstep_idle{0};    ///< Lockstep: idle repeats of the telemetry.
   std::array<std::uint64_t, kFaultKindCount> faults_injected{};  ///< By FaultKind.
 };
 
@@ -44,6 +54,10 @@ class WheelEmulator {
   /// Emulator time of the next cycle [s].
   double time_s() const noexcept { return static_cast<double>(counters_.cycles) * config_.step_s; }
 
+  /// Lockstep: waits up to idle_ns for command frames and handles them (see the file comment).
+  /// steps_per_command >= 1: emulator steps per accepted command frame.
+  void LockstepCycle(CanSocket& socket, std::int64_t idle_ns, std::uint64_t steps_per_command) noexcept;
+
   const SimulatedWheel& wheel(int k) const { return wheels_[static_cast<std::size_t>(k)]; }
   const EmulatorCounters& counters() const noexcept { return counters_; }
 
@@ -59,6 +73,7 @@ class WheelEmulator {
     std::uint8_t motion_counter{0};
     std::uint8_t health_counter{0};
     std::uint64_t frame_index{0};  ///< Telemetry frames of this wheel (fault selection).
+    std::uint64_t steps{0};        ///< Lockstep: physics steps of this wheel.
   };
   struct Delayed {
     can_frame frame{};
@@ -67,7 +82,12 @@ class WheelEmulator {
   };
 
   void ReceiveCommands(CanSocket& socket, double t_s) noexcept;
-  void OnCommandFrame(const can_frame& frame, double t_s) noexcept;
+  // The wheel whose command the frame carried and was accepted, else -1.
+  int OnCommandFrame(const can_frame& frame, double t_s) noexcept;
+  // Wheel k's motion frame, and its health frame when `health`.
+  void SendWheelFrames(CanSocket& socket, int k, bool stuck, bool health, double t_s) noexcept;
+  // Lockstep: wheel k advanced by steps_per_command steps, then its telemetry.
+  void StepWheel(CanSocket& socket, int k, std::uint64_t steps_per_command) noexcept;
   void RejectCommand(int wheel, FrameStatus status) noexcept;
   void SendTelemetry(CanSocket& socket, int wheel, can_frame frame, double t_s) noexcept;
   void SendDelayed(CanSocket& socket, double t_s) noexcept;
