@@ -3,6 +3,7 @@ add_library(adcs_plant
   src/rigid_body_plant.cpp
   src/disturbance.cpp
   src/scenario.cpp
+  src/sensor_fault.cpp
   src/scenario_plant.cpp
   src/metrics.cpp
   src/trajectory_csv.cpp)

@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
       {"model", adcs::plant_node::WheelSource::kModel}, {"bus", adcs::plant_node::WheelSource::kBus}};
   app.add_option("--wheel-source", options.wheel_source,
                  "model: the plant's own wheel model; bus: the wheels measured on the CAN bus "
-                 "(wheel_bridge telemetry; realtime clock only)")
+                 "(wheel_bridge telemetry; in lockstep each period waits for the telemetry answering its command)")
       ->transform(CLI::CheckedTransformer(sources, CLI::ignore_case))->default_str("model");
   app.add_option("--measured-wheel-topic", options.measured_wheel_topic,
                  "bus mode: topic of the bridge's measured wheel telemetry")->capture_default_str();

@@ -33,14 +33,15 @@ void WriteJson(const std::string& path, const nlohmann::json& j) {
 }  // namespace
 
 PlantNode::PlantNode(const PlantOptions& options) : options_(options) {
-  if (options.wheel_source == WheelSource::kBus && Lockstep(options)) {
-    throw std::runtime_error("--wheel-source bus needs --clock realtime: lockstep cannot wait "
-                             "for a physical wheel");
-  }
   scenario_ = plant::LoadScenario(options.scenario_file);
   const std::int64_t period_ns = dds::PeriodNs(options.rig.rate_hz);
   scenario_.control_period_s = static_cast<double>(period_ns) * 1e-9;
   if (options.duration_s > 0.0) scenario_.duration_s = options.duration_s;
+  if (!scenario_.sensor_faults.empty() && Lockstep(options)) {
+    throw std::runtime_error(options.scenario_file + ": key 'sensor_faults': sensor faults need "
+                             "--clock realtime (in lockstep a sample the controller rejects is "
+                             "never answered, which ends the run)");
+  }
   const double ratio = scenario_.control_period_s / scenario_.plant_step_s;
   if (std::abs(ratio - std::round(ratio)) > 1e-9 || ratio < 1.0) {
     throw std::runtime_error("rate " + std::to_string(options.rig.rate_hz) +
@@ -63,13 +64,14 @@ PlantNode::PlantNode(const PlantOptions& options) : options_(options) {
   sensors_ = std::make_unique<SensorOutput>(*participant_,
                                             Lockstep(options) ? "lockstep_writer" : "rt_sensor_writer",
                                             options.rig.satellite_id, scenario_.plant,
-                                            Lockstep(options));
+                                            Lockstep(options), scenario_.sensor_faults);
   commands_ = std::make_unique<CommandInput>(
       *participant_, Lockstep(options) ? "lockstep_reader" : "rt_command_reader",
       options.rig.satellite_id);
   if (options.wheel_source == WheelSource::kBus) {
-    wheels_ = std::make_unique<WheelInput>(*participant_, options.measured_wheel_topic,
-                                           options.rig.satellite_id);
+    wheels_ = std::make_unique<WheelInput>(
+        *participant_, options.measured_wheel_topic,
+        Lockstep(options) ? "lockstep_reader" : "rt_sensor_reader", options.rig.satellite_id);
     spdlog::info("plant_sim: wheels measured on the bus, from '{}'", options.measured_wheel_topic);
   }
   spdlog::info("plant_sim: scenario {} ({} s, plant step {} s, {:.1f} Hz sensors/control, "
@@ -87,7 +89,7 @@ void PlantNode::WaitForController() {
                    std::chrono::duration<double>(options_.rig.discovery_timeout_s);
   const int observers = Lockstep(options_) ? options_.wait_for_observers : 0;
   while (!sensors_->ControllerMatched() || commands_->matched() == 0 ||
-         (wheels_ && wheels_->matched() == 0) || !sensors_->ReadersMatched(observers)) {
+         (wheels_ && wheels_->matched() == 0) || !sensors_->ReadersMatched(observers, !wheels_)) {
     if (rt::StopRequested().load()) return;
     if (std::chrono::steady_clock::now() > end) {
       throw DiscoveryTimeout(fmt::format(
@@ -98,7 +100,7 @@ void PlantNode::WaitForController() {
           wheels_ ? fmt::format(", measured-wheel writers on '{}' matched: {}",
                                 options_.measured_wheel_topic, wheels_->matched())
                   : std::string(),
-          sensors_->ReadersMatched(observers)
+          sensors_->ReadersMatched(observers, !wheels_)
               ? std::string()
               : fmt::format("; fewer than {} observer(s) on the sensor topics", observers)));
     }
@@ -142,9 +144,26 @@ bool PlantNode::RunLockstep() {
     flags_.commands_rx = commands_used_.load();
     const Eigen::Vector3d cmd = ToVector(answer->wheel_torque_cmd_nm);
     const Eigen::Vector3d s = ToVector(answer->sliding_variable);
+    std::optional<MeasuredWheels> measured;
+    if (wheels_) {
+      // The wheels on the bus: their state after applying this command drives the period.
+      measured = wheels_->WaitForAnswer(answer->seq, timeout, rt::StopRequested());
+      if (!measured) {
+        if (rt::StopRequested().load()) return false;
+        throw PeerLost(fmt::format("the wheels did not answer command {} (step {}, t = {:.3f} s) "
+                                   "on '{}' within {:.1f} s", answer->seq, k, plant_->time_s(),
+                                   options_.measured_wheel_topic, options_.answer_timeout_s));
+      }
+      wheel_samples_used_.fetch_add(1, std::memory_order_relaxed);
+    }
     for (int j = 0; j < steps_per_period_; ++j) {
       Record(plant::SampleBeforeStep(*plant_, cmd, s));
-      plant_->Advance(cmd);
+      if (measured) {
+        plant_->AdvanceWithMeasuredWheels(ToVector(measured->applied_torque_nm),
+                                          ToVector(measured->momentum_nms));
+      } else {
+        plant_->Advance(cmd);
+      }
     }
   }
   return true;
@@ -182,6 +201,12 @@ bool PlantNode::Step(std::int64_t now_ns) noexcept {
       last_cmd_seq_ = cmd->seq;
       commands_used_.fetch_add(1, std::memory_order_relaxed);
       if (cmd->answers_seq != 0) round_trip_ring_->TryPush(cmd->rx_mono_ns - cmd->answers_mono_ns);
+      // A command with torque that answers a sample a sensor fault made invalid: torque
+      // commanded from bad data (the fault campaign's column that must stay 0).
+      if (!cmd->safe_mode && sensors_->Invalid(cmd->answers_seq) &&
+          ToVector(cmd->wheel_torque_cmd_nm).squaredNorm() > 0.0) {
+        torque_from_bad_data_.fetch_add(1, std::memory_order_relaxed);
+      }
     }
     held_cmd_nm_ = ToVector(cmd->wheel_torque_cmd_nm);
     held_s_ = ToVector(cmd->sliding_variable);
@@ -307,6 +332,10 @@ void PlantNode::Finish(bool completed, double wall_s) {
   stats["sensor_offered_deadline_misses"] = sensors_->deadline_misses();
   stats["rejected_commands"] = commands_->faults().total();
   stats["wheel_source"] = wheels_ ? "bus" : "model";
+  stats["sensor_faults"] = {{"configured", scenario_.sensor_faults.size()},
+                            {"corrupted_samples", sensors_->faults().corrupted_samples()},
+                            {"invalid_samples", sensors_->faults().invalid_samples()},
+                            {"torque_from_bad_data", torque_from_bad_data_.load()}};
   if (wheels_) {
     stats["measured_wheels"] = {{"topic", options_.measured_wheel_topic},
                                 {"samples_used", wheel_samples_used_.load()},

@@ -9,10 +9,12 @@
 /// - lockstep: one control period is integrated only when the command answering that period's
 ///   measurement has arrived, which reproduces the offline simulator exactly. A controller
 ///   that does not answer within the timeout ends the run with an error.
-/// - wheel source: the plant's own wheel model (eqs. 5-8), or (bus, realtime only) the wheels
-///   measured on the CAN bus: wheel_bridge's telemetry (applied torque, momentum) drives the
-///   body instead. Telemetry missing, older than the reader's deadline, or reporting a wheel
-///   timeout gives zero body torque (fail safe), logged once per episode and counted.
+/// - wheel source: the plant's own wheel model (eqs. 5-8), or (bus) the wheels measured on the
+///   CAN bus: wheel_bridge's telemetry (applied torque, momentum) drives the body instead. In
+///   realtime, telemetry missing, older than the reader's deadline, or reporting a wheel
+///   timeout gives zero body torque (fail safe), logged once per episode and counted. In
+///   lockstep each period waits for the telemetry that answers its command (the bridge and the
+///   emulator in lockstep too), so the chain's result does not depend on the host's speed.
 /// The truth trajectory (CSV) and metrics (JSON) are those of the offline tool.
 
 #include <nlohmann/json.hpp>
@@ -53,7 +55,7 @@ struct PlantOptions {
   /// Lockstep: readers (observers such as the monitor) to wait for on each sensor topic
   /// before the first step, within the discovery timeout; 0 = none.
   int wait_for_observers{0};
-  /// The plant's own wheel model, or the wheels measured on the bus (realtime clock only).
+  /// The plant's own wheel model, or the wheels measured on the bus.
   WheelSource wheel_source{WheelSource::kModel};
   /// Bus mode: the topic of wheel_bridge's measured telemetry.
   std::string measured_wheel_topic{kMeasuredWheelTopic};
@@ -131,6 +133,7 @@ class PlantNode {
   std::int64_t plant_step_ns_{0};
   std::int64_t first_cycle_ns_{-1};  // intended time of step 0 [ns, CLOCK_MONOTONIC]
   std::atomic<std::uint64_t> caught_up_steps_{0};
+  std::atomic<std::uint64_t> torque_from_bad_data_{0};  // see Step()
 };
 
 }  // namespace adcs::plant_node

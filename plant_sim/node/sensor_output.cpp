@@ -10,11 +10,12 @@ namespace adcs::plant_node {
 
 SensorOutput::SensorOutput(dds::Participant& participant, const std::string& writer_profile,
                            std::uint32_t satellite_id, const plant::PlantParams& params,
-                           bool with_sensor_set)
+                           bool with_sensor_set, std::vector<plant::SensorFault> faults)
     : params_(params),
       attitude_writer_(participant, idl::kAttitudeTopic, writer_profile),
       rate_writer_(participant, idl::kBodyRateTopic, writer_profile),
-      wheel_writer_(participant, idl::kWheelTelemetryTopic, writer_profile) {
+      wheel_writer_(participant, idl::kWheelTelemetryTopic, writer_profile),
+      faults_(std::move(faults)) {
   if (with_sensor_set) {
     set_writer_ = std::make_unique<dds::Writer<adcs::msg::SensorSetPubSubType>>(
         participant, idl::kSensorSetTopic, writer_profile);
@@ -34,11 +35,13 @@ std::int64_t SensorOutput::Publish(std::uint64_t seq, double t_s, const plant::P
     stamp->mono_ns(mono_ns);
     stamp->real_ns(real_ns);
   }
+  const plant::SensorSample measured = faults_.Apply(t_s, state.q_IB(), state.w_IB_B());
+  if (measured.invalid) invalid_seq_[seq % kInvalidWindow] = seq;
   if (set_writer_) {
     set_.sim_time_s(t_s);
-    for (std::size_t i = 0; i < 4; ++i) set_.q_IB()[i] = state.q_IB()(static_cast<Eigen::Index>(i));
+    for (std::size_t i = 0; i < 4; ++i) set_.q_IB()[i] = measured.q_IB(static_cast<Eigen::Index>(i));
     for (std::size_t i = 0; i < 3; ++i) {
-      set_.w_IB_B()[i] = state.w_IB_B()(static_cast<Eigen::Index>(i));
+      set_.w_IB_B()[i] = measured.w_IB_B(static_cast<Eigen::Index>(i));
       set_.h_w_B()[i] = state.h_w_B()(static_cast<Eigen::Index>(i));
     }
     set_writer_->Write(set_);
@@ -46,10 +49,10 @@ std::int64_t SensorOutput::Publish(std::uint64_t seq, double t_s, const plant::P
   attitude_.sim_time_s(t_s);
   rate_.sim_time_s(t_s);
   wheels_.sim_time_s(t_s);
-  for (std::size_t i = 0; i < 4; ++i) attitude_.q_IB()[i] = state.q_IB()(static_cast<Eigen::Index>(i));
+  for (std::size_t i = 0; i < 4; ++i) attitude_.q_IB()[i] = measured.q_IB(static_cast<Eigen::Index>(i));
   for (std::size_t i = 0; i < 3; ++i) {
     const auto k = static_cast<Eigen::Index>(i);
-    rate_.w_IB_B()[i] = state.w_IB_B()(k);
+    rate_.w_IB_B()[i] = measured.w_IB_B(k);
     auto& w = wheels_.wheels()[i];
     w.momentum_nms(state.h_w_B()(k));
     w.speed_radps(plant::WheelSpeed(state.h_w_B()(k), params_.wheel_rotor_inertia_kgm2));
@@ -66,9 +69,13 @@ std::int64_t SensorOutput::Publish(std::uint64_t seq, double t_s, const plant::P
   // In lockstep the three topics are for observers only: skip them while nobody listens.
   const auto wanted = [this](const auto& writer) { return !set_writer_ || writer.matched() > 0; };
   if (wanted(wheel_writer_)) wheel_writer_.Write(wheels_);
-  if (wanted(rate_writer_)) rate_writer_.Write(rate_);
-  if (wanted(attitude_writer_)) attitude_writer_.Write(attitude_);
+  if (wanted(rate_writer_) && measured.rate_published) rate_writer_.Write(rate_);
+  if (wanted(attitude_writer_) && measured.attitude_published) attitude_writer_.Write(attitude_);
   return mono_ns;
+}
+
+bool SensorOutput::Invalid(std::uint64_t seq) const noexcept {
+  return seq != 0 && invalid_seq_[seq % kInvalidWindow] == seq;
 }
 
 bool SensorOutput::ControllerMatched() const {
@@ -76,9 +83,9 @@ bool SensorOutput::ControllerMatched() const {
   return attitude_writer_.matched() > 0 && rate_writer_.matched() > 0 && wheel_writer_.matched() > 0;
 }
 
-bool SensorOutput::ReadersMatched(int count) const {
+bool SensorOutput::ReadersMatched(int count, bool with_wheels) const {
   return attitude_writer_.matched() >= count && rate_writer_.matched() >= count &&
-         wheel_writer_.matched() >= count;
+         (!with_wheels || wheel_writer_.matched() >= count);
 }
 
 std::uint64_t SensorOutput::deadline_misses() const {

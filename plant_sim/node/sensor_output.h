@@ -6,7 +6,9 @@
 /// one sample only, the three topics are for observers (monitor).
 /// Preallocated samples; Publish never allocates.
 
+#include <array>
 #include <cstdint>
+#include <vector>
 #include <memory>
 #include <string>
 
@@ -14,6 +16,7 @@
 #include "adcs/idl/topics.h"
 #include "adcs/plant/plant_params.h"
 #include "adcs/plant/plant_state.h"
+#include "adcs/plant/sensor_fault.h"
 
 namespace adcs::plant_node {
 
@@ -27,8 +30,10 @@ struct WheelFlags {
 class SensorOutput {
  public:
   /// @param with_sensor_set  also publish adcs/sensor_set (lockstep).
+  /// @param faults  injected into what is published (the true state is not changed).
   SensorOutput(dds::Participant& participant, const std::string& writer_profile,
-               std::uint32_t satellite_id, const plant::PlantParams& params, bool with_sensor_set);
+               std::uint32_t satellite_id, const plant::PlantParams& params, bool with_sensor_set,
+               std::vector<plant::SensorFault> faults = {});
 
   /// Publishes the measurement `seq` (≥ 1) of state at plant time t_s [s]. Returns the
   /// CLOCK_MONOTONIC stamp it carries [ns].
@@ -37,9 +42,14 @@ class SensorOutput {
 
   /// The controller's readers matched: the sensor set's in lockstep, else all three topics'.
   bool ControllerMatched() const;
-  /// Each of attitude, body rate and wheel telemetry has at least `count` readers.
-  bool ReadersMatched(int count) const;
+  /// Each of attitude, body rate and (with_wheels) wheel telemetry has at least `count`
+  /// readers. An observer of the bus wheels reads the bridge's telemetry instead of ours.
+  bool ReadersMatched(int count, bool with_wheels) const;
   std::uint64_t deadline_misses() const;
+  /// Whether the sample `seq` was made invalid (NaN) by a fault: a command answering it was
+  /// computed from bad data. Only the newest kInvalidWindow seqs are remembered.
+  bool Invalid(std::uint64_t seq) const noexcept;
+  const plant::SensorFaultInjector& faults() const { return faults_; }
 
  private:
   plant::PlantParams params_;
@@ -51,6 +61,9 @@ class SensorOutput {
   adcs::msg::Attitude attitude_;
   adcs::msg::BodyRate rate_;
   adcs::msg::WheelTelemetry wheels_;
+  plant::SensorFaultInjector faults_;
+  static constexpr std::size_t kInvalidWindow = 1024;
+  std::array<std::uint64_t, kInvalidWindow> invalid_seq_{};  // seq % window → seq, if invalid
 };
 
 }  // namespace adcs::plant_node

@@ -28,6 +28,11 @@ int main(int argc, char** argv) {
 
   try {
     const adcs::plant::Scenario scenario = adcs::plant::LoadScenario(scenario_path);
+    if (!scenario.sensor_faults.empty()) {
+      throw std::runtime_error(scenario_path + ": key 'sensor_faults': sensor faults are injected "
+                               "by plant_sim on the rig (deploy/hil run --clock realtime); the "
+                               "offline loop feeds the law the true state");
+    }
     const adcs::control::ControllerConfig preset =
         adcs::control::LoadControllerConfig(controller_path);
     const auto law = adcs::control::MakeLaw(preset, adcs::offline::ReferenceOf(scenario),

@@ -46,6 +46,37 @@ DisturbanceConfig ReadDisturbance(const YamlReader& r, double plant_step_s) {
   return d;
 }
 
+std::vector<SensorFault> ReadSensorFaults(const YamlReader& r, double duration_s) {
+  std::vector<SensorFault> faults;
+  for (const YamlReader& item : r.Items("sensor_faults")) {
+    item.RejectUnknownKeys({"kind", "channel", "start_s", "duration_s", "value"});
+    SensorFault f;
+    const std::string kind = item.Choice("kind", {"nan", "frozen", "spike", "bias", "dropout"});
+    f.kind = kind == "nan"      ? SensorFaultKind::kNan
+             : kind == "frozen" ? SensorFaultKind::kFrozen
+             : kind == "spike"  ? SensorFaultKind::kSpike
+             : kind == "bias"   ? SensorFaultKind::kBias
+                                : SensorFaultKind::kDropout;
+    f.channel = item.Choice("channel", {"attitude", "body_rate"}) == "attitude"
+                    ? SensorChannel::kAttitude
+                    : SensorChannel::kBodyRate;
+    f.start_s = item.NonNegativeNumber("start_s");
+    if (f.start_s >= duration_s) {
+      item.Fail("start_s", "expected a time before the end of the run (duration_s " +
+                               std::to_string(duration_s) + " s)");
+    }
+    f.duration_s = item.PositiveNumber("duration_s");
+    const bool needs_value = f.kind == SensorFaultKind::kSpike || f.kind == SensorFaultKind::kBias;
+    if (needs_value) {
+      f.value_B = item.Vector3("value");
+    } else if (item.Has("value")) {
+      item.Fail("value", "only spike and bias take a value");
+    }
+    faults.push_back(f);
+  }
+  return faults;
+}
+
 bool IsWholeMultiple(double value, double unit) {
   const double ratio = value / unit;
   return ratio >= 1.0 - 1e-9 && std::abs(ratio - std::round(ratio)) < 1e-6;
@@ -63,7 +94,7 @@ Scenario LoadScenario(const std::string& path) {
   const YamlReader r = YamlReader::Load(path);
   r.RejectUnknownKeys({"name", "duration_s", "plant_step_s", "control_period_s",
                        "renormalize_quaternion", "plant", "initial", "reference", "disturbance",
-                       "inertia_step"});
+                       "inertia_step", "sensor_faults"});
   Scenario s;
   s.file = path;
   s.name = r.String("name");
@@ -98,6 +129,7 @@ Scenario LoadScenario(const std::string& path) {
     s.inertia_step.delta = step.NumberIn("delta", -0.9, 10.0);
     s.inertia_step.time_s = step.NonNegativeNumber("time_s");
   }
+  if (r.Has("sensor_faults")) s.sensor_faults = ReadSensorFaults(r, s.duration_s);
   return s;
 }
 

@@ -58,6 +58,18 @@ YamlReader YamlReader::Child(std::string_view key) const {
   return YamlReader(file_, KeyPath(key), child);
 }
 
+std::vector<YamlReader> YamlReader::Items(std::string_view key) const {
+  const YAML::Node child = Get(key);
+  if (!child.IsSequence()) Fail(key, "expected a sequence of mappings, got " + Describe(child));
+  std::vector<YamlReader> items;
+  for (std::size_t i = 0; i < child.size(); ++i) {
+    const std::string item_key = std::string(key) + "[" + std::to_string(i) + "]";
+    if (!child[i].IsMap()) Fail(item_key, "expected a mapping, got " + Describe(child[i]));
+    items.push_back(YamlReader(file_, KeyPath(item_key), child[i]));
+  }
+  return items;
+}
+
 double YamlReader::Number(std::string_view key) const {
   const YAML::Node child = Get(key);
   double value = 0.0;

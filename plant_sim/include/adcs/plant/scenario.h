@@ -4,11 +4,13 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <vector>
 
 #include "adcs/common/quaternion.h"
 #include "adcs/plant/disturbance.h"
 #include "adcs/plant/plant_params.h"
 #include "adcs/plant/plant_state.h"
+#include "adcs/plant/sensor_fault.h"
 
 namespace adcs::plant {
 
@@ -31,6 +33,8 @@ struct Scenario {
   Eigen::Vector3d w_IR_B{Eigen::Vector3d::Zero()}; ///< desired rate [rad/s]
   DisturbanceConfig disturbance;
   InertiaStep inertia_step;
+  /// Faults at plant_sim's sensor output (sensor_fault.h); the rig in realtime only.
+  std::vector<SensorFault> sensor_faults;
 
   /// Plant steps per control period (control_period_s / plant_step_s, checked whole).
   int StepsPerControlPeriod() const;

@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace adcs::config {
 
@@ -31,6 +32,8 @@ class YamlReader {
 
   /// A required sub-mapping.
   YamlReader Child(std::string_view key) const;
+  /// A required sequence of mappings, each item's path being key[i].
+  std::vector<YamlReader> Items(std::string_view key) const;
 
   /// Required scalars. Throw ConfigError when missing or of the wrong type.
   double Number(std::string_view key) const;
