@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include "adcs/common/cli_parse.h"
 #include "adcs/rt/stop_signal.h"
 #include "controller_node.h"
 
@@ -19,7 +20,7 @@ int main(int argc, char** argv) {
   app.add_option("--phase-us", options.phase_us,
                  "realtime: wake this long after each sensor instant of the plant [µs]")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
-  CLI11_PARSE(app, argc, argv);
+  if (const int rc = adcs::cli::Parse(app, argc, argv); rc >= 0) return rc;
 
   adcs::rt::InstallStopHandlers();
   try {

@@ -5,6 +5,7 @@
 #include <map>
 #include <string>
 
+#include "adcs/common/cli_parse.h"
 #include "adcs/rt/stop_signal.h"
 #include "plant_node.h"
 
@@ -35,7 +36,7 @@ int main(int argc, char** argv) {
       ->transform(CLI::CheckedTransformer(sources, CLI::ignore_case))->default_str("model");
   app.add_option("--measured-wheel-topic", options.measured_wheel_topic,
                  "bus mode: topic of the bridge's measured wheel telemetry")->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (const int rc = adcs::cli::Parse(app, argc, argv); rc >= 0) return rc;
 
   adcs::rt::InstallStopHandlers();
   try {

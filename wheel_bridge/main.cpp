@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include "adcs/common/cli_parse.h"
 #include "adcs/rt/stop_signal.h"
 #include "bridge_node.h"
 
@@ -29,7 +30,7 @@ int main(int argc, char** argv) {
   app.add_option("--stats", options.stats_file, "write counters, timing and latencies (JSON) here");
   app.add_option("--duration", options.duration_s, "stop after this long [s]; 0 = until signal")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
-  CLI11_PARSE(app, argc, argv);
+  if (const int rc = adcs::cli::Parse(app, argc, argv); rc >= 0) return rc;
 
   adcs::rt::InstallStopHandlers();
   try {

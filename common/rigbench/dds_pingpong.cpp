@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "adcs/common/cli_parse.h"
 #include "adcs/dds/endpoints.h"
 #include "adcs/dds/rig_options.h"
 #include "adcs/idl/topics.h"
@@ -104,7 +105,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"ping", "pong"}))->capture_default_str();
   app.add_option("--count", count, "measured round trips")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--warmup", warmup, "round trips before measuring")->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (const int rc = adcs::cli::Parse(app, argc, argv); rc >= 0) return rc;
   adcs::rt::InstallStopHandlers();
   try {
     adcs::dds::SetUpRig(rig);

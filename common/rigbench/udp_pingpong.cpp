@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "adcs/common/cli_parse.h"
 #include "adcs/rt/clock.h"
 #include "adcs/rt/stop_signal.h"
 #include "adcs/rt/timing_stats.h"
@@ -51,7 +52,7 @@ int main(int argc, char** argv) {
   app.add_option("--port", port, "pong's port; ping uses port + 1")->capture_default_str();
   app.add_option("--count", count, "measured round trips")->capture_default_str();
   app.add_option("--payload", payload, "bytes per datagram")->capture_default_str()->check(CLI::Range(8, 1400));
-  CLI11_PARSE(app, argc, argv);
+  if (const int rc = adcs::cli::Parse(app, argc, argv); rc >= 0) return rc;
   adcs::rt::InstallStopHandlers();
   try {
     std::array<char, 1500> buf{};

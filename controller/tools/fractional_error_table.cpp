@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "adcs/common/cli_parse.h"
 #include "adcs/control/fractional/fractional_operator.h"
 #include "adcs/control/fractional/grunwald_letnikov_weights.h"
 #include "adcs/control/fractional/oustaloup_design.h"
@@ -197,7 +198,7 @@ int main(int argc, char** argv) {
                "frequency table only: prewarp each Oustaloup corner (not offered by the library)");
   app.add_option("--table", table, "closed|frequency|caputo|all")
       ->check(CLI::IsMember({"closed", "frequency", "caputo", "all"}));
-  CLI11_PARSE(app, argc, argv);
+  if (const int rc = adcs::cli::Parse(app, argc, argv); rc >= 0) return rc;
 
   std::vector<Method> methods;
   for (const double w : windows_s) {

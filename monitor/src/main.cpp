@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include "adcs/common/cli_parse.h"
 #include "adcs/dds/qos_file.h"
 #include "adcs/monitor/monitor_runner.h"
 #include "adcs/rt/stop_signal.h"
@@ -42,7 +43,7 @@ int main(int argc, char** argv) {
   app.add_flag("--plain", plain, "live summary as plain lines even on a terminal");
   app.add_option("--log-level", log_level, "spdlog level")->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
       ->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (const int rc = adcs::cli::Parse(app, argc, argv); rc >= 0) return rc;
   spdlog::set_level(spdlog::level::from_str(log_level));
   stats_options.age_clock = age_clock == "realtime" ? AgeClock::kRealtime : AgeClock::kMonotonic;
   node_options.stream_profile = clock == "lockstep" ? "monitor_lockstep_reader" : "monitor_realtime_reader";

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "adcs/common/cli_parse.h"
 #include "adcs/dds/qos_file.h"
 #include "adcs/monitor/probe_loop.h"
 #include "adcs/rt/clock.h"
@@ -144,7 +145,7 @@ int main(int argc, char** argv) {
   app.add_option("--raw-limit", o.raw_limit, "cycles written to probe_wake.csv")->capture_default_str();
   app.add_option("--name", o.name, "process name in adcs/loop_timing")->capture_default_str();
   app.add_option("--out", o.out, "output folder")->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (const int rc = adcs::cli::Parse(app, argc, argv); rc >= 0) return rc;
   try {
     return Run(o);
   } catch (const std::exception& e) {

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include "adcs/common/cli_parse.h"
 #include "adcs/dds/qos_file.h"
 #include "adcs/monitor/pattern_source.h"
 #include "adcs/rt/clock.h"
@@ -28,7 +29,7 @@ int main(int argc, char** argv) {
   app.add_option("--pause-after", pause_after_s, "stop writing after this many seconds [s] (0 = never)")->capture_default_str();
   app.add_option("--pause-for", pause_for_s, "... for this long, then resume [s]")->capture_default_str();
   app.add_option("--wait-readers", wait_readers, "wait (10 s max) for this many readers per topic first")->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (const int rc = adcs::cli::Parse(app, argc, argv); rc >= 0) return rc;
   pattern.stamp_delay_ns = static_cast<std::int64_t>(delay_us * 1e3);
   try {
     adcs::dds::LoadQosFile(adcs::dds::ResolveQosFile(qos));

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "adcs/common/cli_parse.h"
 #include "adcs/config/yaml_reader.h"
 #include "adcs/control/controller_config.h"
 #include "adcs/offline/closed_loop.h"
@@ -24,7 +25,7 @@ int main(int argc, char** argv) {
   app.add_option("--csv-every", csv_every_s, "CSV row spacing [s]; 0 = every plant step")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   app.add_option("--metrics", metrics_path, "write the metrics JSON here (default: stdout only)");
-  CLI11_PARSE(app, argc, argv);
+  if (const int rc = adcs::cli::Parse(app, argc, argv); rc >= 0) return rc;
 
   try {
     const adcs::plant::Scenario scenario = adcs::plant::LoadScenario(scenario_path);

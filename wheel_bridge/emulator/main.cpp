@@ -6,6 +6,7 @@
 #include <csignal>
 #include <cmath>
 
+#include "adcs/common/cli_parse.h"
 #include "adcs/rt/cyclic_loop.h"
 #include "adcs/wheel/emulator/emulator_report.h"
 #include "adcs/wheel/profile/wheel_profile.h"
@@ -70,7 +71,7 @@ int main(int argc, char** argv) {
   app.add_option("--cpu", rt.cpu, "CPU to pin the loop to, -1 = none")->capture_default_str();
   app.add_flag("--lock-memory", rt.lock_memory, "mlockall before the loop");
   app.add_flag("--require-rt", rt.require_rt, "Fail instead of warning when RT set-up is refused");
-  CLI11_PARSE(app, argc, argv);
+  if (const int rc = adcs::cli::Parse(app, argc, argv); rc >= 0) return rc;
 
   try {
     adcs::wheel::EmulatorConfig config = adcs::wheel::LoadEmulatorConfig(config_path);

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "adcs/common/cli_parse.h"
 #include "adcs/wheel/protocol/dbc.h"
 
 int main(int argc, char** argv) {
@@ -14,7 +15,7 @@ int main(int argc, char** argv) {
   app.add_option("-o,--output", output, "Output file, '-' for stdout")->capture_default_str();
   bool markdown{false};
   app.add_flag("--markdown", markdown, "Write the signal table as Markdown instead of DBC");
-  CLI11_PARSE(app, argc, argv);
+  if (const int rc = adcs::cli::Parse(app, argc, argv); rc >= 0) return rc;
 
   const std::string dbc = markdown ? adcs::wheel::GenerateMarkdownTable() : adcs::wheel::GenerateDbc();
   if (output == "-") {

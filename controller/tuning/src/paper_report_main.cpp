@@ -5,6 +5,7 @@
 #include <fstream>
 #include <spdlog/spdlog.h>
 
+#include "adcs/common/cli_parse.h"
 #include "adcs/tuning/paper_table.h"
 
 namespace {
@@ -80,7 +81,7 @@ int main(int argc, char** argv) {
   app.add_option("-o,--out", o.out, "output folder")->capture_default_str();
   app.add_option("--csv-every", o.csv_every_s, "CSV row spacing [s]")->capture_default_str();
   app.add_option("--threads", o.threads, "0 = all cores")->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (const int rc = adcs::cli::Parse(app, argc, argv); rc >= 0) return rc;
   try {
     const auto paper = adcs::tuning::LoadPaperValues(o.paper);
     fs::create_directories(fs::path(o.out) / "csv");

@@ -4,6 +4,7 @@
 #include <optional>
 #include <spdlog/spdlog.h>
 
+#include "adcs/common/cli_parse.h"
 #include "adcs/plant/scenario.h"
 #include "adcs/tuning/gain_tuner.h"
 
@@ -45,7 +46,7 @@ int main(int argc, char** argv) {
   app.add_option("--xtol", o.xtol_rel, "relative x tolerance")->capture_default_str();
   app.add_option("--ftol", o.ftol_rel, "relative f tolerance")->capture_default_str();
   app.add_option("--fix-kd", fixed_kd, "hold K_D at this value (the optimum is a family)");
-  CLI11_PARSE(app, argc, argv);
+  if (const int rc = adcs::cli::Parse(app, argc, argv); rc >= 0) return rc;
   o.starts = starts > 0 ? starts : (mode == "full" ? kFullStarts : kQuickStarts);
   try {
     const auto base = adcs::control::LoadControllerConfig(preset);
