@@ -27,9 +27,10 @@ for clock in lockstep realtime; do
   "$REPO/deploy/vcan/with-vcan.sh" "$REPO/deploy/hil" run --wheels emulator --can vcan0 \
     --clock "$clock" --rate-hz 100 --duration "$duration" \
     --controller "$REPO/deploy/controllers/pd_smc_modified.yaml" --priority 0 --plant-priority 0 \
-    --build-dir "$build_dir" --out "$work/$clock" >"$work/$clock.log" 2>&1
+    --build-dir "$build_dir" --out "$work/$clock" --discovery-timeout 60 >"$work/$clock.log" 2>&1
   rc=$?
   run="$(ls -d "$work/$clock"/*/ 2>/dev/null | head -1)"
+  [[ $rc -ne 0 ]] && { echo "wheel-chain-realtime: $clock run failed ($rc):" >&2; tail -5 "$work/$clock.log" >&2; }
   rows+=("$(python3 - "$clock" "$rc" "${run:-none}" "$duration" <<'PY'
 import json, os, sys
 clock, rc, run, duration = sys.argv[1], int(sys.argv[2]), sys.argv[3], float(sys.argv[4])

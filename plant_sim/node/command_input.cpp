@@ -17,24 +17,14 @@ CommandInput::CommandInput(dds::Participant& participant, const std::string& rea
                 c.wheel_torque_cmd_nm = s.wheel_torque_cmd_nm();
                 c.sliding_variable = s.sliding_variable();
                 c.safe_mode = s.safe_mode();
-                {
-                  const std::lock_guard<std::mutex> lock(mutex_);
-                  slot_.Store(c);
-                }
-                arrived_.notify_one();
+                slot_.Store(c);
               }) {}
 
 std::optional<ReceivedCommand> CommandInput::WaitForAnswer(std::uint64_t seq,
                                                            std::chrono::milliseconds timeout,
                                                            const std::atomic<bool>& stop) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  std::unique_lock<std::mutex> lock(mutex_);
-  for (;;) {
-    if (const auto c = slot_.Load(); c && c->answers_seq == seq) return c;
-    if (stop.load() || std::chrono::steady_clock::now() >= end) return std::nullopt;
-    // Short waits so a stop request is seen promptly.
-    arrived_.wait_for(lock, std::chrono::milliseconds(20));
-  }
+  return slot_.WaitFor([seq](const ReceivedCommand& c) { return c.answers_seq == seq; }, timeout,
+                       stop);
 }
 
 }  // namespace adcs::plant_node

@@ -6,13 +6,11 @@
 
 #include <array>
 #include <chrono>
-#include <condition_variable>
 #include <cstdint>
-#include <mutex>
 #include <optional>
 
 #include "adcs/dds/endpoints.h"
-#include "adcs/dds/latest_slot.h"
+#include "adcs/dds/handover_slot.h"
 #include "adcs/dds/sample_check.h"
 #include "adcs/idl/topics.h"
 
@@ -36,7 +34,7 @@ class CommandInput {
   CommandInput(dds::Participant& participant, const std::string& reader_profile,
                std::uint32_t satellite_id);
 
-  const dds::LatestSlot<ReceivedCommand>& latest() const { return slot_; }
+  const dds::LatestSlot<ReceivedCommand>& latest() const { return slot_.latest(); }
   /// Lockstep: waits until a command answering `seq` arrived; nothing on timeout or stop.
   std::optional<ReceivedCommand> WaitForAnswer(std::uint64_t seq, std::chrono::milliseconds timeout,
                                                const std::atomic<bool>& stop);
@@ -48,11 +46,9 @@ class CommandInput {
 
  private:
   std::uint32_t satellite_id_;
-  dds::LatestSlot<ReceivedCommand> slot_;
+  dds::HandoverSlot<ReceivedCommand> slot_;
   dds::FaultCounters faults_{idl::kWheelTorqueCommandTopic};
   dds::SequenceGate gate_;
-  std::mutex mutex_;  // lockstep hand-over only; the realtime loop reads the slot
-  std::condition_variable arrived_;
   dds::Reader<adcs::msg::WheelTorqueCommandPubSubType> reader_;
 };
 

@@ -20,24 +20,14 @@ WheelInput::WheelInput(dds::Participant& participant, const std::string& topic,
                   m.momentum_nms[k] = w.momentum_nms();
                   if ((w.faults() & adcs::msg::WHEEL_FAULT_TIMEOUT) != 0U) m.usable = false;
                 }
-                {
-                  const std::lock_guard<std::mutex> lock(mutex_);
-                  slot_.Store(m);
-                }
-                arrived_.notify_one();
+                slot_.Store(m);
               }) {}
 
 std::optional<MeasuredWheels> WheelInput::WaitForAnswer(std::uint64_t seq,
                                                         std::chrono::milliseconds timeout,
                                                         const std::atomic<bool>& stop) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  std::unique_lock<std::mutex> lock(mutex_);
-  for (;;) {
-    if (const auto m = slot_.Load(); m && m->usable && m->answers_seq == seq) return m;
-    if (stop.load() || std::chrono::steady_clock::now() >= end) return std::nullopt;
-    // Short waits so a stop request is seen promptly.
-    arrived_.wait_for(lock, std::chrono::milliseconds(20));
-  }
+  return slot_.WaitFor([seq](const MeasuredWheels& m) { return m.usable && m.answers_seq == seq; },
+                       timeout, stop);
 }
 
 }  // namespace adcs::plant_node

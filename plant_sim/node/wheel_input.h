@@ -9,14 +9,12 @@
 #include <array>
 #include <atomic>
 #include <chrono>
-#include <condition_variable>
 #include <cstdint>
-#include <mutex>
 #include <optional>
 #include <string>
 
 #include "adcs/dds/endpoints.h"
-#include "adcs/dds/latest_slot.h"
+#include "adcs/dds/handover_slot.h"
 #include "adcs/dds/sample_check.h"
 #include "adcs/idl/topics.h"
 
@@ -46,7 +44,7 @@ class WheelInput {
   WheelInput(dds::Participant& participant, const std::string& topic,
              const std::string& reader_profile, std::uint32_t satellite_id);
 
-  const dds::LatestSlot<MeasuredWheels>& latest() const { return slot_; }
+  const dds::LatestSlot<MeasuredWheels>& latest() const { return slot_.latest(); }
   /// Lockstep: waits until a usable sample answering command `seq` arrived; nothing on
   /// timeout or stop.
   std::optional<MeasuredWheels> WaitForAnswer(std::uint64_t seq, std::chrono::milliseconds timeout,
@@ -59,11 +57,9 @@ class WheelInput {
 
  private:
   std::uint32_t satellite_id_;
-  dds::LatestSlot<MeasuredWheels> slot_;
+  dds::HandoverSlot<MeasuredWheels> slot_;
   dds::FaultCounters faults_;
   dds::SequenceGate gate_;
-  std::mutex mutex_;  // lockstep hand-over only; the realtime loop reads the slot
-  std::condition_variable arrived_;
   dds::Reader<adcs::msg::WheelTelemetryPubSubType> reader_;
 };
 
