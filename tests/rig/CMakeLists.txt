@@ -39,3 +39,13 @@ gtest_discover_tests(adcs_rig_realtime_tests PROPERTIES LABELS rig TIMEOUT 200 R
 add_test(NAME rig.hil_monitor_report
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_monitor_test.sh ${PROJECT_BINARY_DIR}/bin)
 set_tests_properties(rig.hil_monitor_report PROPERTIES LABELS rig TIMEOUT 120)
+
+# The launcher's supervision: a killed controller, with and without --restart (two 40 s runs).
+add_test(NAME rig.hil_supervision
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_supervision_test.sh ${PROJECT_BINARY_DIR}/bin)
+set_tests_properties(rig.hil_supervision PROPERTIES LABELS rig TIMEOUT 300)
+
+# Usage errors exit 1 in every program (CLI11's own codes are mapped).
+add_test(NAME rig.usage_exit_codes
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/usage_exit_test.sh ${PROJECT_BINARY_DIR}/bin)
+set_tests_properties(rig.usage_exit_codes PROPERTIES LABELS rig TIMEOUT 60)

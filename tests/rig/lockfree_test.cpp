@@ -31,30 +31,56 @@ TEST(LatestSlotTest, EmptyUntilTheFirstStoreThenNewest) {
 }
 
 TEST(LatestSlotTest, ReaderNeverSeesATornValueUnderConcurrentStores) {
-  // GIVEN a writer thread storing 200000 values as fast as it can
+  // The test proves that reads overlapped writes, from the outside (the slot does not count its
+  // retries): the writer publishes the index of each Store before it begins (`begun`) and after
+  // it completes (`ended`); the reader reads `ended` before each Load and `begun` after it.
+  // begun_after > ended_before means a Store was in progress during that Load. Such overlaps
+  // need the two threads on two CPUs at once (or the writer preempted mid-Store), which a
+  // loaded machine gives less often, so the run goes on until kWantedOverlaps were seen, bounded
+  // by kMaxStores (a few seconds at most).
+  constexpr std::uint64_t kMinStores = 200'000;
+  constexpr std::uint64_t kMaxStores = 20'000'000;
+  constexpr long kWantedOverlaps = 1000;
+  // GIVEN a writer thread storing 1, 2, 3, ... as fast as it can
   dds::LatestSlot<Probe> slot;
+  std::atomic<std::uint64_t> begun{0};
+  std::atomic<std::uint64_t> ended{0};
+  std::atomic<bool> enough{false};
   std::atomic<bool> done{false};
   std::thread writer([&] {
     Probe p;
-    for (std::uint64_t i = 1; i <= 200000; ++i) {
+    for (std::uint64_t i = 1; i <= kMaxStores && !(i > kMinStores && enough.load()); ++i) {
       p.v.fill(i);
+      begun.store(i);
       slot.Store(p);
+      ended.store(i);
     }
     done = true;
   });
-  // WHEN the reader loads concurrently THEN each value is whole and never goes backwards.
+  // WHEN the reader loads concurrently
   std::uint64_t last = 0;
   long torn = 0;
+  long out_of_window = 0;
+  long overlaps = 0;
   while (!done.load()) {
-    if (const auto p = slot.Load()) {
-      for (const auto x : p->v) torn += x != p->v[0] ? 1 : 0;
-      EXPECT_GE(p->v[0], last);
-      last = p->v[0];
-    }
+    const std::uint64_t ended_before = ended.load();
+    const auto p = slot.Load();
+    const std::uint64_t begun_after = begun.load();
+    if (!p) continue;
+    // THEN each value is whole, never goes backwards, and is one that was the newest complete
+    // value during the Load: at least the last Store ended before it, at most the last begun.
+    for (const auto x : p->v) torn += x != p->v[0] ? 1 : 0;
+    EXPECT_GE(p->v[0], last);
+    last = p->v[0];
+    out_of_window += p->v[0] < ended_before || p->v[0] > begun_after ? 1 : 0;
+    if (begun_after > ended_before && ++overlaps >= kWantedOverlaps) enough = true;
   }
   writer.join();
   EXPECT_EQ(torn, 0);
-  EXPECT_EQ(slot.Load()->v[0], 200000U);
+  EXPECT_EQ(out_of_window, 0);
+  // AND reads did overlap writes, so the checks above saw the seqlock under contention.
+  EXPECT_GT(overlaps, 0) << "no Load overlapped a Store in " << ended.load() << " stores";
+  EXPECT_EQ(slot.Load()->v[0], ended.load());
 }
 
 TEST(SpscRingTest, FifoOrderAndFullRingDropsAndCounts) {

@@ -22,9 +22,12 @@ namespace {
 
 using std::chrono::milliseconds;
 
-// A valid set is answered well within this on loopback; a rejected one must stay unanswered
-// for as long (reliable QoS: nothing is lost, so silence means rejection).
-constexpr milliseconds kAnswerWait{2000};
+// A valid set is answered within milliseconds on a quiet loopback; the wait returns on the
+// answer, so its bound is generous for a loaded machine. A rejected set must stay unanswered for
+// kSilenceWait (reliable QoS: nothing is lost, so silence means rejection). A late answer could
+// only make that check pass wrongly, and the exact counters below (reliable, so exact) would
+// then fail: an answered bad set adds a command.
+constexpr milliseconds kAnswerWait{10000};
 constexpr milliseconds kSilenceWait{500};
 
 // The plant's side of lockstep: writes sensor sets, waits for the command answering each.

@@ -4,7 +4,12 @@
 
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 
+#include <dirent.h>
+
 #include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
 #include <thread>
 
 #include "adcs/dds/qos_file.h"
@@ -20,6 +25,38 @@ namespace {
 
 using std::chrono::milliseconds;
 
+// Live threads of this process named `name` (/proc/self/task/*/comm).
+int ThreadsNamed(const char* name) {
+  DIR* dir = opendir("/proc/self/task");
+  if (dir == nullptr) return 0;
+  int n = 0;
+  while (const dirent* e = readdir(dir)) {
+    char path[300];
+    std::snprintf(path, sizeof(path), "/proc/self/task/%s/comm", e->d_name);
+    if (FILE* f = std::fopen(path, "r")) {
+      char comm[32] = {};
+      if (std::fgets(comm, sizeof(comm), f) != nullptr) {
+        comm[std::strcspn(comm, "\n")] = '\0';
+        n += std::strcmp(comm, name) == 0 ? 1 : 0;
+      }
+      std::fclose(f);
+    }
+  }
+  closedir(dir);
+  return n;
+}
+
+// Polls until `done` or `timeout`: on a loaded machine threads start and run late, never early.
+template <typename F>
+bool Eventually(F done, milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    std::this_thread::sleep_for(milliseconds(10));
+  }
+  return true;
+}
+
 TEST(LoopAllocationTest, TheCounterSeesAnAllocatingLoop) {
   // GIVEN a loop whose body allocates every cycle (proves the counter is not blind)
   rt::RtOptions options;
@@ -32,9 +69,11 @@ TEST(LoopAllocationTest, TheCounterSeesAnAllocatingLoop) {
     delete sink.exchange(nullptr);
     return false;
   });
-  std::this_thread::sleep_for(milliseconds(100));
-  // THEN its allocations are counted.
-  EXPECT_GT(AllocationsOfThread(rt::CyclicLoop::kThreadName), 10);
+  // THEN its allocations are counted: more than 10, waited for (10 cycles take 10 ms on a quiet
+  // machine; a starved SCHED_OTHER loop thread only takes longer).
+  EXPECT_TRUE(Eventually([] { return AllocationsOfThread(rt::CyclicLoop::kThreadName) > 10; },
+                         milliseconds(10000)))
+      << AllocationsOfThread(rt::CyclicLoop::kThreadName);
   loop.RequestStop();
   loop.Join();
 }
@@ -98,14 +137,18 @@ TEST(LoopAllocationTest, PlantAndControllerLoopsAllocateNothingTogether) {
   std::thread controller_runner([&] { controller_node.Run(); });
   bool completed = false;
   std::thread plant_runner([&] { completed = plant.Run(); });
-  // WHEN both run from 1.5 s to 3 s after start
-  std::this_thread::sleep_for(milliseconds(1500));
+  // WHEN both loops run (each starts once discovery matched the other: waited for, since that
+  // takes longer on a loaded machine), for 1.5 s after a 0.5 s warm-up, well inside the plant's 4 s
+  const bool both_running = Eventually(
+      [] { return ThreadsNamed(rt::CyclicLoop::kThreadName) == 2; }, milliseconds(20000));
+  std::this_thread::sleep_for(milliseconds(500));
   const long before = AllocationsOfThread(rt::CyclicLoop::kThreadName);
   std::this_thread::sleep_for(milliseconds(1500));
   const long after = AllocationsOfThread(rt::CyclicLoop::kThreadName);
   plant_runner.join();
   controller_runner.join();
   // THEN the loops ran and their threads made no heap allocation in that window.
+  ASSERT_TRUE(both_running) << "not two threads named " << rt::CyclicLoop::kThreadName;
   ASSERT_GE(before, 0) << "no thread named " << rt::CyclicLoop::kThreadName;
   EXPECT_TRUE(completed);
   EXPECT_EQ(after - before, 0) << "heap allocations on the RT loop threads";

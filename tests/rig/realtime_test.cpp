@@ -12,6 +12,11 @@ namespace {
 // about one control period of delay, which changes this little.
 constexpr double kMaxFinalErrorAt40s_deg = 5.0;
 
+// This test needs a quiet machine and can't be restated: its point is the realtime figures
+// (no zero-torque episode, no deadline miss, the controller's answer phase), which other load
+// on the 2 cores changes. So it has its own binary and RUN_SERIAL (tests/rig/CMakeLists.txt):
+// ctest runs nothing beside it. Its processes take SCHED_FIFO where allowed, which CPU-bound
+// SCHED_OTHER load beside ctest (stress-ng --cpu 1) does not preempt.
 TEST(RealtimeTest, ShortNominalCaseConvergesWithoutDeadlineMisses) {
   // GIVEN the nominal scenario cut to 40 s, 100 Hz, SCHED_FIFO where allowed
   const std::string dir = FreshDir("realtime");

@@ -24,20 +24,49 @@ std::vector<std::string> ControllerArgs(std::uint32_t domain, const std::string&
           "--discovery-timeout", "20"};
 }
 
-// Wheel command x [N m] per CSV row time [s].
-std::vector<std::pair<double, double>> CommandColumn(const std::string& csv_path) {
+// A stretch of trajectory rows whose wheel command is exactly zero on all three axes: the
+// plant's fail safe, or a controller in safe mode.
+struct ZeroRun {
+  double start_s{0.0};
+  double end_s{0.0};
+  bool ended{false};  // a row with torque follows
+  double length_s() const { return end_s - start_s; }
+};
+
+// The zero-command runs of a trajectory CSV that start after its first row with torque (before
+// that row no controller had answered yet).
+std::vector<ZeroRun> ZeroRunsAfterControl(const std::string& csv_path) {
   std::ifstream in(csv_path);
   std::string line;
-  std::getline(in, line);  // header: t_s first, tw_cmd_x_nm the 15th column
-  std::vector<std::pair<double, double>> rows;
+  std::getline(in, line);  // header: t_s first, tw_cmd_{x,y,z}_nm the 15th to 17th columns
+  std::vector<ZeroRun> runs;
+  bool controlled = false;
+  bool in_run = false;
   while (std::getline(in, line)) {
     std::stringstream ss(line);
     std::string cell;
     std::vector<double> v;
     while (std::getline(ss, cell, ',')) v.push_back(std::stod(cell));
-    if (v.size() > 14) rows.emplace_back(v[0], v[14]);
+    if (v.size() < 17) continue;
+    const bool zero = v[14] == 0.0 && v[15] == 0.0 && v[16] == 0.0;
+    if (!zero) {
+      if (in_run) runs.back().ended = true;
+      controlled = true;
+      in_run = false;
+    } else if (controlled) {
+      if (!in_run) runs.push_back({v[0], v[0], false});
+      runs.back().end_s = v[0];
+      in_run = true;
+    }
   }
-  return rows;
+  return runs;
+}
+
+// The last N of "(after episode N)" in a controller log: episodes it left (0 if none).
+int ResumedEpisodes(const std::string& log) {
+  const std::string key = "control resumed (after episode ";
+  const auto at = log.rfind(key);
+  return at == std::string::npos ? 0 : std::stoi(log.substr(at + key.size()));
 }
 
 TEST(RestartTest, KilledControllerMeansZeroTorqueAndARestartedOneResumes) {
@@ -58,23 +87,28 @@ TEST(RestartTest, KilledControllerMeansZeroTorqueAndARestartedOneResumes) {
   second.Signal(SIGTERM);
   second.Wait(seconds(10));
 
-  // THEN the plant logged and counted one zero-torque episode,
+  // THEN the plant logged and counted at least one zero-torque episode: the kill's. The
+  // processes run SCHED_OTHER, so on a loaded machine a command can also arrive later than the
+  // 50 ms deadline now and then, each such one an episode of its own: the count has no upper
+  // bound that holds under load, so the kill's episode is checked by its time window below.
   const auto stats = nlohmann::json::parse(ReadFile(dir + "/plant_stats.json"));
-  EXPECT_EQ(stats["zero_torque_episodes"], 1) << stats.dump(2);
+  EXPECT_GE(stats["zero_torque_episodes"].get<int>(), 1) << stats.dump(2);
   EXPECT_GT(stats["zero_torque_steps"].get<int>(), 1000) << stats.dump(2);
   EXPECT_NE(plant.Log().find("ZERO WHEEL TORQUE"), std::string::npos) << plant.Log();
-  // applied zero torque while no controller ran, and torque again after the restart.
-  bool zero_in_gap = false;
-  bool torque_after = false;
-  double t_kill = -1.0;
-  for (const auto& [t, cmd] : CommandColumn(dir + "/trajectory.csv")) {
-    if (t_kill < 0.0 && t > 2.0 && cmd == 0.0) t_kill = t;
-    if (t_kill > 0.0 && t > t_kill + 0.5 && t < t_kill + 1.5) zero_in_gap = zero_in_gap || cmd == 0.0;
-    if (t_kill > 0.0 && t > t_kill + 3.0 && cmd != 0.0) torque_after = true;
+  // The plant applied zero torque all the while no controller ran, and torque again after the
+  // restart: in its trajectory, after control began, exactly one run of zero commands is longer
+  // than 1 s, and it lasts at least kGap_s. The plant's time keeps the wall clock's pace, and
+  // the test waited 2 s between the kill and the new start; less the 50 ms deadline, the 10 ms
+  // rows and a plant stall integrated late against the new command, 1.5 s is left. A live
+  // controller's late command makes a run of one stall (tens of ms at most), far below 1 s.
+  constexpr double kGap_s = 1.5;
+  std::vector<ZeroRun> long_runs;
+  for (const ZeroRun& r : ZeroRunsAfterControl(dir + "/trajectory.csv")) {
+    if (r.length_s() > 1.0) long_runs.push_back(r);
   }
-  EXPECT_GT(t_kill, 2.0);
-  EXPECT_TRUE(zero_in_gap);
-  EXPECT_TRUE(torque_after) << "the restarted controller did not resume control";
+  ASSERT_EQ(long_runs.size(), 1U) << "zero-command runs longer than 1 s";
+  EXPECT_GE(long_runs[0].length_s(), kGap_s) << "from t = " << long_runs[0].start_s << " s";
+  EXPECT_TRUE(long_runs[0].ended) << "the restarted controller did not resume control";
 }
 
 TEST(RestartTest, KilledPlantPutsTheControllerInSafeMode) {
@@ -96,7 +130,9 @@ TEST(RestartTest, KilledPlantPutsTheControllerInSafeMode) {
   plant.Wait(seconds(5));
   observer.ClearCommands();
   std::this_thread::sleep_for(milliseconds(1000));
-  // THEN within the deadline the controller commands zero torque, flagged as safe mode,
+  // THEN within the deadline the controller commands zero torque, flagged as safe mode (it
+  // publishes every 10 ms, safe or not: more than half of the 100 is a bound with room for
+  // stalls and best-effort loss),
   const auto after = observer.Commands();
   ASSERT_GT(after.size(), 50U);
   for (std::size_t i = after.size() / 2; i < after.size(); ++i) {
@@ -105,9 +141,14 @@ TEST(RestartTest, KilledPlantPutsTheControllerInSafeMode) {
   }
   controller.Signal(SIGTERM);
   ASSERT_EQ(controller.Wait(seconds(10)), 0) << controller.Log();
-  // and counted and logged the episode.
+  // and counted and logged the episode. On a loaded machine late sensor samples of the
+  // SCHED_OTHER plant can put the controller in safe mode for a moment before the kill too, so
+  // there is at least one episode, not exactly one. Each of those ended when fresh data came
+  // back ("control resumed"); the kill's never did: every episode but the last ended.
   const auto stats = nlohmann::json::parse(ReadFile(dir + "/c.json"));
-  EXPECT_EQ(stats["safe_mode_episodes"], 1) << stats.dump(2);
+  EXPECT_GE(stats["safe_mode_episodes"].get<int>(), 1) << stats.dump(2);
+  EXPECT_EQ(stats["safe_mode_episodes"].get<int>(), ResumedEpisodes(controller.Log()) + 1)
+      << stats.dump(2) << controller.Log();
   EXPECT_NE(controller.Log().find("SAFE MODE"), std::string::npos);
 }
 

@@ -81,10 +81,13 @@ TEST(BridgeCoreVcanTest, CandumpSeesCommandsMatchingTheTable) {
 }
 
 TEST(BridgeCoreVcanTest, CansendTelemetryIsDecoded) {
-  // GIVEN a bridge core WHEN cansend puts motion and health frames of wheel 2 on vcan0
+  // GIVEN a bridge core WHEN cansend puts wheel 2's presence run of motion frames (counters
+  // 3, 4, ...) and a health frame on vcan0
   CanSocket socket(BridgeSocket());
   BridgeCore core(Config(), WheelProfile{}, 0);
-  ASSERT_EQ(test::CanSend(EncodeWheelMotion(WheelMotion{2, -777.125, 0.5}, 3)), 0);
+  for (int i = 0; i < TelemetryReceiver::kPresenceRun; ++i) {
+    ASSERT_EQ(test::CanSend(EncodeWheelMotion(WheelMotion{2, -777.125, 0.5}, static_cast<std::uint8_t>(3 + i))), 0);
+  }
   WheelHealth h{};
   h.wheel = 2;
   h.temperature_degc = 44;
@@ -106,11 +109,15 @@ TEST(BridgeCoreVcanTest, CansendTelemetryIsDecoded) {
 }
 
 TEST(BridgeCoreVcanTest, EachBadFrameClassIsCountedAndDropped) {
-  // GIVEN a bridge core that accepted wheel 0 motion counter 10 at 5 rad/s
+  // GIVEN a bridge core with wheel 0 present, whose last accepted motion counter is 10 at
+  // 5 rad/s (the presence run ended there)
   CanSocket socket(BridgeSocket());
   BridgeCore core(Config(), WheelProfile{}, 0);
-  ASSERT_EQ(test::CanSend(EncodeWheelMotion(WheelMotion{0, 5.0, 0.0}, 10)), 0);
+  for (int c = 11 - TelemetryReceiver::kPresenceRun; c <= 10; ++c) {
+    ASSERT_EQ(test::CanSend(EncodeWheelMotion(WheelMotion{0, 5.0, 0.0}, static_cast<std::uint8_t>(c))), 0);
+  }
   Settle(core, socket, 0);
+  ASSERT_TRUE(core.telemetry().wheels[0].fresh);
   ASSERT_NEAR(core.telemetry().wheels[0].speed_rad_s, 5.0, 1e-3);
   // WHEN cansend sends one frame of each bad class, all claiming 900 rad/s
   const can_frame good = EncodeWheelMotion(WheelMotion{0, 900.0, 0.0}, 11);
@@ -250,9 +257,13 @@ TEST(BridgeCoreVcanTest, FullTransmitQueueDropsStaleFramesAndRecovers) {
   EXPECT_EQ(c.sent + c.tx_queue_full, 155U);
   EXPECT_EQ(core.status().bus.tx_queue_full, c.tx_queue_full);
   EXPECT_LT(elapsed_ns, 10'000'000'000) << "the send path blocked";
-  // AND once the queue drains, frames are sent again
-  core.RunCycle(socket, 50 * kPeriod_ns);
-  EXPECT_EQ(socket.counters().tx_queue_full, c.tx_queue_full);
+  // AND once the qdisc is gone, the next cycle's frames are all sent: its 3 wheel frames (fail
+  // safe by now: the command is 50 ms old) and the heartbeat due at 50 ms, none refused
+  const CanSocketCounters drained = socket.counters();  // a copy: c refers to the live counters
+  EXPECT_TRUE(core.RunCycle(socket, 50 * kPeriod_ns));
+  EXPECT_EQ(socket.counters().sent, drained.sent + 4U);
+  EXPECT_EQ(socket.counters().tx_queue_full, drained.tx_queue_full);
+  EXPECT_EQ(core.status().bus.tx_queue_full, drained.tx_queue_full);
 }
 
 }  // namespace

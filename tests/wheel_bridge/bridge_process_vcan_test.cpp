@@ -393,7 +393,11 @@ TEST(WheelBridgeProcessTest, FullChainFollowsCommandsAndWatchdogZeroesWhenContro
   EXPECT_TRUE(zero_after);
   ASSERT_EQ(bridge->Stop(SIGTERM), 0) << Slurp(log);
   const auto j = nlohmann::json::parse(Slurp(stats));
-  EXPECT_EQ(j["watchdog"]["trips"], 1) << j.dump(2);
+  // The stop trips the watchdog; inside a starved guest a late command can trip it earlier
+  // too, but every trip before the stop recovered, and the last one held to the exit.
+  EXPECT_GE(j["watchdog"]["trips"].get<int>(), 1) << j.dump(2);
+  EXPECT_EQ(j["watchdog"]["trips"].get<int>(), j["watchdog"]["recoveries"].get<int>() + 1)
+      << j.dump(2);
   EXPECT_EQ(j["failsafe_at_exit"], true);
   EXPECT_GT(j["latency_ns"]["command_to_frame"]["count"].get<int>(), 0);
   EXPECT_GT(j["latency_ns"]["frame_to_sample"]["count"].get<int>(), 0);

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <sstream>
 #include <thread>
 
 #include "adcs/rt/clock.h"
@@ -85,29 +86,85 @@ std::string ReadFile(const std::string& path) {
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
+// The key=value counters of the emulator's end-of-run summary (DescribeRun), from its log.
+std::map<std::string, std::uint64_t> EmulatorSummary(const std::string& log) {
+  std::map<std::string, std::uint64_t> values;
+  const auto at = log.rfind("wheel_emulator: cycles=");
+  if (at == std::string::npos) return values;
+  std::istringstream line(log.substr(at + 16, log.find('\n', at) - at - 16));
+  std::string token;
+  while (line >> token) {
+    const auto eq = token.find('=');
+    if (eq != std::string::npos) values[token.substr(0, eq)] = std::stoull(token.substr(eq + 1));
+  }
+  return values;
+}
+
+// What a capture of one id saw of the frames its sender numbered 0, 1, 2, ... (the 8-bit
+// counter, data[6], counts from 0 per id and steps by 1 per frame built).
+struct CounterGaps {
+  std::uint64_t seen{0};
+  std::uint64_t gaps{0};  ///< Frames missing before, between and after those seen.
+};
+
+// `built` frames numbered 0 .. built - 1 (mod 256); gaps counted mod 256: exact while fewer
+// than 256 frames in a row are missing. A repeated frame shows as a gap of 255, and so does
+// the end of the run after a number the sender skipped: seen + gaps then exceeds built by 256.
+CounterGaps CountGaps(const std::vector<can_frame>& frames, std::uint64_t built) {
+  CounterGaps g;
+  std::uint8_t next = 0;  // the number of the next frame built
+  for (const can_frame& f : frames) {
+    g.gaps += static_cast<std::uint8_t>(f.data[6] - next);
+    next = static_cast<std::uint8_t>(f.data[6] + 1);
+    ++g.seen;
+  }
+  g.gaps += static_cast<std::uint8_t>(static_cast<std::uint8_t>(built) - next);
+  return g;
+}
+
 TEST(WheelEmulatorVcanTest, TelemetryOnTheBusMatchesTheTable) {
   // GIVEN wheel_emulator running on vcan0 and candump -L listening
   test::Candump dump(test::TempPath(".log"));
   const std::string log = test::TempPath(".txt");
-  const auto emulator = StartEmulator(WriteEmulatorConfig("torque_mode.yaml", "{}"), 0.5, log);
-  // WHEN it runs 0.5 s on its own
+  const auto emulator = StartEmulator(WriteEmulatorConfig("torque_mode.yaml", "{}"), 0.25, log);
+  // WHEN it runs 0.25 s on its own (250 frames per motion id: fewer than the 8-bit counter's
+  // 256, so a counter gap is never ambiguous, however many frames a capture loses)
   EXPECT_EQ(emulator->Wait(), 0) << ReadFile(log);
   const auto frames = dump.Finish();
-  // THEN candump saw motion and health frames of all three wheels with valid CRCs, in-range
-  // values and counters +1 per id; the wheels report their watchdog (no commands) and 25 °C
+  // THEN the emulator built, per wheel, a motion frame each cycle and a health frame every 10th
+  // (the config's 1 ms and 10 ms on its 1 ms step), and sent or was refused each one once
+  const auto summary = EmulatorSummary(ReadFile(log));
+  ASSERT_TRUE(summary.count("cycles") && summary.count("telemetry_sent") &&
+              summary.count("telemetry_send_failed")) << ReadFile(log);
+  const std::uint64_t cycles = summary.at("cycles");
+  const std::uint64_t built_motion = cycles;
+  const std::uint64_t built_health = (cycles + 9) / 10;
+  ASSERT_LT(built_motion, 256U) << "counter gaps would be ambiguous";
+  EXPECT_EQ(summary.at("telemetry_sent") + summary.at("telemetry_send_failed"),
+            kWheelCount * (built_motion + built_health)) << ReadFile(log);
+  // AND candump saw motion and health frames of all three wheels with valid CRCs and in-range
+  // values. A capture inside the guest can lose frames on a loaded machine (candump starved
+  // until its socket buffer overflows, one id more than another), so the counters are checked
+  // against the sender's totals: per id, the frames seen plus the gaps in their counters make
+  // exactly the frames the emulator built (a refused send leaves a gap too; the summary shows
+  // how many). At least a fifth of each id's frames must be seen, or the capture checks too
+  // little: a starved candump still keeps far more (about half of one id in the worst loaded
+  // run measured, 0 to 7 % lost in most).
+  // The wheels report their watchdog (no commands) and 25 °C.
   std::map<canid_t, std::vector<can_frame>> by_id;
   for (const auto& d : frames) by_id[d.frame.can_id].push_back(d.frame);
   for (int k = 0; k < kWheelCount; ++k) {
     for (const MessageSpec* msg : {&kWheelMotionMsg, &kWheelHealthMsg}) {
       const auto& list = by_id[msg->base_id + static_cast<canid_t>(k)];
-      ASSERT_GT(list.size(), msg == &kWheelMotionMsg ? 100U : 10U) << msg->name << k;
+      const std::uint64_t built = msg == &kWheelMotionMsg ? built_motion : built_health;
+      ASSERT_GE(5 * list.size(), built) << msg->name << k << ": " << list.size() << " of " << built;
       for (std::size_t i = 0; i < list.size(); ++i) {
         const auto d = DecodeTelemetry(list[i]);
         ASSERT_TRUE(d.ok()) << msg->name << k << " frame " << i << ": " << ToString(d.status);
-        if (i > 0) {
-          EXPECT_EQ(static_cast<std::uint8_t>(list[i].data[6] - list[i - 1].data[6]), 1);
-        }
       }
+      const CounterGaps g = CountGaps(list, built);
+      EXPECT_EQ(g.seen + g.gaps, built) << msg->name << k << ": " << g.seen << " seen, " << g.gaps
+                                        << " missing; " << ReadFile(log);
       if (msg == &kWheelHealthMsg) {
         const auto h = std::get<WheelHealth>(DecodeTelemetry(list.back()).value);
         EXPECT_TRUE(h.status.watchdog_tripped);
@@ -124,10 +181,13 @@ TEST(WheelEmulatorVcanTest, BridgeAndEmulatorCloseTheTorqueLoop) {
   const auto emulator = StartEmulator(WriteEmulatorConfig("torque_mode.yaml", "{}"), 5.0, log);
   CanSocket socket(BridgeSocket());
   BridgeCore core(BridgeCoreConfig{}, WheelProfile{}, rt::NowNs());
-  // WHEN the bridge commands (+0.5, -0.5, 0) N m until wheel 0's torque passed 0.2 N m
+  // WHEN the bridge commands (+0.5, -0.5, 0) N m until wheel 0's torque passed 0.2 N m, with
+  // every wheel fresh and wheel 0's watchdog held off (waited for: a stall of the guest can leave
+  // a wheel silent, or the commands late, for a moment)
   const auto& w = core.telemetry().wheels;
   ASSERT_TRUE(RunBridgeUntil(core, socket, 0.5, true, [&] {
-    return w[0].torque_nm > 0.2 && w[1].torque_nm < -0.2;
+    return w[0].torque_nm > 0.2 && w[1].torque_nm < -0.2 && w[0].fresh && w[1].fresh &&
+           w[2].fresh && !w[0].status.watchdog_tripped;
   })) << w[0].torque_nm;
   // THEN the wheels' measured torque rose towards the command with the right signs, the
   // speeds integrate it, and nothing was rejected
@@ -161,11 +221,14 @@ TEST(WheelEmulatorVcanTest, SpeedModeWheelFollowsTorqueAsSpeedSteps) {
   BridgeCore core(BridgeCoreConfig{}, profile, rt::NowNs());
   // WHEN the bridge commands (+0.3, -0.3, 0) N m
   // THEN the wheels accelerate in the commanded directions past ±100 rad/s, their torque has
-  // the sign of the command, and the speed references lead the speeds
+  // the sign of the command, and the speed references lead the speeds. The torque, ∝ ω_ref − ω,
+  // follows how fast the bridge's references ramp in the wheels' time: a stalled bridge lets it
+  // sag for a moment, so the whole condition is waited for, not sampled once.
   const auto& w = core.telemetry().wheels;
   ASSERT_TRUE(RunBridgeUntil(core, socket, 0.3, true, [&] {
-    return w[0].speed_rad_s > 100.0 && w[1].speed_rad_s < -100.0;
-  })) << w[0].speed_rad_s;
+    return w[0].speed_rad_s > 100.0 && w[1].speed_rad_s < -100.0 && w[0].torque_nm > 0.05 &&
+           w[1].torque_nm < -0.05;
+  })) << w[0].speed_rad_s << " rad/s, " << w[0].torque_nm << " N m";
   EXPECT_GT(w[0].torque_nm, 0.05);
   EXPECT_LT(w[1].torque_nm, -0.05);
   EXPECT_TRUE(w[0].status.speed_mode);
@@ -203,7 +266,10 @@ TEST(WheelEmulatorVcanTest, InjectedFaultsAreSeenByTheBridge) {
   EXPECT_TRUE(t.wheels[1].status.stuck);
   EXPECT_TRUE(t.wheels[1].status.fault);
   EXPECT_EQ(t.wheels[1].speed_rad_s, 0.0);
-  EXPECT_EQ(t.wheels[1].lost_frames, 0U);
+  // The emulator drops none of wheel 1's frames, so it can lose only what the bridge's own
+  // socket missed on a loaded machine, which hits every wheel alike; wheel 0 loses that too,
+  // plus every 10th frame by design.
+  EXPECT_LT(t.wheels[1].lost_frames, t.wheels[0].lost_frames);
   // WHEN the silence starts (emulator time 1.2 s) THEN every wheel times out
   EXPECT_TRUE(RunBridgeUntil(core, socket, 0.2, true, [&] {
     return !t.wheels[0].fresh && !t.wheels[1].fresh && !t.wheels[2].fresh;

@@ -16,6 +16,9 @@ std::string DescribeRun(const WheelEmulator& emulator, const CanSocketCounters& 
   }
   out += fmt::format(" wrong_mode={} telemetry_sent={} telemetry_send_failed={}", c.wrong_mode,
                      c.telemetry_sent, c.telemetry_send_failed);
+  if (c.lockstep_steps + c.lockstep_idle > 0) {
+    out += fmt::format(" lockstep_steps={} lockstep_idle={}", c.lockstep_steps, c.lockstep_idle);
+  }
   for (int k = 0; k < kFaultKindCount; ++k) {
     out += fmt::format(" fault_{}={}", kFaultNames[static_cast<std::size_t>(k)],
                        c.faults_injected[static_cast<std::size_t>(k)]);
