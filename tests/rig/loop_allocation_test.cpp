@@ -25,27 +25,6 @@ namespace {
 
 using std::chrono::milliseconds;
 
-// Live threads of this process named `name` (/proc/self/task/*/comm).
-int ThreadsNamed(const char* name) {
-  DIR* dir = opendir("/proc/self/task");
-  if (dir == nullptr) return 0;
-  int n = 0;
-  while (const dirent* e = readdir(dir)) {
-    char path[300];
-    std::snprintf(path, sizeof(path), "/proc/self/task/%s/comm", e->d_name);
-    if (FILE* f = std::fopen(path, "r")) {
-      char comm[32] = {};
-      if (std::fgets(comm, sizeof(comm), f) != nullptr) {
-        comm[std::strcspn(comm, "\n")] = '\0';
-        n += std::strcmp(comm, name) == 0 ? 1 : 0;
-      }
-      std::fclose(f);
-    }
-  }
-  closedir(dir);
-  return n;
-}
-
 // Polls until `done` or `timeout`: on a loaded machine threads start and run late, never early.
 template <typename F>
 bool Eventually(F done, milliseconds timeout) {

@@ -40,26 +40,7 @@ void* Counted(std::size_t size, std::size_t align) {
   return p;
 }
 
-// True when a live thread of this process has that name (/proc/self/task/*/comm).
-bool ThreadNamed(const char* name) {
-  DIR* dir = opendir("/proc/self/task");
-  if (dir == nullptr) return false;
-  bool found = false;
-  while (const dirent* e = readdir(dir)) {
-    char path[300];
-    std::snprintf(path, sizeof(path), "/proc/self/task/%s/comm", e->d_name);
-    if (FILE* f = std::fopen(path, "r")) {
-      char comm[32] = {};
-      if (std::fgets(comm, sizeof(comm), f) != nullptr) {
-        comm[std::strcspn(comm, "\n")] = '\0';
-        found = found || std::strcmp(comm, name) == 0;
-      }
-      std::fclose(f);
-    }
-  }
-  closedir(dir);
-  return found;
-}
+bool ThreadNamed(const char* name) { return adcs::rigtest::ThreadsNamed(name) > 0; }
 
 }  // namespace
 
@@ -91,6 +72,26 @@ long AllocationsOfThread(const char* name) {
     }
   }
   return total;
+}
+
+int ThreadsNamed(const char* name) {
+  DIR* dir = opendir("/proc/self/task");
+  if (dir == nullptr) return 0;
+  int n = 0;
+  while (const dirent* e = readdir(dir)) {
+    char path[300];
+    std::snprintf(path, sizeof(path), "/proc/self/task/%s/comm", e->d_name);
+    if (FILE* f = std::fopen(path, "r")) {
+      char comm[32] = {};
+      if (std::fgets(comm, sizeof(comm), f) != nullptr) {
+        comm[std::strcspn(comm, "\n")] = '\0';
+        n += std::strcmp(comm, name) == 0 ? 1 : 0;
+      }
+      std::fclose(f);
+    }
+  }
+  closedir(dir);
+  return n;
 }
 
 }  // namespace adcs::rigtest

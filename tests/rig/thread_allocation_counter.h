@@ -9,4 +9,7 @@ namespace adcs::rigtest {
 /// -1 if no live thread of that name exists in this process.
 long AllocationsOfThread(const char* name);
 
+/// Live threads of this process named `name` (/proc/self/task/*/comm).
+int ThreadsNamed(const char* name);
+
 }  // namespace adcs::rigtest
