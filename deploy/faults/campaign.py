@@ -791,6 +791,8 @@ def evaluate(e, d, refs):
             idx = 2 if bus else 1
             late = next((r[0] for r in rows if r[0] >= t_after and not r[idx]), None) if rows else None
             ok = ev["t_zero"] is not None and late is None
+            if ok:
+                row["never_from"] = t_after
             ck.add("time to recover", ok, f"no torque from t = {t_after:.2f} s to the end ({ev['t_end']:.2f} s)"
                    if ok else f"torque again at t = {fmt(late)} s (expected never)")
         elif rb == "any":
@@ -889,9 +891,9 @@ def kind_checks(e, data, ck, row, refs):
                 others = {k: v for k, v in (manifest.get("exit_codes") or {}).items() if k != "plant_sim"}
                 ck.add("the others stopped cleanly", bool(others) and all(v == 0 for v in others.values()),
                        f"exit codes {manifest.get('exit_codes')}")
-                ck.add("controller stats written", data.get("controller") is not None, "")
+                ck.add("controller stats written", data.get("controller") is not None, "controller_stats.json")
                 if bridge or e["wheels"] == "emulator":
-                    ck.add("bridge stats written", data.get("bridge") is not None, "")
+                    ck.add("bridge stats written", data.get("bridge") is not None, "bridge_stats.json")
                 if inj.get("inject_mono") and inj.get("hil_end_mono"):
                     dt = inj["hil_end_mono"] - inj["inject_mono"]
                     row["launcher_end_after_kill_s"] = dt
@@ -984,7 +986,11 @@ def kind_checks(e, data, ck, row, refs):
                 # Where it landed in plant time: the emulator counts its own (guest-slowed)
                 # cycles, so the plant's CSV tells: the longest stretch of zero measured torque.
                 stretch = longest_stretch(data.get("rows") or [], 2)
-                need = 0.9 * float(spec["duration_s"])
+                # Longer than the silence (less 10 %) and than 1.5 x the longest stretch the chain
+                # reference had without any fault (the guest's own stale episodes).
+                ref = refs.get(e.get("reference")) or {}
+                natural = (ref.get("counters") or {}).get("longest_zero_torque_s") or 0.0
+                need = max(0.9 * float(spec["duration_s"]), 1.5 * natural)
                 landed = stretch is not None and stretch[1] >= need
                 if landed:
                     row["landed_at"], row["t_zero"], row["t_recover"] = stretch[0], stretch[0], stretch[0] + stretch[1]
@@ -1098,7 +1104,8 @@ def markdown(campaign_name, description, meta, rows):
            f"{description.strip()}" if description else "",
            "",
            f"Host: {meta['host']}. Campaign file `{meta['file']}`; {len(rows)} faults, "
-           f"{passed} met their bounds; wall time {meta['wall_s'] / 60:.1f} min. "
+           f"{passed} met their bounds; wall time {meta['wall_s'] / 60:.1f} min"
+           f"{' (the run was interrupted once and resumed with --resume: the faults done before were evaluated, not run again)' if meta.get('resumed') else ''}. "
            "Times are plant time from the injection: to the first row of trajectory.csv with zero "
            "torque, and to the first row with torque again after it. Torque: the command in force "
            "at the plant (model wheels), or the wheel torque measured on the bus (CAN chain). "
@@ -1128,7 +1135,9 @@ def markdown(campaign_name, description, meta, rows):
             # injection's is an interval, so the guest rows show when (plant time), not how long.
             ttz = "none" if r.get("t_zero") is None else f"at t = {r['t_zero']:.2f}"
             ttr = "none" if r.get("t_recover") is None else f"at t = {r['t_recover']:.2f}"
-        if r["t_inj"] is None and r.get("t_zero") is None:
+        if r.get("never_from") is not None:
+            ttr = f"none from t = {r['never_from']:.2f}" if r["where"] == "guest" else "none"
+        if (r["t_inj"] is None and r.get("t_zero") is None) or r["fault"]["kind"] == "none":
             ttz = ttr = "–"
         fe = "–" if r["final_error_deg"] is None else f"{r['final_error_deg']:.4g}"
         fb = ex.get("final_error_deg_max")
@@ -1313,6 +1322,8 @@ def main(argv=None):
     ap.add_argument("--list", action="store_true", help="list the faults and exit")
     ap.add_argument("--build-dir", default="", help="deploy/hil --build-dir [build/default/bin]")
     ap.add_argument("--keep-csv", action="store_true", help="keep trajectory.csv uncompressed")
+    ap.add_argument("--resume", metavar="DIR",
+                    help="continue an interrupted campaign in DIR: faults with a complete folder are evaluated, not run again")
     ap.add_argument("--report-only", metavar="DIR",
                     help="evaluate an existing campaign folder again (after editing the bounds) and rewrite its reports")
     ap.add_argument("--guest-entry", help=argparse.SUPPRESS)
@@ -1353,8 +1364,12 @@ def main(argv=None):
         print(f"campaign: {HIL} is missing", file=sys.stderr)
         return 2
     stamp = datetime.datetime.now(datetime.timezone.utc).strftime("%Y%m%dT%H%M%SZ")
-    camp_dir = Path(args.out).resolve() / f"{stamp}-{name}"
-    camp_dir.mkdir(parents=True)
+    camp_dir = Path(args.resume).resolve() if args.resume else Path(args.out).resolve() / f"{stamp}-{name}"
+    camp_dir.mkdir(parents=True, exist_ok=bool(args.resume))
+    resumed_wall = 0.0
+    if args.resume:
+        progress = load_json(camp_dir / "progress.json") or {}
+        resumed_wall = float(progress.get("wall_s", 0))
     log(f"campaign folder {camp_dir}; {len(entries)} fault(s)")
     t0 = mono()
     meta = {"date": datetime.date.today().isoformat(), "commit": git("rev-parse", "--short", "HEAD"),
@@ -1366,6 +1381,18 @@ def main(argv=None):
     preflight = None
     for e in entries:
         d = camp_dir / e["name"]
+        inj_done = load_json(d / "injection.json") if args.resume else None
+        if inj_done and "_entry_dir" in inj_done:
+            saved = json.loads((d / "entry.json").read_text())
+            e["domain"] = saved.get("domain", e["domain"])
+            if "_emulator_start_s" in saved:
+                e["_emulator_start_s"] = saved["_emulator_start_s"]
+            row = evaluate_entry(e, d, refs)
+            rows.append(row)
+            log(f"{e['name']}: done before ({'pass' if row['passed'] else 'FAIL'})")
+            continue
+        if d.exists():  # an interrupted fault: run again
+            shutil.rmtree(d)
         d.mkdir()
         if e["fault"]["kind"] == "bus":
             e["_emulator_start_s"] = plan_emulator_start(e, refs)
@@ -1416,10 +1443,13 @@ def main(argv=None):
             with open(run_dir / "trajectory.csv", "rb") as src, gzip.open(run_dir / "trajectory.csv.gz", "wb", 6) as dst:
                 shutil.copyfileobj(src, dst)
             (run_dir / "trajectory.csv").unlink()
+        (camp_dir / "progress.json").write_text(json.dumps({"wall_s": resumed_wall + mono() - t0}) + "\n")
         verdict = "pass" if row["passed"] else "FAIL: " + "; ".join(f"{n}: {dd}" for n, ok, dd in row["checks"] if ok is False)
         log(f"{e['name']}: {verdict} (zero {fmt(row['time_to_zero_s'])} s, recover {fmt(row['time_to_recover_s'])} s, "
             f"final {fmt(row['final_error_deg'], 4)} deg, {fmt(row.get('wall_s'), 0)} s wall)")
-    meta["wall_s"] = mono() - t0
+    meta["wall_s"] = resumed_wall + mono() - t0
+    if args.resume:
+        meta["resumed"] = True
     order = {e["name"]: i for i, e in enumerate(load_campaign(args.file)[2])}
     rows.sort(key=lambda r: order[r["name"]])
     return write_reports(camp_dir, name, description, meta, rows)

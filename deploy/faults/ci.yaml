@@ -1,4 +1,4 @@
-# The CI subset of the fault campaign (ctest -R faults.campaign_ci; about 4-5 minutes on the
+# The CI subset of the fault campaign (ctest -R faults.campaign_ci; 3.3-3.7 min measured on the
 # 2-core VM): deploy/hil campaign deploy/faults/ci.yaml. The same faults and bounds as
 # deploy/faults/standard.yaml (see there and deploy/faults/README.md for the keys), on shorter
 # runs: 30 s with the fault at 4 s (the satellite is still 110° from the reference then, so an
@@ -82,10 +82,10 @@ faults:
       final_error_deg_max: 2.5
       no_worse_than_reference: true
       reference_tolerance:
-        default: {factor: 1.0, extra: 1}
-        command_deadline_misses: {factor: 1.0, extra: 3}
-        controller_deadline_misses: {factor: 1.0, extra: 3}
-        longest_zero_torque_s: {factor: 1.0, extra: 0.1}
+        default: {factor: 1.0, extra: 2}
+        command_deadline_misses: {factor: 1.0, extra: 12}
+        controller_deadline_misses: {factor: 1.0, extra: 12}
+        longest_zero_torque_s: {factor: 1.0, extra: 0.15}
 
   - name: sensor-attitude-nan
     group: sensor

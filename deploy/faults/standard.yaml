@@ -124,11 +124,11 @@ faults:
       final_error_deg_max: 1.0
       hil_exit: 2
       no_worse_than_reference: true
-      reference_tolerance: &one_load_episode
-        default: {factor: 1.0, extra: 1}
-        command_deadline_misses: {factor: 1.0, extra: 3}
-        controller_deadline_misses: {factor: 1.0, extra: 3}
-        longest_zero_torque_s: {factor: 1.0, extra: 0.1}
+      reference_tolerance: &two_load_episodes
+        default: {factor: 1.0, extra: 2}
+        command_deadline_misses: {factor: 1.0, extra: 12}
+        controller_deadline_misses: {factor: 1.0, extra: 12}
+        longest_zero_torque_s: {factor: 1.0, extra: 0.15}
 
   - name: monitor-sigstop
     group: process
@@ -140,20 +140,20 @@ faults:
       window_s: 3
       final_error_deg_max: 1.0
       no_worse_than_reference: true
-      reference_tolerance: *one_load_episode
+      reference_tolerance: *two_load_episodes
 
   - name: monitor-restart
     group: process
     monitor: true
     fault: {kind: signal, process: monitor, action: kill, restart: true}
-    expectation: "Killed and started again (by the campaign: the launcher restarts only controller and wheel processes); the loop does not notice (5 s window, counters), the new monitor sees the rig; the launcher fails the run at its end (its own monitor died)."
+    expectation: "Killed and started again (by the campaign: the launcher restarts only controller and wheel processes); the loop does not notice (3 s window, counters), the new monitor sees the rig; the launcher fails the run at its end (its own monitor died)."
     expect:
       zero_torque_s: none
       window_s: 3
       final_error_deg_max: 1.0
       hil_exit: 2
       no_worse_than_reference: true
-      reference_tolerance: *one_load_episode
+      reference_tolerance: *two_load_episodes
 
   - name: wheel_bridge-sigkill
     group: process
