@@ -180,6 +180,7 @@ bool PlantNode::Cycle(std::int64_t intended_ns) noexcept {
   }
   bool done = false;
   while (!done && plant_->step_count() < due_steps) done = Step(intended_ns);
+  sim_time_s_.store(plant_->time_s(), std::memory_order_relaxed);
   return done;
 }
 
@@ -282,13 +283,13 @@ bool PlantNode::RunRealtime() {
     drain();
     if (const auto e = safe_episodes_.load(); e != episodes_logged) {
       spdlog::warn("plant_sim: ZERO WHEEL TORQUE: torque commands missed their deadline "
-                   "(episode {}, t = {:.2f} s)", e, plant_->time_s());
+                   "(episode {}, t = {:.2f} s)", e, sim_time_s_.load(std::memory_order_relaxed));
       episodes_logged = e;
     }
     if (const auto e = wheel_stale_episodes_.load(); e != wheel_episodes_logged) {
       spdlog::warn("plant_sim: ZERO BODY TORQUE: measured wheel telemetry on '{}' missing, "
                    "stale or timed out (episode {}, t = {:.2f} s)",
-                   options_.measured_wheel_topic, e, plant_->time_s());
+                   options_.measured_wheel_topic, e, sim_time_s_.load(std::memory_order_relaxed));
       wheel_episodes_logged = e;
     }
     if (std::chrono::steady_clock::now() >= next_report) {

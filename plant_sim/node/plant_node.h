@@ -134,6 +134,7 @@ class PlantNode {
   std::int64_t first_cycle_ns_{-1};  // intended time of step 0 [ns, CLOCK_MONOTONIC]
   std::atomic<std::uint64_t> caught_up_steps_{0};
   std::atomic<std::uint64_t> torque_from_bad_data_{0};  // see Step()
+  std::atomic<double> sim_time_s_{0.0};  // the plant's time after the last cycle [s], for logs
 };
 
 }  // namespace adcs::plant_node
