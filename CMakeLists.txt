@@ -12,7 +12,6 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
 
-option(ADCS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ADCS_BUILD_RIG "Build the DDS processes (needs Fast DDS)" ON)
 option(ADCS_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 
@@ -37,10 +36,8 @@ add_library(adcs_warnings INTERFACE)
 target_compile_options(adcs_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
   -Wno-sign-conversion -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual)
 
-if(ADCS_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
-endif()
+# ADCS_SANITIZE (ASan + UBSan) and ADCS_SANITIZE_THREAD (TSan): cmake/Sanitizers.cmake.
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/Sanitizers.cmake)
 
 enable_testing()
 include(GoogleTest)
@@ -51,3 +48,4 @@ foreach(part common idl plant_sim controller wheel_bridge monitor tests)
     add_subdirectory(${part})
   endif()
 endforeach()
+adcs_sanitizers_finalize()

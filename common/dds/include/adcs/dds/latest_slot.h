@@ -3,7 +3,10 @@
 /// A single-slot, lock-free "latest value" buffer (a seqlock): one writer (the DDS listener
 /// thread) overwrites, any number of readers (the RT loop) copy the newest complete value
 /// without locks and without ever waiting for the writer. The payload is stored in atomic
-/// words, so concurrent access is race-free by the C++ memory model.
+/// words, so concurrent access is race-free by the C++ memory model. The ordering is carried
+/// by the atomics themselves (release stores, acquire loads of the words), not by standalone
+/// fences, which ThreadSanitizer does not model (GCC: -Wtsan): the tsan build checks exactly
+/// this code. On x86-64 both forms compile to plain moves, no fence instruction.
 
 #include <array>
 #include <atomic>
@@ -26,8 +29,8 @@ class LatestSlot {
     std::memcpy(words.data(), &value, sizeof(T));
     const std::uint64_t v = version_.load(std::memory_order_relaxed);
     version_.store(v + 1, std::memory_order_relaxed);  // odd: write in progress
-    std::atomic_thread_fence(std::memory_order_release);
-    for (std::size_t i = 0; i < kWords; ++i) words_[i].store(words[i], std::memory_order_relaxed);
+    // Release: a reader that loads (acquire) any of these words also sees the odd version.
+    for (std::size_t i = 0; i < kWords; ++i) words_[i].store(words[i], std::memory_order_release);
     version_.store(v + 2, std::memory_order_release);  // even: complete
   }
 
@@ -39,8 +42,9 @@ class LatestSlot {
       const std::uint64_t before = version_.load(std::memory_order_acquire);
       if (before == 0) return std::nullopt;
       if ((before & 1U) != 0) continue;
-      for (std::size_t i = 0; i < kWords; ++i) words[i] = words_[i].load(std::memory_order_relaxed);
-      std::atomic_thread_fence(std::memory_order_acquire);
+      // Acquire: a word of a newer Store makes its odd version visible to the check below,
+      // which cannot move above these loads.
+      for (std::size_t i = 0; i < kWords; ++i) words[i] = words_[i].load(std::memory_order_acquire);
       if (version_.load(std::memory_order_relaxed) == before) break;
     }
     T value{};

@@ -1,0 +1,44 @@
+# Run by ctest (TEST_INCLUDE_FILES of the last test directory, added by
+# adcs_sanitizers_finalize() in the sanitizer builds only), after every test is defined: labels
+# the tests that cannot give a meaningful result under a sanitizer. The sanitizer test presets
+# (CMakePresets.json) leave these labels out; the default build runs every one of them.
+# set_tests_properties replaces LABELS, so each list repeats the test's own label first. A
+# name that does not exist (renamed, or not built) is ignored by ctest.
+#
+#   sanitizer_timing  asserts wall-time or resource bounds that the instrumentation itself
+#                     breaks (ASan ~2-3x, TSan ~5-15x slower; ASan's 256 MB quarantine and
+#                     TSan's shadow memory grow RSS by design), or needs the user-mode Linux
+#                     guest, where no sanitized process can start (its address space ends at
+#                     512 GiB; ASan's shadow and TSan's heap are mapped above that).
+#   no_asan, no_tsan  cannot run under that sanitizer as written (see the test's entry).
+
+# The "idle machine" realtime run: no deadline miss and the controller's answer phase
+# (p50 in [0.5, 1.5) ms) in a 100 Hz loop; instrumented processes miss both.
+set_tests_properties(RealtimeTest.ShortNominalCaseConvergesWithoutDeadlineMisses
+                     PROPERTIES LABELS "rig;sanitizer_timing")
+# The 2-minute soak: RSS may grow < 2 MB over the last ~85 s, which ASan's quarantine and
+# TSan's history/shadow do by design; and 2.5 min becomes far more under TSan.
+set_tests_properties(soak.rig_2min PROPERTIES LABELS "rig;sanitizer_timing")
+# The CI fault campaign: each fault's zero-torque, recovery and ride-through windows are timed
+# against a fault-free reference run, and its wheel_bridge row runs inside the user-mode Linux
+# guest (vcan0), where the sanitized wheel_emulator aborts at start ("Shadow memory range
+# interleaves with an existing memory mapping").
+set_tests_properties(faults.campaign_ci PROPERTIES LABELS "rig;sanitizer_timing")
+
+# The RT-thread allocation counter replaces operator new and delete (with malloc and free) but
+# not the nothrow forms of new. Under ASan those stay ASan's, and Fast DDS allocates through
+# them (foonathan::memory::new_allocator_impl::allocate, operator new(size_t, nothrow_t const&)),
+# then frees through the replaced delete, i.e. free(): ASan reports alloc-dealloc-mismatch
+# (operator new vs free) in PDP::addReaderProxyData when the ControllerNode creates its first
+# reader. (Without ASan, libstdc++'s nothrow new calls the replaced new, so the default build is
+# consistent.) Remove once tests/rig/thread_allocation_counter.cpp also replaces
+# operator new(std::size_t, const std::nothrow_t&) and its [] / align_val_t forms.
+set_tests_properties(LoopAllocationTest.ControllerLoopAllocatesNothingWhileClosingTheLoop
+                     LoopAllocationTest.PlantAndControllerLoopsAllocateNothingTogether
+                     PROPERTIES LABELS "rig;no_asan")
+
+# RSS may grow < 1 MiB over 10^7 samples. Under TSan it grows ~1.2 MiB (its shadow and
+# metadata for the pages the loop touches); the assertions that matter (no allocation, the
+# counted memory unchanged, exact counts) pass. It runs in the default and ASan builds.
+set_tests_properties(MonitorStatsTest.MemoryConstantOverTenMillionSamples
+                     PROPERTIES LABELS "monitor;no_tsan")
