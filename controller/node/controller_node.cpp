@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <fstream>
 #include <stdexcept>
 #include <thread>
@@ -74,13 +75,14 @@ ControllerNode::~ControllerNode() {
 }
 
 void ControllerNode::Publish(const control::ControlOutput& out, const MeasuredAttitude& answered,
-                             bool safe) noexcept {
+                             std::uint64_t rate_seq, bool safe) noexcept {
   command_.stamp().seq(command_.stamp().seq() + 1);
   command_.stamp().mono_ns(rt::NowNs());
   command_.stamp().real_ns(rt::RealNowNs());
   command_.answers().seq(answered.seq);
   command_.answers().mono_ns(answered.source_mono_ns);
   command_.answers().real_ns(answered.source_real_ns);
+  command_.rate_seq(rate_seq);
   for (int i = 0; i < 3; ++i) {
     command_.wheel_torque_cmd_nm()[static_cast<std::size_t>(i)] = safe ? 0.0 : out.wheel_torque_cmd_nm(i);
     command_.sliding_variable()[static_cast<std::size_t>(i)] = safe ? 0.0 : out.sliding_variable(i);
@@ -91,7 +93,11 @@ void ControllerNode::Publish(const control::ControlOutput& out, const MeasuredAt
   if (safe) safe_commands_.fetch_add(1, std::memory_order_relaxed);
 }
 
-bool ControllerNode::Cycle(std::int64_t now_ns) noexcept {
+bool ControllerNode::Cycle(std::int64_t intended_ns) noexcept {
+  // Ages are judged when the cycle actually runs, not at its intended wake time: after a stall
+  // (the host's, or SIGSTOP) the two differ by the stall, and samples from before it would
+  // look fresh (the fault campaign's controller-sigstop).
+  const std::int64_t now_ns = std::max(intended_ns, rt::NowNs());
   const auto a = inputs_->attitude().Load();
   const auto r = inputs_->rate().Load();
   const auto w = inputs_->wheels().Load();
@@ -113,14 +119,14 @@ bool ControllerNode::Cycle(std::int64_t now_ns) noexcept {
       in_safe_mode_.store(false, std::memory_order_relaxed);
     }
     controlled_once_ = true;
-    Publish(law_->Update(InputOf(*a, *r, *w)), *a, false);
+    Publish(law_->Update(InputOf(*a, *r, *w)), *a, r->seq, false);
   } else {
     if (!safe_) {
       safe_ = true;
       safe_episodes_.fetch_add(1, std::memory_order_relaxed);
       in_safe_mode_.store(true, std::memory_order_relaxed);
     }
-    Publish({}, a.value_or(MeasuredAttitude{}), true);
+    Publish({}, a.value_or(MeasuredAttitude{}), 0, true);
   }
   return rt::StopRequested().load(std::memory_order_relaxed);
 }
@@ -129,7 +135,7 @@ void ControllerNode::LockstepStep(const MeasuredAttitude& a, const MeasuredRate&
                                   const MeasuredWheels& w) {
   const std::lock_guard<std::mutex> lock(lockstep_mutex_);
   if (a.seq == 1) law_->Reset();  // a (re)started plant begins at t = 0
-  Publish(law_->Update(InputOf(a, r, w)), a, false);
+  Publish(law_->Update(InputOf(a, r, w)), a, r.seq, false);
 }
 
 void ControllerNode::WaitForPlant() {

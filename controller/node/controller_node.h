@@ -60,10 +60,11 @@ class ControllerNode {
   void Run();
 
  private:
-  bool Cycle(std::int64_t now_ns) noexcept;  // one realtime period, on the RT thread
+  bool Cycle(std::int64_t intended_ns) noexcept;  // one realtime period, on the RT thread
   // One lockstep step, on the listener thread.
   void LockstepStep(const MeasuredAttitude& a, const MeasuredRate& r, const MeasuredWheels& w);
-  void Publish(const control::ControlOutput& out, const MeasuredAttitude& answered, bool safe) noexcept;
+  void Publish(const control::ControlOutput& out, const MeasuredAttitude& answered,
+               std::uint64_t rate_seq, bool safe) noexcept;
   void WaitForPlant();
   void Supervise();  // non-RT: drain timing, log at most once a second
   nlohmann::json Stats() const;

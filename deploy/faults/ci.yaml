@@ -8,7 +8,9 @@
 name: ci
 description: >
   The CI subset: the reference, a controller killed without and with --restart, plant_sim
-  killed (and its restart refused), NaN attitude for 200 ms, the monitor stopped for 2 s, and
+  killed (and its restart refused), NaN attitude for 200 ms, the monitor stopped for 2 s, the
+  controller stopped for 2 s and NaN rate for 200 ms (10 s runs: the two rig bugs the full
+  campaign found, fixed), and
   the wheel bridge killed and restarted inside user-mode Linux. Host rows: nominal case,
   PD-SMC with the power-rate law, 100 Hz, 30 s, fault at 4 s.
 domains: [180, 199]
@@ -92,6 +94,22 @@ faults:
     fault: {kind: sensor, sensor: nan, channel: attitude, duration_s: 0.2}
     expectation: "Rejected (NaN/Inf); the last valid sample is used up to 50 ms, then safe mode (zero torque) until valid samples return."
     expect: {zero_torque_s: [0, 0.2], recover_s: [0.2, 0.5], final_error_deg_max: 2.5}
+
+  - name: controller-sigstop
+    group: process
+    duration_s: 10
+    inject_at_s: 3
+    fault: {kind: signal, process: controller, action: stop, stop_s: 2}
+    expectation: "Zero torque within the deadline; control back right after SIGCONT, from samples taken after it (stale samples are not used)."
+    expect: {zero_torque_s: [0, 0.2], recover_s: [2.0, 2.5]}
+
+  - name: sensor-rate-nan
+    group: sensor
+    duration_s: 10
+    inject_at_s: 3
+    fault: {kind: sensor, sensor: nan, channel: body_rate, duration_s: 0.2}
+    expectation: "Rejected (NaN/Inf); the last valid rate is used up to 50 ms (not bad data: the command names the rate sample it used), then safe mode until valid samples return."
+    expect: {zero_torque_s: [0, 0.2], recover_s: [0.2, 0.5]}
 
   - name: wheel_bridge-restart
     group: process

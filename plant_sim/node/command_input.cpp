@@ -13,6 +13,7 @@ CommandInput::CommandInput(dds::Participant& participant, const std::string& rea
                 c.seq = s.stamp().seq();
                 c.answers_seq = s.answers().seq();
                 c.answers_mono_ns = s.answers().mono_ns();
+                c.rate_seq = s.rate_seq();
                 c.rx_mono_ns = rx_ns;
                 c.wheel_torque_cmd_nm = s.wheel_torque_cmd_nm();
                 c.sliding_variable = s.sliding_variable();

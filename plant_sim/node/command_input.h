@@ -22,6 +22,8 @@ struct ReceivedCommand {
   /// Stamp of the Attitude sample it answers.
   std::uint64_t answers_seq{0};
   std::int64_t answers_mono_ns{0};
+  /// seq of the rate sample the command was computed with (0: none).
+  std::uint64_t rate_seq{0};
   /// CLOCK_MONOTONIC here when it was accepted [ns].
   std::int64_t rx_mono_ns{0};
   std::array<double, 3> wheel_torque_cmd_nm{};

@@ -202,9 +202,9 @@ bool PlantNode::Step(std::int64_t now_ns) noexcept {
       last_cmd_seq_ = cmd->seq;
       commands_used_.fetch_add(1, std::memory_order_relaxed);
       if (cmd->answers_seq != 0) round_trip_ring_->TryPush(cmd->rx_mono_ns - cmd->answers_mono_ns);
-      // A command with torque that answers a sample a sensor fault made invalid: torque
-      // commanded from bad data (the fault campaign's column that must stay 0).
-      if (!cmd->safe_mode && sensors_->Invalid(cmd->answers_seq) &&
+      // A command with torque computed from an attitude or rate sample a sensor fault made
+      // invalid: torque commanded from bad data (the fault campaign's column that must stay 0).
+      if (!cmd->safe_mode && sensors_->Invalid(cmd->answers_seq, cmd->rate_seq) &&
           ToVector(cmd->wheel_torque_cmd_nm).squaredNorm() > 0.0) {
         torque_from_bad_data_.fetch_add(1, std::memory_order_relaxed);
       }

@@ -36,7 +36,8 @@ std::int64_t SensorOutput::Publish(std::uint64_t seq, double t_s, const plant::P
     stamp->real_ns(real_ns);
   }
   const plant::SensorSample measured = faults_.Apply(t_s, state.q_IB(), state.w_IB_B());
-  if (measured.invalid) invalid_seq_[seq % kInvalidWindow] = seq;
+  if (measured.attitude_invalid) invalid_attitude_seq_[seq % kInvalidWindow] = seq;
+  if (measured.rate_invalid) invalid_rate_seq_[seq % kInvalidWindow] = seq;
   if (set_writer_) {
     set_.sim_time_s(t_s);
     for (std::size_t i = 0; i < 4; ++i) set_.q_IB()[i] = measured.q_IB(static_cast<Eigen::Index>(i));
@@ -74,8 +75,9 @@ std::int64_t SensorOutput::Publish(std::uint64_t seq, double t_s, const plant::P
   return mono_ns;
 }
 
-bool SensorOutput::Invalid(std::uint64_t seq) const noexcept {
-  return seq != 0 && invalid_seq_[seq % kInvalidWindow] == seq;
+bool SensorOutput::Invalid(std::uint64_t attitude_seq, std::uint64_t rate_seq) const noexcept {
+  return (attitude_seq != 0 && invalid_attitude_seq_[attitude_seq % kInvalidWindow] == attitude_seq) ||
+         (rate_seq != 0 && invalid_rate_seq_[rate_seq % kInvalidWindow] == rate_seq);
 }
 
 bool SensorOutput::ControllerMatched() const {

@@ -46,9 +46,10 @@ class SensorOutput {
   /// readers. An observer of the bus wheels reads the bridge's telemetry instead of ours.
   bool ReadersMatched(int count, bool with_wheels) const;
   std::uint64_t deadline_misses() const;
-  /// Whether the sample `seq` was made invalid (NaN) by a fault: a command answering it was
-  /// computed from bad data. Only the newest kInvalidWindow seqs are remembered.
-  bool Invalid(std::uint64_t seq) const noexcept;
+  /// Whether the attitude sample `attitude_seq` or the rate sample `rate_seq` was made invalid
+  /// (NaN) by a fault: a command computed from them used bad data (0: not used). Only the
+  /// newest kInvalidWindow seqs of each channel are remembered.
+  bool Invalid(std::uint64_t attitude_seq, std::uint64_t rate_seq) const noexcept;
   const plant::SensorFaultInjector& faults() const { return faults_; }
 
  private:
@@ -63,7 +64,9 @@ class SensorOutput {
   adcs::msg::WheelTelemetry wheels_;
   plant::SensorFaultInjector faults_;
   static constexpr std::size_t kInvalidWindow = 1024;
-  std::array<std::uint64_t, kInvalidWindow> invalid_seq_{};  // seq % window → seq, if invalid
+  // seq % window → seq, if that sample's channel was invalid
+  std::array<std::uint64_t, kInvalidWindow> invalid_attitude_seq_{};
+  std::array<std::uint64_t, kInvalidWindow> invalid_rate_seq_{};
 };
 
 }  // namespace adcs::plant_node

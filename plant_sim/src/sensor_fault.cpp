@@ -18,7 +18,7 @@ QuatXyzw RotateInBody(const QuatXyzw& q_IB, const Eigen::Vector3d& phi_B) {
 
 SensorSample SensorFaultInjector::Apply(double t_s, const QuatXyzw& q_IB,
                                         const Eigen::Vector3d& w_IB_B) noexcept {
-  SensorSample out{q_IB, w_IB_B, true, true, false, false};
+  SensorSample out{q_IB, w_IB_B, true, true, false, false, false};
   constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
   for (std::size_t i = 0; i < faults_.size(); ++i) {
     const SensorFault& f = faults_[i];
@@ -26,8 +26,13 @@ SensorSample SensorFaultInjector::Apply(double t_s, const QuatXyzw& q_IB,
     const bool attitude = f.channel == SensorChannel::kAttitude;
     switch (f.kind) {
       case SensorFaultKind::kNan:
-        if (attitude) out.q_IB.setConstant(kNan); else out.w_IB_B.setConstant(kNan);
-        out.invalid = true;
+        if (attitude) {
+          out.q_IB.setConstant(kNan);
+          out.attitude_invalid = true;
+        } else {
+          out.w_IB_B.setConstant(kNan);
+          out.rate_invalid = true;
+        }
         break;
       case SensorFaultKind::kFrozen:
         if (!have_last_) continue;
@@ -47,7 +52,7 @@ SensorSample SensorFaultInjector::Apply(double t_s, const QuatXyzw& q_IB,
     out.corrupted = true;
   }
   if (out.corrupted) ++corrupted_;
-  if (out.invalid) ++invalid_;
+  if (out.invalid()) ++invalid_;
   // What a frozen sensor repeats: the last value it sent before its window.
   if (out.attitude_published && !out.corrupted) last_q_IB_ = out.q_IB;
   if (out.rate_published && !out.corrupted) last_w_IB_B_ = out.w_IB_B;

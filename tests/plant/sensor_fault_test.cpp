@@ -38,7 +38,7 @@ TEST(SensorFaultTest, OutsideTheWindowTheTrueSampleGoesOut) {
     EXPECT_EQ(s.q_IB, kQ);
     EXPECT_EQ(s.w_IB_B, kW);
     EXPECT_TRUE(s.attitude_published && s.rate_published);
-    EXPECT_FALSE(s.corrupted || s.invalid);
+    EXPECT_FALSE(s.corrupted || s.invalid());
   }
   EXPECT_EQ(inj.corrupted_samples(), 0U);
 }
@@ -48,7 +48,9 @@ TEST(SensorFaultTest, NanMakesTheChannelInvalidAndOnlyThatChannel) {
   const SensorSample s = inj.Apply(1.1, kQ, kW);
   EXPECT_TRUE(s.w_IB_B.array().isNaN().all());
   EXPECT_EQ(s.q_IB, kQ);
-  EXPECT_TRUE(s.invalid && s.corrupted);
+  EXPECT_TRUE(s.invalid() && s.corrupted);
+  EXPECT_TRUE(s.rate_invalid);
+  EXPECT_FALSE(s.attitude_invalid);  // the attitude of this instant is still usable
   EXPECT_EQ(inj.invalid_samples(), 1U);
 }
 
@@ -60,7 +62,7 @@ TEST(SensorFaultTest, FrozenRepeatsTheLastValueBeforeTheWindow) {
   EXPECT_EQ(s.q_IB, before);
   EXPECT_EQ(s.w_IB_B, kW);
   EXPECT_TRUE(s.corrupted);
-  EXPECT_FALSE(s.invalid);  // valid-looking: the controller can only ride through it
+  EXPECT_FALSE(s.invalid());  // valid-looking: the controller can only ride through it
 }
 
 TEST(SensorFaultTest, SpikeHitsTheFirstSampleOfTheWindowOnlyBiasEverySample) {

@@ -37,8 +37,10 @@ struct SensorSample {
   Eigen::Vector3d w_IB_B{Eigen::Vector3d::Zero()};
   bool attitude_published{true};
   bool rate_published{true};
-  bool corrupted{false};  ///< some fault changed or withheld this sample
-  bool invalid{false};    ///< it carries a value no controller may use (NaN)
+  bool corrupted{false};          ///< some fault changed or withheld this sample
+  bool attitude_invalid{false};   ///< its attitude is a value no controller may use (NaN)
+  bool rate_invalid{false};       ///< its rate is, likewise
+  bool invalid() const { return attitude_invalid || rate_invalid; }
 };
 
 /// Applies the faults to the true sample at instant t_s [s], in order. Keeps the last values
