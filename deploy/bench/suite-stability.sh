@@ -4,8 +4,9 @@
 #   1. FRESH times: git clone of HEAD into a new folder, then deploy/test.sh (the README's test
 #      command, exactly what CI runs), each from its own clone;
 #   2. STRESSED times: the default ctest in an existing build, with `stress-ng --cpu 1` beside.
-# Prints one Markdown row per run (pass/fail, tests passed/total, minutes) and the failing
-# tests, into --out (a results file that names the commit).
+# Prints one Markdown row per run (pass/fail, tests passed/total, minutes, the time of each step
+# deploy/test.sh printed) and the failing tests, into --out (a results file that names the
+# commit). A failed run's log is kept next to --out.
 #
 #   deploy/bench/suite-stability.sh [--fresh N] [--stressed M] [--out FILE]   [defaults: 5, 3]
 set -u -o pipefail
@@ -30,7 +31,10 @@ summarize() {  # log kind index rc seconds
   local log="$1" kind="$2" i="$3" rc="$4" s="$5" line failed
   line="$(grep -E 'tests passed, [0-9]+ tests failed out of' "$log" | tr '\n' ';' | sed 's/;$//')"
   failed="$(grep -E '^\s+[0-9]+ - .*\((Failed|Timeout|Subprocess)' "$log" | sed 's/^ *//' | tr '\n' ';')"
-  rows+=("| $kind | $i | $([[ $rc -eq 0 ]] && echo pass || echo "FAIL ($rc)") | ${line:-none} | $(awk "BEGIN{printf \"%.1f\", $s/60}") | ${failed:-} |")
+  # deploy/test.sh's "== time: build default 796 s" lines, as "build default 13.3"
+  steps="$(sed -n 's/^== time: \(.*\) \([0-9]*\) s$/\1 \2/p' "$log" |
+           awk '{t=$NF; $NF=""; printf "%s%s%.1f", (NR>1?"; ":""), $0, t/60}')"
+  rows+=("| $kind | $i | $([[ $rc -eq 0 ]] && echo pass || echo "FAIL ($rc)") | ${line:-none} | $(awk "BEGIN{printf \"%.1f\", $s/60}") | ${steps:-—} | ${failed:-} |")
   echo "suite-stability: $kind $i: rc $rc, ${line:-no ctest summary}, $((s / 60)) min" >&2
 }
 for ((i = 1; i <= fresh; i++)); do
@@ -40,7 +44,7 @@ for ((i = 1; i <= fresh; i++)); do
   (cd "$clone" && bash .ci/run </dev/null) >"$work/fresh-$i.log" 2>&1
   rc=$?
   summarize "$work/fresh-$i.log" "fresh clone, deploy/test.sh" "$i" "$rc" $((SECONDS - start))
-  [[ $rc -ne 0 ]] && cp "$work/fresh-$i.log" "$REPO/deploy/bench/suite-stability-fail-$commit-$i.log"
+  [[ $rc -ne 0 ]] && cp "$work/fresh-$i.log" "$(dirname "${out:-$REPO/deploy/bench/x}")/suite-stability-fail-$commit-fresh-$i.log"
   rm -rf "$clone"
 done
 if ((stressed > 0)); then
@@ -52,6 +56,7 @@ if ((stressed > 0)); then
     (cd "$REPO" && ctest --preset default -j2) >"$work/stressed-$i.log" 2>&1
     rc=$?
     summarize "$work/stressed-$i.log" "default ctest + stress-ng --cpu 1" "$i" "$rc" $((SECONDS - start))
+    [[ $rc -ne 0 ]] && cp "$work/stressed-$i.log" "$(dirname "${out:-$REPO/deploy/bench/x}")/suite-stability-fail-$commit-stressed-$i.log"
   done
   kill "$stress_pid" 2>/dev/null; stress_pid=""
 fi
@@ -60,8 +65,8 @@ table() {
   echo
   echo "Host: $(uname -sr), $(nproc) CPUs, $(free -g | awk '/Mem:/{print $2}') GiB."
   echo
-  echo "| run | # | result | ctest summary | minutes | failed tests |"
-  echo "|---|---|---|---|---|---|"
+  echo "| run | # | result | ctest summary | minutes | steps [min] | failed tests |"
+  echo "|---|---|---|---|---|---|---|"
   printf '%s\n' "${rows[@]}"
 }
 if [[ -n "$out" ]]; then table >"$out"; cat "$out"; else table; fi
