@@ -1,5 +1,5 @@
 # Default wheel profile: a torque-commanded wheel with the paper's parameters (Table 1).
-# The bridge sends TorqueCommand frames (ids 0x100..0x102); see wheel_bridge/README-section.md.
+# The bridge sends TorqueCommand frames (ids 0x100..0x102); see README.md, "The CAN protocol".
 wheel_profile:
   name: paper-torque
   mode: torque                    # torque | speed
