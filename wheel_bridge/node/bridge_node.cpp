@@ -50,8 +50,7 @@ BridgeNode::BridgeNode(const BridgeOptions& options)
   }
   socket_ = std::make_unique<CanSocket>(SocketOptions(options.interface));
   core_ = std::make_unique<BridgeCore>(config, profile_, rt::NowNs());
-  participant_ = std::make_unique<dds::Participant>(dds::ParticipantOptions{
-      options.rig.participant.domain_id, options.rig.participant.profile, "wheel_bridge"});
+  participant_ = std::make_unique<dds::Participant>(dds::EffectiveParticipant(options.rig, "wheel_bridge"));
   commands_ = std::make_unique<CommandInput>(
       *participant_, Lockstep(options) ? "lockstep_reader" : "rt_command_reader",
       options.rig.satellite_id, command_wakeup_);
