@@ -3,7 +3,8 @@
 #   1. the default build (RelWithDebInfo) and all of its tests: unit, rig, vcan, monitor;
 #   2. the ASan + UBSan build (Debug -O1) and its tests: unit, rig and monitor, the rig
 #      processes included (every process a test starts gets the preset's ASAN_OPTIONS);
-#   3. the ThreadSanitizer build (Debug -O1) and its tests: unit, rig and monitor.
+#   3. the ThreadSanitizer build (Debug -O1) of what its tests run, and those tests: the
+#      threaded unit tests (ring, seqlock slot, LoopWakeup), rig and monitor.
 # Left out of 2 and 3 (CMakePresets.json, deploy/sanitizers/test_labels.cmake): the tests
 # labelled sanitizer_timing (wall-time and RSS bounds the instrumentation itself breaks), and
 # vcan where vcan0 needs the user-mode Linux guest: a sanitized process cannot start there (the

@@ -17,6 +17,8 @@ adcs_add_gtest(adcs_rig_tests LABEL rig TIMEOUT 240
 add_dependencies(adcs_rig_tests plant_sim controller)
 
 # The pure pieces of common/dds and common/rt (no processes): label unit.
+# The lock-free ring, the seqlock slot and LoopWakeup: the only unit tests the tsan preset
+# builds, so the only ones of its unit label (CMakePresets.json).
 adcs_add_gtest(adcs_rig_unit_tests LABEL unit
   SOURCES sample_check_test.cpp lockfree_test.cpp loop_wakeup_test.cpp cyclic_loop_phase_test.cpp
   LIBS adcs_dds adcs_rt)

@@ -46,7 +46,15 @@ BadPhaseResult RunBadPhase(std::uint32_t domain, const std::string& name,
                           dir + "/controller.log");
   FakePlant plant(domain);
   EXPECT_TRUE(plant.WaitForController(milliseconds(20000))) << controller.Log();
+  // Valid data until the controller commands torque: at least 1 s, at most 20 s (its readers
+  // match one topic after another; under a sanitizer or a loaded machine that can take seconds).
   std::uint64_t seq = plant.Stream(1, milliseconds(1000), {});
+  const auto controlling = [&plant] {
+    const auto seen = plant.Commands();
+    return std::any_of(seen.begin(), seen.end(),
+                       [](const SeenCommand& c) { return !IsZero(c) && !c.safe_mode; });
+  };
+  for (int i = 0; i < 95 && !controlling(); ++i) seq = plant.Stream(seq, milliseconds(200), {});
   const auto good = plant.Commands();
   EXPECT_TRUE(std::any_of(good.begin(), good.end(),
                           [](const SeenCommand& c) { return !IsZero(c) && !c.safe_mode; }))

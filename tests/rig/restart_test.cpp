@@ -70,15 +70,25 @@ int ResumedEpisodes(const std::string& log) {
 }
 
 TEST(RestartTest, KilledControllerMeansZeroTorqueAndARestartedOneResumes) {
-  // GIVEN plant_sim and controller in realtime for 10 s
+  // GIVEN plant_sim and controller in realtime for 15 s, the controller in control
   const std::string dir = FreshDir("restart");
   ChildProcess plant({BinPath("plant_sim"), "--domain", "112", "--priority", "0", "--scenario",
-                      SourcePath("deploy/scenarios/nominal.yaml"), "--duration", "10",
+                      SourcePath("deploy/scenarios/nominal.yaml"), "--duration", "15",
                       "--csv-every", "0.01", "--out", dir, "--discovery-timeout", "20"},
                      dir + "/plant.log");
   auto first = std::make_unique<ChildProcess>(ControllerArgs(112, dir + "/c1.json"), dir + "/c1.log");
-  // WHEN the controller is killed after 3 s and a new one starts 2 s later
-  std::this_thread::sleep_for(seconds(3));
+  FakePlant observer(112);  // only its command reader is used; it never publishes
+  // Waited for, not assumed after a fixed time: start-up and discovery take seconds under a
+  // sanitizer or on a loaded machine (at most 20 s here).
+  const auto controlling = [&observer] {
+    const auto seen = observer.Commands();
+    return std::any_of(seen.begin(), seen.end(),
+                       [](const SeenCommand& c) { return !IsZero(c) && !c.safe_mode; });
+  };
+  for (int i = 0; i < 200 && !controlling(); ++i) std::this_thread::sleep_for(milliseconds(100));
+  ASSERT_TRUE(controlling()) << first->Log() << plant.Log();
+  // WHEN the controller is killed after 1 s of control and a new one starts 2 s later
+  std::this_thread::sleep_for(seconds(1));
   first->Signal(SIGKILL);
   first->Wait(seconds(5));
   std::this_thread::sleep_for(seconds(2));
