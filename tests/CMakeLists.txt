@@ -9,9 +9,20 @@ function(adcs_add_gtest name)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
   endif()
-  set(labels ${ARG_LABEL} ${ARG_LABELS})
-  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" TIMEOUT ${ARG_TIMEOUT}
+  gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} TIMEOUT ${ARG_TIMEOUT}
                        DISCOVERY_TIMEOUT 60)
+  # Extra labels cannot go through gtest_discover_tests' PROPERTIES (its generated script splits
+  # a list value: LABELS "unit;slow" became LABELS unit and a property named slow). A ctest
+  # include file read after the discovered tests sets them on ${name}_TESTS, the list of names
+  # that discovery defines.
+  if(ARG_LABELS)
+    set(labels ${ARG_LABEL} ${ARG_LABELS})
+    set(script ${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake)
+    file(WRITE ${script} "if(DEFINED ${name}_TESTS)\n"
+                         "  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${labels}\")\n"
+                         "endif()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${script})
+  endif()
 endfunction()
 
 add_subdirectory(support)
