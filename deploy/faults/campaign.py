@@ -1097,6 +1097,25 @@ def expectation_text(e):
     return e.get("expectation", "").strip().replace("\n", " ")
 
 
+def group_summary(rows):
+    """Markdown table: per group of faults, how many met their bounds, the torque commanded
+    from bad data over the group (the column that must be 0), and the failed faults."""
+    out = ["| Group | Faults | Met their bounds | Torque commanded from bad data | Failed |",
+           "|---|---:|---:|---:|---|"]
+    groups = []
+    for r in rows:
+        if r["group"] not in groups:
+            groups.append(r["group"])
+    for g in groups + ["all"]:
+        rs = [r for r in rows if g == "all" or r["group"] == g]
+        bad = [r["torque_from_bad_data"] for r in rs if r["torque_from_bad_data"] is not None]
+        failed = ", ".join(f"`{r['name']}`" for r in rs if not r["passed"]) or "–"
+        label = f"**{g}**" if g == "all" else g
+        out.append(f"| {label} | {len(rs)} | {sum(1 for r in rs if r['passed'])} | "
+                   f"{sum(bad)} (judged in {len(bad)}) | {failed} |")
+    return "\n".join(out) + "\n"
+
+
 def markdown(campaign_name, description, meta, rows):
     passed = sum(1 for r in rows if r["passed"])
     out = [f"# Fault campaign `{campaign_name}` — {meta['date']}, commit `{meta['commit']}`{' (dirty tree)' if meta['dirty'] else ''}",
@@ -1113,6 +1132,7 @@ def markdown(campaign_name, description, meta, rows):
            "where timing is not meaningful: their times are shown, and checked only where the "
            "outcome does not depend on the guest's speed (deploy/faults/README.md).",
            "",
+           group_summary(rows),
            "| Fault | Where | Expectation | Injected at [s] | Time to zero torque [s] (bound) "
            "| Time to recover [s] (bound) | Final attitude error [deg] (bound) "
            "| Torque commanded from bad data | Other checks | Result |",
@@ -1326,6 +1346,8 @@ def main(argv=None):
                     help="continue an interrupted campaign in DIR: faults with a complete folder are evaluated, not run again")
     ap.add_argument("--report-only", metavar="DIR",
                     help="evaluate an existing campaign folder again (after editing the bounds) and rewrite its reports")
+    ap.add_argument("--summary", metavar="DIR",
+                    help="print the per-group summary table of an existing campaign folder (its campaign.json)")
     ap.add_argument("--guest-entry", help=argparse.SUPPRESS)
     ap.add_argument("--clock-probe", nargs=2, help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
@@ -1340,6 +1362,16 @@ def main(argv=None):
             run_entry(e, d, args.build_dir or None)
         except EntryError as err:
             (d / "injection.json").write_text(json.dumps({"entry": e["name"], "error": str(err), "hil_rc": None}) + "\n")
+        return 0
+    if args.summary:
+        data = load_json(Path(args.summary) / "campaign.json")
+        if not data:
+            print(f"campaign: no campaign.json in {args.summary}", file=sys.stderr)
+            return 1
+        meta = data["meta"]
+        print(f"Fault campaign `{Path(meta['file']).stem}`, {meta['date']}, commit `{meta['commit']}`"
+              f"{' (dirty tree)' if meta['dirty'] else ''}:\n")
+        print(group_summary(data["rows"]), end="")
         return 0
     if not args.file:
         ap.error("the campaign file is missing")
