@@ -1,5 +1,5 @@
-# The CI subset of the fault campaign (ctest -R faults.campaign_ci; 3.3-3.7 min measured on the
-# 2-core VM): deploy/hil campaign deploy/faults/ci.yaml. The same faults and bounds as
+# The CI subset of the fault campaign (ctest -R faults.campaign_ci; 3.4 min in a fresh-clone
+# run on the 2-core VM): deploy/hil campaign deploy/faults/ci.yaml. The same faults and bounds as
 # deploy/faults/standard.yaml (see there and deploy/faults/README.md for the keys), on shorter
 # runs: 30 s with the fault at 4 s (the satellite is still 110° from the reference then, so an
 # outage costs control authority), and 8 s for the faults after which nothing converges.

@@ -1,6 +1,6 @@
 # The CI fault campaign (issue #11 §3; deploy/faults/README.md): deploy/hil campaign
-# deploy/faults/ci.yaml, a subset of the full campaign (deploy/faults/standard.yaml; 8 rows
-# took 3.3-3.7 min on the 2-core VM, the two 10 s rows add about 25 s): the reference run, a
+# deploy/faults/ci.yaml, a subset of the full campaign (deploy/faults/standard.yaml; its 10 rows
+# took 3.4 min in a fresh-clone run of deploy/test.sh on the 2-core VM): the reference run, a
 # controller killed without and with --restart, plant_sim killed and its restart refused, NaN
 # attitude, the monitor stopped for 2 s, the controller stopped for 2 s, NaN rate, and the wheel
 # bridge killed and restarted inside user-mode Linux. It passes when every fault met its bounds (campaign.md and campaign.xml,
