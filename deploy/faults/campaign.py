@@ -341,6 +341,16 @@ def stop_process(p, sig=signal.SIGINT, timeout_s=30):
         p.wait()
 
 
+def stop_group(proc):
+    """Stops deploy/hil and everything it started: SIGTERM to its process group, SIGKILL after 15 s."""
+    os.killpg(proc.pid, signal.SIGTERM)
+    try:
+        proc.wait(timeout=15)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+
+
 def run_entry(e, d, build_dir):
     """Runs the rig for entry e in folder d and injects its fault; writes d/injection.json."""
     fault = e["fault"]
@@ -436,23 +446,13 @@ def run_entry(e, d, build_dir):
             proc.wait(timeout=max(10.0, budget_s - (mono() - t_start)))
         except subprocess.TimeoutExpired:
             info["error"] = "deploy/hil did not end within %.0f s; stopped" % budget_s
-            os.killpg(proc.pid, signal.SIGTERM)
-            try:
-                proc.wait(timeout=15)
-            except subprocess.TimeoutExpired:
-                os.killpg(proc.pid, signal.SIGKILL)
-                proc.wait()
+            stop_group(proc)
         info["hil_end_mono"] = mono()
         info["hil_rc"] = proc.returncode
     except BaseException as err:  # the rig is stopped whatever went wrong, Ctrl-C included
         info["error"] = str(err) if isinstance(err, EntryError) else f"{type(err).__name__}: {err}"
         if proc.poll() is None:
-            os.killpg(proc.pid, signal.SIGTERM)
-            try:
-                proc.wait(timeout=15)
-            except subprocess.TimeoutExpired:
-                os.killpg(proc.pid, signal.SIGKILL)
-                proc.wait()
+            stop_group(proc)
         info["hil_rc"] = proc.returncode
         if not isinstance(err, Exception):
             raise
