@@ -314,8 +314,6 @@ bool PlantNode::RunRealtime() {
 }
 
 void PlantNode::Finish(bool completed, double wall_s) {
-  std::vector<std::int64_t> rtt = round_trips_ns_;
-  const rt::Percentiles p = rt::Summarize(rtt);
   nlohmann::json stats;
   stats["process"] = "plant_sim";
   stats["completed"] = completed;
@@ -345,18 +343,24 @@ void PlantNode::Finish(bool completed, double wall_s) {
                                 {"deadline_misses", wheels_->deadline_misses()},
                                 {"rejected_samples", wheels_->faults().total()}};
   }
+  const std::uint64_t ring_dropped = loop_ ? loop_->records().dropped() : 0;
+  // Leave the controller's topics before the slow work (percentiles over every cycle of the
+  // run: 3.6 million in 1 h at 1 kHz, about a second; the output files), so the controller
+  // sees its plant's writers go away at once instead of a silent, still-matched plant whose
+  // deadline it would count as missed.
+  loop_.reset();
+  commands_.reset();
+  wheels_.reset();
+  sensors_.reset();
+
+  std::vector<std::int64_t> rtt = round_trips_ns_;
+  const rt::Percentiles p = rt::Summarize(rtt);
   stats["loop_round_trip_ns"] = {{"p50", p.p50_ns}, {"p99", p.p99_ns}, {"p999", p.p999_ns},
                                  {"max", p.max_ns}, {"count", p.count}};
   stats["sched"] = rt_report_.Describe();
   stats["memory_locked"] = rt_report_.memory_locked;
-  if (timing_ && loop_) stats["timing"] = timing_->RunJson(loop_->records().dropped());
-  // Leave the DDS domain before the (slow) output writing, so the controller sees the plant
-  // go away at once instead of a silent, still-matched plant.
-  loop_.reset();
+  if (timing_) stats["timing"] = timing_->RunJson(ring_dropped);
   timing_.reset();
-  commands_.reset();
-  wheels_.reset();
-  sensors_.reset();
   participant_.reset();
 
   const plant::Metrics metrics = metrics_->Finish(plant_->state(), wall_s);
