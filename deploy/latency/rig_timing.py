@@ -100,9 +100,12 @@ def main():
     values = metrics.get("values", {})
     if values:
         lines += ["## Metrics (metrics.json)", "", "| metric | value |", "|---|---:|"]
+        not_happened = metrics.get("not_happened", {})
         for k, v in values.items():
             if isinstance(v, (int, float)):
                 lines.append(f"| {k} | {v:.6g} |")
+            elif v is None:
+                lines.append(f"| {k} | did not happen: {not_happened.get(k, '?')} |")
         lines.append("")
     lines += ["## Trajectory", "", "![rates](trajectory_rates.png)", "", "![torque](trajectory_torque.png)", ""]
 

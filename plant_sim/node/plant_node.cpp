@@ -226,7 +226,10 @@ bool PlantNode::Step(std::int64_t now_ns) noexcept {
     flags_.saturated[static_cast<std::size_t>(i)] =
         std::abs(held_cmd_nm_(i)) > scenario_.plant.wheel_torque_limit_nm;
   }
-  trajectory_ring_->TryPush(plant::SampleBeforeStep(*plant_, held_cmd_nm_, held_s_));
+  plant::TrajectorySample sample = plant::SampleBeforeStep(*plant_, held_cmd_nm_, held_s_);
+  // S is the law's only from a fresh command that is not the controller's safe mode (S = 0).
+  sample.commanded = fresh && !cmd->safe_mode;
+  trajectory_ring_->TryPush(sample);
   if (wheels_) {
     AdvanceWithBusWheels(now_ns);
   } else {

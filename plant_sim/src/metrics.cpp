@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <utility>
 
 #include "adcs/plant/rigid_body_plant.h"
 #include "adcs/plant/wheel_model.h"
@@ -16,12 +18,29 @@ constexpr double kChatterEnd_s = 60.0;
 constexpr double kChatterMinTorque_nm = 1e-3;
 constexpr double kPi = 3.14159265358979323846;
 
-// Last time (start of the sample) the envelope exceeded `band`, +dt: the settling instant.
+// Last time (start of the sample) the envelope exceeded `band`, +dt: the settling instant;
+// -1 when the last sample still exceeds it (the run ended unsettled).
 double LastExceedance(const std::vector<float>& envelope, long count, double band, double dt) {
   for (long i = count - 1; i >= 0; --i) {
-    if (envelope[static_cast<std::size_t>(i)] > band) return static_cast<double>(i + 1) * dt;
+    if (envelope[static_cast<std::size_t>(i)] > band) {
+      return i == count - 1 ? -1.0 : static_cast<double>(i + 1) * dt;
+    }
   }
   return 0.0;
+}
+
+std::string Axes(const Eigen::Array3i& flagged) {
+  std::string s;
+  for (int i = 0; i < 3; ++i) {
+    if (!flagged(i)) continue;
+    if (!s.empty()) s += ", ";
+    s += "xyz"[i];
+  }
+  return s;
+}
+
+nlohmann::json Value(const EventTime& e) {
+  return e.happened() ? nlohmann::json(*e.t_s) : nlohmann::json(nullptr);
 }
 
 }  // namespace
@@ -57,10 +76,8 @@ MetricsAccumulator::MetricsAccumulator(const Scenario& scenario, CostWeights wei
 void MetricsAccumulator::Add(const TrajectorySample& s) {
   const Eigen::Vector3d& q_e = s.error.q_e;
   const Eigen::Vector3d& w_e = s.error.w_e_radps;
-  if (count_ == 0) {
-    s0_abs_ = s.sliding_variable.cwiseAbs();
-    max_abs_q_e0_ = q_e.cwiseAbs().maxCoeff();
-  }
+  if (count_ == 0) max_abs_q_e0_ = q_e.cwiseAbs().maxCoeff();
+  if (s.commanded && commanded_count_ == 0) s0_abs_ = s.sliding_variable.cwiseAbs();
   if (static_cast<std::size_t>(count_) < max_abs_q_e_.size()) {
     max_abs_q_e_[static_cast<std::size_t>(count_)] = static_cast<float>(q_e.cwiseAbs().maxCoeff());
     max_abs_w_e_[static_cast<std::size_t>(count_)] = static_cast<float>(w_e.cwiseAbs().maxCoeff());
@@ -74,8 +91,10 @@ void MetricsAccumulator::Add(const TrajectorySample& s) {
 
   for (int i = 0; i < 3; ++i) {
     const double abs_s = std::abs(s.sliding_variable(i));
-    if (first_reach_s_(i) < 0.0 && abs_s < kReachingTol) first_reach_s_(i) = s.t_s;
-    if (abs_s > kReachingBandFraction * s0_abs_(i)) last_band_exit_s_(i) = s.t_s + dt_s_;
+    if (s.commanded) {
+      if (first_reach_s_(i) < 0.0 && abs_s < kReachingTol) first_reach_s_(i) = s.t_s;
+      if (abs_s > kReachingBandFraction * s0_abs_(i)) last_band_exit_s_(i) = s.t_s + dt_s_;
+    }
     // Chattering: sign changes between consecutive significant commands inside the window.
     if (s.t_s >= kChatterStart_s && s.t_s < kChatterEnd_s && std::abs(T(i)) > kChatterMinTorque_nm) {
       const double sign = T(i) > 0.0 ? 1.0 : -1.0;
@@ -86,7 +105,11 @@ void MetricsAccumulator::Add(const TrajectorySample& s) {
         max_wheel_speed_,
         std::abs(WheelSpeed(s.state.h_w_B()(i), scenario_.plant.wheel_rotor_inertia_kgm2)));
   }
-  last_abs_s_ = s.sliding_variable.cwiseAbs();
+  if (s.commanded) {
+    last_abs_s_ = s.sliding_variable.cwiseAbs();
+    last_commanded_t_s_ = s.t_s;
+    ++commanded_count_;
+  }
   const Eigen::Vector3d H_I =
       RigidBodyPlant::InertialMomentum(s.state, scenario_.plant.J0_B);  // J0: see Finish
   max_momentum_drift_ = std::max(max_momentum_drift_, (H_I - momentum0_I_).norm());
@@ -101,13 +124,35 @@ Metrics MetricsAccumulator::Finish(const PlantState& final_state, double wall_ti
   const double w_peak =
       n > 0 ? *std::max_element(max_abs_w_e_.begin(), max_abs_w_e_.begin() + n) : 0.0;
   const auto settle = [&](double p) {
-    return std::max(LastExceedance(max_abs_q_e_, n, p * max_abs_q_e0_, dt_s_),
-                    LastExceedance(max_abs_w_e_, n, p * w_peak, dt_s_));
+    const double q = LastExceedance(max_abs_q_e_, n, p * max_abs_q_e0_, dt_s_);
+    const double w = LastExceedance(max_abs_w_e_, n, p * w_peak, dt_s_);
+    if (q < 0.0 || w < 0.0) {
+      return EventTime::Not(std::string(q < 0.0 ? "|q_e|" : "|w_e|") + " was still outside the " +
+                            std::to_string(static_cast<int>(std::lround(p * 100.0))) +
+                            " % band at the end of the run (t = " + std::to_string(m.simulated_s) +
+                            " s)");
+    }
+    return EventTime::At(std::max(q, w));
   };
   m.settling_time_2pct_s = settle(0.02);
   m.settling_time_5pct_s = settle(0.05);
-  m.reaching_time_s = (first_reach_s_.array() < 0.0).any() ? -1.0 : first_reach_s_.maxCoeff();
-  m.reaching_time_band_s = last_band_exit_s_.maxCoeff();
+  const std::string no_command = "no controller command in the run";
+  if (commanded_count_ == 0) {
+    m.reaching_time_s = EventTime::Not(no_command);
+    m.reaching_time_band_s = EventTime::Not(no_command);
+  } else {
+    const Eigen::Array3i never = (first_reach_s_.array() < 0.0).cast<int>();
+    m.reaching_time_s =
+        never.any() ? EventTime::Not("|S| never fell below 1e-3 on axis " + Axes(never))
+                    : EventTime::At(first_reach_s_.maxCoeff());
+    // Still outside the band at the last commanded step: it never entered it for good.
+    const Eigen::Array3i outside =
+        (last_band_exit_s_.array() > last_commanded_t_s_).cast<int>();
+    m.reaching_time_band_s =
+        outside.any() ? EventTime::Not("|S| was still above 1 % of |S(0)| at the last command "
+                                       "on axis " + Axes(outside))
+                      : EventTime::At(last_band_exit_s_.maxCoeff());
+  }
   m.itae_rate = itae_rate_;
   m.effort = effort_;
   m.ise_rate = ise_rate_;
@@ -130,10 +175,10 @@ Metrics MetricsAccumulator::Finish(const PlantState& final_state, double wall_ti
 
 nlohmann::json ToJson(const Metrics& m) {
   nlohmann::json values = {
-      {"settling_time_2pct_s", m.settling_time_2pct_s},
-      {"settling_time_5pct_s", m.settling_time_5pct_s},
-      {"reaching_time_s", m.reaching_time_s},
-      {"reaching_time_band_s", m.reaching_time_band_s},
+      {"settling_time_2pct_s", Value(m.settling_time_2pct_s)},
+      {"settling_time_5pct_s", Value(m.settling_time_5pct_s)},
+      {"reaching_time_s", Value(m.reaching_time_s)},
+      {"reaching_time_band_s", Value(m.reaching_time_band_s)},
       {"control_effort_n2m2s", m.control_effort_n2m2s},
       {"cost_eq30", m.cost_eq30},
       {"cost_terms", {{"itae_rate", m.itae_rate}, {"effort", m.effort},
@@ -148,11 +193,13 @@ nlohmann::json ToJson(const Metrics& m) {
       {"wall_time_s", m.wall_time_s}};
   nlohmann::json definitions = {
       {"settling_time_2pct_s", "last time any |q_e,i| > 0.02*max_i|q_e,i(0)| or any |w_e,i| > "
-                               "0.02*max over t,i of |w_e,i| (truth, every plant step)"},
+                               "0.02*max over t,i of |w_e,i| (truth, every plant step); null "
+                               "if still outside at the last step"},
       {"settling_time_5pct_s", "as settling_time_2pct_s with 0.05"},
-      {"reaching_time_s", "max over axes of the first time |S_i| < 1e-3; -1 if an axis never "
-                          "reached it"},
-      {"reaching_time_band_s", "max over axes of the last time |S_i| > 0.01*|S_i(0)|"},
+      {"reaching_time_s", "max over axes of the first time |S_i| < 1e-3, over the steps with a "
+                          "command in force; null if an axis never reached it"},
+      {"reaching_time_band_s", "max over axes of the last time |S_i| > 0.01*|S_i(0)|, S(0) the "
+                               "first command's; null if still above at the last command"},
       {"control_effort_n2m2s", "sum over axes of the integral of T_w,i^2 dt, T_w the limited "
                                "wheel command held over each plant step [N^2 m^2 s]"},
       {"cost_eq30", "0.31*ITAE(w_e) + 0.15*int T_w^2 + 0.18*ISE(w_e) + 0.36*ITAE(q_e), each "
@@ -165,7 +212,16 @@ nlohmann::json ToJson(const Metrics& m) {
                                  "inertial frame; conserved without disturbance or inertia step"},
       {"max_wheel_speed_radps", "max |h_w,i| / rotor inertia"},
       {"wall_time_s", "wall-clock time of the run"}};
-  return {{"values", values}, {"definitions", definitions}};
+  nlohmann::json not_happened = nlohmann::json::object();
+  const std::pair<const char*, const EventTime*> events[] = {
+      {"settling_time_2pct_s", &m.settling_time_2pct_s},
+      {"settling_time_5pct_s", &m.settling_time_5pct_s},
+      {"reaching_time_s", &m.reaching_time_s},
+      {"reaching_time_band_s", &m.reaching_time_band_s}};
+  for (const auto& [key, event] : events) {
+    if (!event->happened()) not_happened[key] = event->why_not;
+  }
+  return {{"values", values}, {"definitions", definitions}, {"not_happened", not_happened}};
 }
 
 }  // namespace adcs::plant

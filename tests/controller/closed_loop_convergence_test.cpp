@@ -44,8 +44,10 @@ TEST_P(ConvergenceTest, ReachesDesiredAttitudeAndRestWithinTheRun) {
   constexpr double kMomentumTol_nms = 1e-6;
   EXPECT_LT(m.final_attitude_error_deg, kFinalAngleTol_deg);
   EXPECT_LT(m.final_rate_error_radps, kFinalRateTol_radps);
-  EXPECT_LT(m.settling_time_2pct_s, kSettleLimit_s);
-  EXPECT_GT(m.reaching_time_s, 0.0);
+  ASSERT_TRUE(m.settling_time_2pct_s.happened()) << m.settling_time_2pct_s.why_not;
+  EXPECT_LT(*m.settling_time_2pct_s.t_s, kSettleLimit_s);
+  ASSERT_TRUE(m.reaching_time_s.happened()) << m.reaching_time_s.why_not;
+  EXPECT_GT(*m.reaching_time_s.t_s, 0.0);
   EXPECT_LT(m.max_momentum_drift_nms, kMomentumTol_nms);
 }
 

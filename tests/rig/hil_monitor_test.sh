@@ -26,4 +26,12 @@ monitor_cmd = json.load(open(sys.argv[2]))["commands"]["monitor"]
 assert "--wheel-telemetry-topic" not in monitor_cmd, f"model wheels, yet: {monitor_cmd}"
 print(f"monitor: {attitude['received']} attitude samples, {attitude['lost']} lost")
 PY
-echo "hil --monitor: run, monitor summary and report present"
+# deploy/run.sh's summary of the run: the 5 s run of pd_smc has not settled (offline it settles
+# at 48 s), which it says in words next to the paper's 24.87 s, not as a number.
+summary="$("$repo/deploy/report/run_summary.py" "$run")"
+echo "$summary"
+grep -Eq '^  settling 2 % \[s\] +not settled +24\.87$' <<<"$summary" ||
+  { echo "run_summary: no 'not settled' next to the paper's 24.87 s" >&2; exit 1; }
+grep -q 'settling_time_2pct_s: |q_e| was still outside the 2 % band' <<<"$summary" ||
+  { echo "run_summary: the reason is missing" >&2; exit 1; }
+echo "hil --monitor: run, monitor summary, report and run summary present"

@@ -22,6 +22,10 @@ constexpr double kDeadlineSlack_ns = 40e6 - 10e6;
 // With such a stall the misses are still few: 1 % of the 4000 samples of each of 3 topics
 // (a wrong deadline or a stalled stream gives thousands).
 constexpr int kMaxMissesWithStalls = 120;
+// Offline (deploy/report/results/table.md) this case settles into the 2 % band at 48 s, so a
+// 40 s run has not settled; and |S(0)| of the first command is of order 1, which the
+// power-rate law takes tens of seconds (33 s offline) to bring below 1e-3.
+constexpr double kMinReachingTime_s = 1.0;
 
 // This test needs a quiet machine and can't be restated: its point is the realtime figures
 // (no zero-torque episode, no deadline miss, the controller's answer phase), which other load
@@ -51,6 +55,14 @@ TEST(RealtimeTest, ShortNominalCaseConvergesWithoutDeadlineMisses) {
   // THEN the attitude converged
   const auto metrics = nlohmann::json::parse(ReadFile(run + "/metrics.json"))["values"];
   EXPECT_LT(metrics["final_attitude_error_deg"].get<double>(), kMaxFinalErrorAt40s_deg);
+  // and the events that did not happen are reported as such: not as the run's end (settling)
+  // nor as t = 0 (reaching, from the S = 0 rows before the first command).
+  const auto report = nlohmann::json::parse(ReadFile(run + "/metrics.json"));
+  EXPECT_TRUE(metrics["settling_time_2pct_s"].is_null()) << report.dump(2);
+  EXPECT_TRUE(report["not_happened"].contains("settling_time_2pct_s")) << report.dump(2);
+  if (!metrics["reaching_time_s"].is_null()) {
+    EXPECT_GT(metrics["reaching_time_s"].get<double>(), kMinReachingTime_s) << report.dump(2);
+  }
   // and, unless a loop was held up past the deadline slack, the plant never lost the command
   // stream nor missed a sensor deadline, and the controller missed no input deadline.
   const auto plant = nlohmann::json::parse(ReadFile(run + "/plant_stats.json"));

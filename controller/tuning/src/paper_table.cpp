@@ -30,11 +30,21 @@ std::string Ratio(double ours, const std::optional<double>& paper) {
   return Num(ours / *paper, 2);
 }
 
+// An event of the run: its time, or "never" / "not settled" when it did not happen.
+std::string Event(const plant::EventTime& e, int decimals, const char* not_happened) {
+  return e.happened() ? Num(*e.t_s, decimals) : not_happened;
+}
+
+std::string Ratio(const plant::EventTime& ours, const std::optional<double>& paper) {
+  return ours.happened() ? Ratio(*ours.t_s, paper) : "–";
+}
+
 std::string Paper(const std::optional<double>& v, int decimals) {
   return v ? Num(*v, decimals) : "–";
 }
 
-std::string Reaching(double t_s) { return t_s < 0.0 ? "never" : Num(t_s, 3); }
+std::string Settling(const plant::EventTime& e) { return Event(e, 2, "not settled"); }
+std::string Reaching(const plant::EventTime& e) { return Event(e, 3, "never"); }
 
 std::string LawLabel(control::LawKind law) {
   switch (law) {
@@ -74,9 +84,10 @@ std::string Rule(std::size_t n) {
 
 const char* kDefinitions =
     "Definitions (plant_sim/src/metrics.cpp, truth at every plant step): *settling* = last time "
-    "any |q_e,i| > p·max_i|q_e,i(0)| or any |ω_e,i| > p·max_t,i|ω_e,i|, p = 2 % or 5 %; "
-    "*reaching* = max over axes of the first time |S_i| < 1e-3 (\"never\" if an axis does not "
-    "get there); *reaching band* = max over axes of the last time |S_i| > 1 % of |S_i(0)|; "
+    "any |q_e,i| > p·max_i|q_e,i(0)| or any |ω_e,i| > p·max_t,i|ω_e,i|, p = 2 % or 5 % (\"not "
+    "settled\" if still outside at the run's end); *reaching* = max over axes of the first time |S_i| < 1e-3 (\"never\" if an axis does not "
+    "get there); *reaching band* = max over axes of the last time |S_i| > 1 % of |S_i(0)|, S(0) the "
+    "first command's (\"never\" if still above at the end); "
     "*effort* = Σ_i ∫ T_w,i² dt over 200 s [N² m² s], T_w the limited wheel command held over "
     "each step; *cost* = eq. (30) with C = [0.31, 0.15, 0.18, 0.36], left-rectangle rule. "
     "Ratio = ours / paper.\n";
@@ -144,13 +155,12 @@ std::string RenderMarkdown(const std::vector<ReportRow>& rows, const PaperValues
     const PaperEntry& e = p != nullptr ? *p : none;
     const plant::Metrics& m = r.metrics;
     md << Row({LawLabel(r.config.law), SwitchingLabel(r.config),
-               r.run.gain_set + ": " + GainsLabel(r.config), Num(m.settling_time_2pct_s, 2),
-               Num(m.settling_time_5pct_s, 2), Paper(e.settling_s, 2),
+               r.run.gain_set + ": " + GainsLabel(r.config), Settling(m.settling_time_2pct_s),
+               Settling(m.settling_time_5pct_s), Paper(e.settling_s, 2),
                Ratio(m.settling_time_2pct_s, e.settling_s), Num(m.control_effort_n2m2s, 2),
                Paper(e.control_effort, 2), Ratio(m.control_effort_n2m2s, e.control_effort),
-               Reaching(m.reaching_time_s), Num(m.reaching_time_band_s, 3),
-               Paper(e.reaching_time_s, 3),
-               m.reaching_time_s < 0.0 ? "–" : Ratio(m.reaching_time_s, e.reaching_time_s),
+               Reaching(m.reaching_time_s), Reaching(m.reaching_time_band_s),
+               Paper(e.reaching_time_s, 3), Ratio(m.reaching_time_s, e.reaching_time_s),
                Num(m.cost_eq30, 2)});
   }
   md << "\n" << kDefinitions << "\n";
@@ -165,9 +175,9 @@ std::string RenderMarkdown(const std::vector<ReportRow>& rows, const PaperValues
     if (r.run.csv_path.empty()) continue;  // the ranking check's tuning-step runs
     const plant::Metrics& m = r.metrics;
     md << Row({LawLabel(r.config.law), SwitchingLabel(r.config), r.scenario.name,
-               r.run.gain_set, Num(m.settling_time_2pct_s, 2), Num(m.settling_time_5pct_s, 2),
+               r.run.gain_set, Settling(m.settling_time_2pct_s), Settling(m.settling_time_5pct_s),
                Num(m.control_effort_n2m2s, 2), Reaching(m.reaching_time_s),
-               Num(m.reaching_time_band_s, 3), Num(m.cost_eq30, 2),
+               Reaching(m.reaching_time_band_s), Num(m.cost_eq30, 2),
                Num(m.final_attitude_error_deg, 4)});
   }
   md << "\n" << kDefinitions << "\n";
@@ -181,7 +191,7 @@ std::string RenderMarkdown(const std::vector<ReportRow>& rows, const PaperValues
     if (!r.scenario.disturbance.enabled) continue;
     const plant::Metrics& m = r.metrics;
     md << Row({LawLabel(r.config.law), SwitchingLabel(r.config), r.run.gain_set,
-               Num(r.scenario.disturbance.hold_period_s, 3), Num(m.settling_time_2pct_s, 2),
+               Num(r.scenario.disturbance.hold_period_s, 3), Settling(m.settling_time_2pct_s),
                Num(m.itae_attitude, 2), Num(m.control_effort_n2m2s, 2), Num(m.cost_eq30, 2)});
   }
   md << "\nUniform random T_d within ±[5, 12, 7] N m from 60 s to 120 s, a new draw every hold "
