@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "adcs/common/control_rate.h"
 #include "adcs/control/controller_config.h"
 #include "adcs/plant/scenario.h"
 #include "adcs/rt/clock.h"
@@ -38,7 +39,7 @@ nlohmann::json FaultJson(const dds::FaultCounters& f) {
 }  // namespace
 
 ControllerNode::ControllerNode(const ControllerOptions& options) : options_(options) {
-  if (const std::int64_t period_ns = dds::PeriodNs(options.rig.rate_hz);
+  if (const std::int64_t period_ns = ControlPeriodNs(options.rig.rate_hz);
       options.phase_us * 1000 >= period_ns) {
     throw std::invalid_argument(fmt::format(
         "--phase-us {} must be less than the control period ({} us at {} Hz)",
@@ -46,7 +47,7 @@ ControllerNode::ControllerNode(const ControllerOptions& options) : options_(opti
   }
   const control::ControllerConfig preset = control::LoadControllerConfig(options.controller_file);
   const plant::Scenario scenario = plant::LoadScenario(options.scenario_file);
-  const double period_s = static_cast<double>(dds::PeriodNs(options.rig.rate_hz)) * 1e-9;
+  const double period_s = ControlPeriodS(options.rig.rate_hz);
   law_ = control::MakeLaw(preset, {scenario.q_IR, scenario.w_IR_B}, period_s);
   spdlog::info("controller: law {} ({}), {:.1f} Hz, clock {}", preset.name, law_->name(),
                options.rig.rate_hz, Lockstep(options) ? "lockstep" : "realtime");
@@ -192,7 +193,7 @@ void ControllerNode::Supervise() {
 void ControllerNode::Run() {
   WaitForPlant();
   if (!Lockstep(options_)) {
-    const std::int64_t period_ns = dds::PeriodNs(options_.rig.rate_hz);
+    const std::int64_t period_ns = ControlPeriodNs(options_.rig.rate_hz);
     timing_ = std::make_unique<dds::TimingReporter>(*participant_, "controller",
                                                     options_.rig.satellite_id, period_ns, 1 << 20);
     // The plant samples at multiples of the period (same host, same CLOCK_MONOTONIC): waking

@@ -1,12 +1,10 @@
 #include "adcs/monitor/monitor_stats.h"
 
-#include <cmath>
+#include "adcs/common/control_rate.h"
 
 namespace adcs::monitor {
 
-std::int64_t PeriodOf(double rate_hz) noexcept {
-  return rate_hz > 0.0 ? static_cast<std::int64_t>(std::llround(1e9 / rate_hz)) : 0;
-}
+std::int64_t PeriodOf(double rate_hz) noexcept { return ControlPeriodNs(rate_hz); }
 
 namespace {
 TopicStats Make(double rate_hz, const MonitorStatsOptions& o) {

@@ -11,6 +11,7 @@
 #include <fstream>
 
 #include "adcs/common/cli_parse.h"
+#include "adcs/common/control_rate.h"
 #include "adcs/dds/qos_file.h"
 #include "adcs/monitor/probe_loop.h"
 #include "adcs/rt/clock.h"
@@ -62,7 +63,7 @@ int Run(const ProbeOptions& o) {
   adcs::dds::Participant dds(o.participant);  // before the RT thread: DDS threads stay SCHED_OTHER
   adcs::monitor::ProbeCycle cycle(dds, o.satellite_id);
   adcs::dds::Writer<adcs::msg::LoopTimingPubSubType> timing(dds, adcs::idl::kLoopTimingTopic, "timing_writer");
-  const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 / o.rate_hz));
+  const auto period_ns = adcs::ControlPeriodNs(o.rate_hz);
   const auto total_cycles = static_cast<std::uint64_t>(o.seconds * o.rate_hz);
   adcs::rt::CyclicLoop loop(period_ns, o.rt, {period_ns, o.phase_us * 1000});
   std::uint64_t run_cycles = 0;

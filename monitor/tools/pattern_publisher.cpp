@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include "adcs/common/cli_parse.h"
+#include "adcs/common/control_rate.h"
 #include "adcs/dds/qos_file.h"
 #include "adcs/monitor/pattern_source.h"
 #include "adcs/rt/clock.h"
@@ -39,7 +40,7 @@ int main(int argc, char** argv) {
     if (wait_readers > 0 && !source.WaitForReaders(wait_readers, std::chrono::seconds(10))) {
       throw std::runtime_error("no reader matched within 10 s (discovery timeout)");
     }
-    const auto period_ns = static_cast<std::int64_t>(1e9 / rate_hz);
+    const auto period_ns = adcs::ControlPeriodNs(rate_hz);
     const std::int64_t start = adcs::rt::NowNs();
     const auto at = [start](double s) { return start + static_cast<std::int64_t>(s * 1e9); };
     std::int64_t next = start;

@@ -34,19 +34,12 @@ void WriteJson(const std::string& path, const nlohmann::json& j) {
 
 PlantNode::PlantNode(const PlantOptions& options) : options_(options) {
   scenario_ = plant::LoadScenario(options.scenario_file);
-  const std::int64_t period_ns = dds::PeriodNs(options.rig.rate_hz);
-  scenario_.control_period_s = static_cast<double>(period_ns) * 1e-9;
+  scenario_.SetControlRate(options.rig.rate_hz);
   if (options.duration_s > 0.0) scenario_.duration_s = options.duration_s;
   if (!scenario_.sensor_faults.empty() && Lockstep(options)) {
     throw std::runtime_error(options.scenario_file + ": key 'sensor_faults': sensor faults need "
                              "--clock realtime (in lockstep a sample the controller rejects is "
                              "never answered, which ends the run)");
-  }
-  const double ratio = scenario_.control_period_s / scenario_.plant_step_s;
-  if (std::abs(ratio - std::round(ratio)) > 1e-9 || ratio < 1.0) {
-    throw std::runtime_error("rate " + std::to_string(options.rig.rate_hz) +
-                             " Hz: the control period is not a whole number of plant steps of " +
-                             std::to_string(scenario_.plant_step_s) + " s");
   }
   steps_per_period_ = scenario_.StepsPerControlPeriod();
   total_steps_ = scenario_.ControlPeriods() * steps_per_period_;

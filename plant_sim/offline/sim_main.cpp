@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
   std::string csv_path;
   std::string metrics_path;
   double csv_every_s = 0.1;
+  double rate_hz = 0.0;
+  double duration_s = 0.0;
   app.add_option("-s,--scenario", scenario_path, "scenario YAML")->capture_default_str();
   app.add_option("-c,--controller", controller_path, "controller preset YAML")
       ->capture_default_str();
@@ -25,10 +27,18 @@ int main(int argc, char** argv) {
   app.add_option("--csv-every", csv_every_s, "CSV row spacing [s]; 0 = every plant step")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   app.add_option("--metrics", metrics_path, "write the metrics JSON here (default: stdout only)");
+  app.add_option("--rate-hz", rate_hz,
+                 "control rate [Hz], 50..1000, as the rig's --rate-hz (the same period); "
+                 "default: the scenario's control_period_s")
+      ->check(CLI::Range(50.0, 1000.0));
+  app.add_option("--duration", duration_s, "override the scenario's duration [s]")
+      ->check(CLI::PositiveNumber);
   if (const int rc = adcs::cli::Parse(app, argc, argv); rc >= 0) return rc;
 
   try {
-    const adcs::plant::Scenario scenario = adcs::plant::LoadScenario(scenario_path);
+    adcs::plant::Scenario scenario = adcs::plant::LoadScenario(scenario_path);
+    if (rate_hz > 0.0) scenario.SetControlRate(rate_hz);
+    if (duration_s > 0.0) scenario.duration_s = duration_s;
     if (!scenario.sensor_faults.empty()) {
       throw std::runtime_error(scenario_path + ": key 'sensor_faults': sensor faults are injected "
                                "by plant_sim on the rig (deploy/hil run --clock realtime); the "

@@ -1,7 +1,10 @@
 #include "adcs/plant/scenario.h"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
+#include "adcs/common/control_rate.h"
 #include "adcs/config/yaml_reader.h"
 
 namespace adcs::plant {
@@ -9,15 +12,26 @@ namespace {
 
 using config::YamlReader;
 
+constexpr double kMaxInertia_kgm2 = 1e6;
+constexpr double kMaxWheelTorque_nm = 100.0;
+constexpr double kMaxPlantStep_s = 0.1;
+
 PlantParams ReadPlant(const YamlReader& r) {
   r.RejectUnknownKeys({"inertia_kgm2", "wheel_time_constant_s", "wheel_torque_limit_nm",
                        "wheel_rotor_inertia_kgm2"});
   PlantParams p;
   const Eigen::Vector3d J = r.Vector3("inertia_kgm2");
-  if ((J.array() <= 0.0).any()) r.Fail("inertia_kgm2", "expected three positive numbers");
+  if ((J.array() <= 0.0).any() || (J.array() > kMaxInertia_kgm2).any()) {
+    r.Fail("inertia_kgm2", "expected three numbers in (0, 1e6] kg m^2 (1e6: far above any "
+                           "satellite; more is a unit slip)");
+  }
   p.J0_B = J.asDiagonal();
   p.wheel_time_constant_s = r.PositiveNumber("wheel_time_constant_s");
   p.wheel_torque_limit_nm = r.PositiveNumber("wheel_torque_limit_nm");
+  if (p.wheel_torque_limit_nm > kMaxWheelTorque_nm) {
+    r.Fail("wheel_torque_limit_nm", "expected at most 100 N m (reaction wheels give mN m to a "
+                                    "few N m; more is a unit slip)");
+  }
   p.wheel_rotor_inertia_kgm2 = r.PositiveNumber("wheel_rotor_inertia_kgm2");
   return p;
 }
@@ -32,13 +46,21 @@ QuatXyzw ReadUnitQuaternion(const YamlReader& r, std::string_view key) {
   return q;
 }
 
-DisturbanceConfig ReadDisturbance(const YamlReader& r, double plant_step_s) {
+DisturbanceConfig ReadDisturbance(const YamlReader& r, double plant_step_s, double duration_s) {
   r.RejectUnknownKeys({"enabled", "start_s", "end_s", "bound_nm", "hold_period_s", "seed"});
   DisturbanceConfig d;
   d.enabled = r.Boolean("enabled");
   d.start_s = r.NonNegativeNumber("start_s", d.start_s);
   d.end_s = r.NonNegativeNumber("end_s", d.end_s);
   if (d.end_s < d.start_s) r.Fail("end_s", "expected end_s >= start_s");
+  if (d.enabled && d.start_s >= duration_s) {
+    r.Fail("start_s", "expected a time before the end of the run (duration_s " +
+                          std::to_string(duration_s) + " s)");
+  }
+  if (d.enabled && d.end_s > duration_s) {
+    r.Fail("end_s", "expected a time within the run (duration_s " + std::to_string(duration_s) +
+                        " s)");
+  }
   d.bound_nm = r.Has("bound_nm") ? r.Vector3("bound_nm") : d.bound_nm;
   if ((d.bound_nm.array() < 0.0).any()) r.Fail("bound_nm", "expected three numbers >= 0");
   d.hold_period_s = r.PositiveNumber("hold_period_s", plant_step_s);
@@ -90,6 +112,17 @@ int Scenario::StepsPerControlPeriod() const {
 
 long Scenario::ControlPeriods() const { return std::lround(duration_s / control_period_s); }
 
+void Scenario::SetControlRate(double rate_hz) {
+  const double period_s = ControlPeriodS(rate_hz);
+  const double ratio = period_s / plant_step_s;
+  if (std::abs(ratio - std::round(ratio)) > 1e-9 || ratio < 1.0) {
+    throw std::runtime_error("rate " + std::to_string(rate_hz) + " Hz: the control period is not "
+                             "a whole number of plant steps of " + std::to_string(plant_step_s) +
+                             " s (" + file + ")");
+  }
+  control_period_s = period_s;
+}
+
 Scenario LoadScenario(const std::string& path) {
   const YamlReader r = YamlReader::Load(path);
   r.RejectUnknownKeys({"name", "duration_s", "plant_step_s", "control_period_s",
@@ -100,6 +133,9 @@ Scenario LoadScenario(const std::string& path) {
   s.name = r.String("name");
   s.duration_s = r.PositiveNumber("duration_s");
   s.plant_step_s = r.PositiveNumber("plant_step_s");
+  if (s.plant_step_s > kMaxPlantStep_s) {
+    r.Fail("plant_step_s", "expected at most 0.1 s");
+  }
   s.control_period_s = r.PositiveNumber("control_period_s");
   if (!IsWholeMultiple(s.control_period_s, s.plant_step_s)) {
     r.Fail("control_period_s", "expected a whole multiple of plant_step_s");
@@ -109,6 +145,11 @@ Scenario LoadScenario(const std::string& path) {
   }
   s.renormalize_quaternion = r.Boolean("renormalize_quaternion", true);
   s.plant = ReadPlant(r.Child("plant"));
+  if (s.plant_step_s > s.plant.wheel_time_constant_s) {
+    r.Fail("plant_step_s", "expected at most plant.wheel_time_constant_s (" +
+                               std::to_string(s.plant.wheel_time_constant_s) +
+                               " s): RK4 has to resolve the wheel lag");
+  }
 
   const YamlReader initial = r.Child("initial");
   initial.RejectUnknownKeys({"q_IB", "w_IB_B_radps", "h_w_B_nms"});
@@ -122,12 +163,18 @@ Scenario LoadScenario(const std::string& path) {
   s.q_IR = ReadUnitQuaternion(reference, "q_IR");
   s.w_IR_B = reference.Vector3("w_IR_B_radps");
 
-  if (r.Has("disturbance")) s.disturbance = ReadDisturbance(r.Child("disturbance"), s.plant_step_s);
+  if (r.Has("disturbance")) {
+    s.disturbance = ReadDisturbance(r.Child("disturbance"), s.plant_step_s, s.duration_s);
+  }
   if (r.Has("inertia_step")) {
     const YamlReader step = r.Child("inertia_step");
     step.RejectUnknownKeys({"delta", "time_s"});
     s.inertia_step.delta = step.NumberIn("delta", -0.9, 10.0);
     s.inertia_step.time_s = step.NonNegativeNumber("time_s");
+    if (s.inertia_step.delta != 0.0 && s.inertia_step.time_s >= s.duration_s) {
+      step.Fail("time_s", "expected a time before the end of the run (duration_s " +
+                              std::to_string(s.duration_s) + " s)");
+    }
   }
   if (r.Has("sensor_faults")) s.sensor_faults = ReadSensorFaults(r, s.duration_s);
   return s;

@@ -87,6 +87,38 @@ TEST(ScenarioTest, UnknownKeyAndBadQuaternionAndPeriodAreRefused) {
   EXPECT_EQ(LoadError("/nonexistent/x.yaml"), "/nonexistent/x.yaml: no such file");
 }
 
+// Writes another shipped scenario with one substitution (as NominalWith).
+std::string ScenarioWith(const std::string& file, const std::string& pattern,
+                         const std::string& replacement) {
+  const std::string text =
+      std::regex_replace(ReadFile(kScenarioDir + file), std::regex(pattern), replacement);
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("adcs_scenario_with_" + file)).string();
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(ScenarioTest, ValuesPastTheirPhysicalBoundsAreRefused) {
+  EXPECT_THAT(LoadError(NominalWith("plant_step_s: 0.001", "plant_step_s: 0.5")),
+              HasSubstr("key 'plant_step_s': expected at most 0.1 s"));
+  EXPECT_THAT(LoadError(NominalWith("wheel_time_constant_s: 0.1", "wheel_time_constant_s: 0.0005")),
+              HasSubstr("key 'plant_step_s': expected at most plant.wheel_time_constant_s"));
+  EXPECT_THAT(LoadError(NominalWith("wheel_torque_limit_nm: 1.0", "wheel_torque_limit_nm: 1000")),
+              HasSubstr("key 'plant.wheel_torque_limit_nm': expected at most 100 N m"));
+  EXPECT_THAT(LoadError(NominalWith("\\[50.0, 75.0, 100.0\\]", "[50.0, 75.0, 1e9]")),
+              HasSubstr("key 'plant.inertia_kgm2': expected three numbers in (0, 1e6] kg m^2"));
+}
+
+TEST(ScenarioTest, EventsAfterTheEndOfTheRunAreRefused) {
+  // A disturbance or an inertia step the run never reaches would be ignored without a word.
+  EXPECT_THAT(LoadError(ScenarioWith("disturbance.yaml", "duration_s: 200.0", "duration_s: 50.0")),
+              HasSubstr("key 'disturbance.start_s': expected a time before the end of the run"));
+  EXPECT_THAT(LoadError(ScenarioWith("disturbance.yaml", "duration_s: 200.0", "duration_s: 100.0")),
+              HasSubstr("key 'disturbance.end_s': expected a time within the run"));
+  EXPECT_THAT(LoadError(ScenarioWith("inertia40.yaml", "duration_s: 200.0", "duration_s: 100.0")),
+              HasSubstr("key 'inertia_step.time_s': expected a time before the end of the run"));
+}
+
 TEST(ScenarioPlantTest, InertiaStepSeenByThePlantAtItsTime) {
   Scenario s = LoadScenario(kScenarioDir + "inertia40.yaml");
   s.duration_s = 1.0;

@@ -1,5 +1,5 @@
 # The distributed rig with real processes and real Fast DDS (label rig). Each test uses its own
-# DDS domain (100..119) on UDPv4 loopback, so ctest -j does not mix them.
+# DDS domain (100..128, 201..216) on UDPv4 loopback, so ctest -j does not mix them.
 if(NOT ADCS_BUILD_RIG)
   return()
 endif()
@@ -15,6 +15,13 @@ adcs_add_gtest(adcs_rig_tests LABEL rig TIMEOUT 240
           restart_test.cpp lockstep_bad_input_test.cpp
   LIBS adcs_rig_test_support adcs_offline)
 add_dependencies(adcs_rig_tests plant_sim controller)
+
+# Lockstep == adcs_sim for each of the 8 presets at 100 Hz and 1 kHz, 200 s (16 cases, DDS
+# domains 201..216; label slow: about 5 min of CPU in all, so the sanitizer runs leave it out).
+adcs_add_gtest(adcs_rig_lockstep_tests LABEL rig LABELS slow TIMEOUT 480
+  SOURCES lockstep_presets_test.cpp
+  LIBS adcs_rig_test_support)
+add_dependencies(adcs_rig_lockstep_tests plant_sim controller adcs_sim)
 
 # The pure pieces of common/dds and common/rt (no processes): label unit.
 # The lock-free ring, the seqlock slot and LoopWakeup: the only unit tests the tsan preset

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <thread>
 
+#include "adcs/common/control_rate.h"
 #include "adcs/rt/clock.h"
 #include "adcs/rt/stop_signal.h"
 #include "adcs/rt/timing_stats.h"
@@ -39,7 +40,7 @@ nlohmann::json PercentileJson(std::vector<std::int64_t>& samples) {
 
 BridgeNode::BridgeNode(const BridgeOptions& options)
     : options_(options), profile_(LoadWheelProfile(options.profile_file)) {
-  const std::int64_t period_ns = dds::PeriodNs(options.rig.rate_hz);
+  const std::int64_t period_ns = ControlPeriodNs(options.rig.rate_hz);
   BridgeCoreConfig config{};
   config.command_period_ns = period_ns;
   config.watchdog_deadline_ns = Ms(options.watchdog_ms);
@@ -290,7 +291,7 @@ void BridgeNode::Run() {
     WriteStats();
     return;
   }
-  const std::int64_t period_ns = dds::PeriodNs(options_.rig.rate_hz);
+  const std::int64_t period_ns = ControlPeriodNs(options_.rig.rate_hz);
   timing_ = std::make_unique<dds::TimingReporter>(*participant_, "wheel_bridge",
                                                   options_.rig.satellite_id, period_ns, 1 << 20);
   loop_ = std::make_unique<rt::CyclicLoop>(period_ns, options_.rig.rt);

@@ -67,8 +67,4 @@ ParticipantOptions EffectiveParticipant(const RigOptions& options, const std::st
   return p;
 }
 
-std::int64_t PeriodNs(double rate_hz) {
-  return static_cast<std::int64_t>(std::llround(static_cast<double>(rt::kNsPerSecond) / rate_hz));
-}
-
 }  // namespace adcs::dds

@@ -40,6 +40,10 @@ struct Scenario {
   int StepsPerControlPeriod() const;
   /// Number of control periods in duration_s.
   long ControlPeriods() const;
+  /// Runs the controller at `rate_hz` instead of the file's control_period_s: the period is
+  /// ControlPeriodS(rate_hz) (common/control_rate.h, the rig's own). Throws if it is not a
+  /// whole number of plant steps.
+  void SetControlRate(double rate_hz);
 };
 
 /// Reads and validates a scenario file. Throws config::ConfigError naming the file, the key

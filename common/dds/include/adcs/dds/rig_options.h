@@ -44,7 +44,4 @@ std::string SetUpRig(const RigOptions& options);
 /// SCHED_FIFO priority (0 when the loop runs SCHED_OTHER: DDS never above the loop).
 ParticipantOptions EffectiveParticipant(const RigOptions& options, const std::string& name);
 
-/// The control period [ns] for rate_hz (integer ns, as the loop counts it).
-std::int64_t PeriodNs(double rate_hz);
-
 }  // namespace adcs::dds
