@@ -162,5 +162,26 @@ TEST(BadInputTest, OtherSatelliteIsRejectedCountedAndNeverTorque) {
   EXPECT_GT(r.stats["rejected"]["body_rate"]["wrong satellite id"].get<std::uint64_t>(), 0U);
 }
 
+TEST(BadInputTest, ASilentRateStreamIsADeadlineMissAndZeroTorque) {
+  // GIVEN valid attitude and wheel telemetry, WHEN the body rate stops for 1 s (20 deadlines of
+  // 50 ms), nothing is bad: no sample is rejected, only the deadline is missed
+  const auto r = RunBadPhase(117, "silent_rate", [](SensorSet& s) { s.publish_rate = false; }, 0);
+  // THEN the controller fails safe on the deadline miss alone
+  for (const auto& c : r.commands) {
+    if (c.rx_mono_ns - r.bad_start_ns > kSafeWithin_ns) {
+      EXPECT_TRUE(IsZero(c)) << "command " << c.seq << " carries torque without a rate sample";
+      EXPECT_TRUE(c.safe_mode);
+    }
+  }
+  EXPECT_GE(r.stats["deadline_misses"].get<std::uint64_t>(), 1U) << r.stats.dump(2);
+  for (const auto& [reason, count] : r.stats["rejected"]["body_rate"].items()) {
+    EXPECT_EQ(count.get<std::uint64_t>(), 0U) << reason;
+  }
+  EXPECT_NE(r.log.find("SAFE MODE"), std::string::npos) << r.log;
+  // and resumes when the rate comes back.
+  EXPECT_TRUE(std::any_of(r.recovered.begin(), r.recovered.end(),
+                          [](const SeenCommand& c) { return !IsZero(c) && !c.safe_mode; }));
+}
+
 }  // namespace
 }  // namespace adcs::rigtest

@@ -18,19 +18,23 @@ ChildProcess::ChildProcess(std::vector<std::string> argv, std::string log_path)
   std::vector<char*> args;
   for (auto& a : argv) args.push_back(a.data());
   args.push_back(nullptr);
+  // Created before the fork, so that Log() can be read as soon as the constructor returns.
+  const int out = open(log_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (out < 0) throw std::runtime_error("cannot create the log '" + log_path_ + "'");
   pid_ = fork();
-  if (pid_ < 0) throw std::runtime_error("fork failed");
+  if (pid_ < 0) {
+    close(out);
+    throw std::runtime_error("fork failed");
+  }
   if (pid_ == 0) {
     const int in = open("/dev/null", O_RDONLY);
-    const int out = open(log_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (in >= 0) dup2(in, 0);
-    if (out >= 0) {
-      dup2(out, 1);
-      dup2(out, 2);
-    }
+    dup2(out, 1);  // dup2 clears O_CLOEXEC on the copies
+    dup2(out, 2);
     execv(args[0], args.data());
     _exit(127);
   }
+  close(out);
 }
 
 ChildProcess::~ChildProcess() {

@@ -1,7 +1,13 @@
 // Bad configuration and absent peers, with the real executables: clear message, non-zero exit.
 #include <gtest/gtest.h>
+#include <signal.h>
+
+#include <thread>
+
+#include <nlohmann/json.hpp>
 
 #include "child_process.h"
+#include "fake_plant.h"
 
 namespace adcs::rigtest {
 namespace {
@@ -86,6 +92,101 @@ TEST(RigFailureTest, PlantWithoutControllerTimesOutWithAClearMessage) {
   EXPECT_EQ(o.rc, 2) << o.log;
   EXPECT_NE(o.log.find("no controller appeared on DDS domain 110 within 1.0 s"), std::string::npos)
       << o.log;
+}
+
+TEST(RigFailureTest, LockstepPlantGivesUpWhenTheControllerStopsAnswering) {
+  // GIVEN a lockstep rig on domain 118 whose plant waits at most 1 s for each answer
+  const std::string dir = FreshDir("answer_timeout");
+  const std::string scenario = SourcePath("deploy/scenarios/nominal.yaml");
+  ChildProcess controller({BinPath("controller"), "--clock", "lockstep", "--domain", "118",
+                           "--priority", "0", "--scenario", scenario, "--controller",
+                           SourcePath("deploy/controllers/pd_smc.yaml")},
+                          dir + "/controller.log");
+  ChildProcess plant({BinPath("plant_sim"), "--clock", "lockstep", "--domain", "118",
+                      "--priority", "0", "--answer-timeout", "1", "--scenario", scenario,
+                      "--out", dir + "/out"},
+                     dir + "/plant.log");
+  // WHEN the controller stops (SIGSTOP) once the run is under way
+  const auto until = std::chrono::steady_clock::now() + seconds(30);
+  while (plant.Log().find("controller matched") == std::string::npos &&
+         std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_NE(plant.Log().find("controller matched"), std::string::npos) << plant.Log();
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  controller.Signal(SIGSTOP);
+  // THEN the plant gives up with exit code 3, naming the step it waited for and the timeout
+  // (the 200 s scenario cannot have ended in the 0.5 s it ran).
+  const std::optional<int> rc = plant.Wait(seconds(60));
+  controller.Signal(SIGCONT);
+  EXPECT_EQ(rc, 3) << plant.Log();
+  EXPECT_NE(plant.Log().find("controller lost"), std::string::npos) << plant.Log();
+  EXPECT_NE(plant.Log().find("within 1.0 s"), std::string::npos) << plant.Log();
+}
+
+// The controller as a process without the privileges real time needs: no CAP_SYS_NICE or
+// CAP_IPC_LOCK (dropped from the bounding set, so root loses them at exec) and rlimits that
+// allow neither SCHED_FIFO nor locking its memory.
+std::vector<std::string> Unprivileged(const std::string& dir, std::vector<std::string> extra) {
+  std::vector<std::string> argv{"/usr/bin/prlimit", "--rtprio=0", "--memlock=65536",
+                                "/usr/bin/setpriv", "--inh-caps=-all",
+                                "--bounding-set=-sys_nice,-ipc_lock", BinPath("controller"),
+                                "--domain", "119", "--priority", "80", "--scenario",
+                                SourcePath("deploy/scenarios/nominal.yaml"), "--controller",
+                                SourcePath("deploy/controllers/pd_smc.yaml"), "--stats",
+                                dir + "/stats.json", "--discovery-timeout", "20"};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  return argv;
+}
+
+std::size_t Count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+TEST(RigFailureTest, WithoutRtPrivilegesTheControllerWarnsOnceAndStillControls) {
+  // GIVEN an unprivileged controller asking for SCHED_FIFO 80 and locked memory
+  const std::string dir = FreshDir("unprivileged");
+  ChildProcess controller(Unprivileged(dir, {}), dir + "/controller.log");
+  FakePlant plant(119);
+  ASSERT_TRUE(plant.WaitForController(std::chrono::milliseconds(20000))) << controller.Log();
+  // WHEN it runs on valid data (until it commands torque, at most 20 s)
+  std::uint64_t seq = plant.Stream(1, std::chrono::milliseconds(1000), {});
+  const auto controlling = [&plant] {
+    const auto seen = plant.Commands();
+    return std::any_of(seen.begin(), seen.end(),
+                       [](const SeenCommand& c) { return !IsZero(c) && !c.safe_mode; });
+  };
+  for (int i = 0; i < 95 && !controlling(); ++i) {
+    seq = plant.Stream(seq, std::chrono::milliseconds(200), {});
+  }
+  EXPECT_TRUE(controlling()) << controller.Log();
+  controller.Signal(SIGTERM);
+  ASSERT_EQ(controller.Wait(seconds(10)), 0) << controller.Log();
+  // THEN each refusal is one warning that says what to do, and the stats say what it got.
+  const std::string log = controller.Log();
+  EXPECT_EQ(Count(log, "SCHED_FIFO priority 80 refused"), 1U) << log;
+  EXPECT_EQ(Count(log, "mlockall refused"), 1U) << log;
+  EXPECT_NE(log.find("CAP_SYS_NICE"), std::string::npos) << log;
+  const auto stats = nlohmann::json::parse(ReadFile(dir + "/stats.json"));
+  EXPECT_EQ(stats["sched"], "SCHED_OTHER 0") << stats.dump(2);
+  EXPECT_EQ(stats["memory_locked"], false) << stats.dump(2);
+}
+
+TEST(RigFailureTest, WithoutRtPrivilegesRequireRtIsAClearError) {
+  // GIVEN the same unprivileged controller with --require-rt, and a plant so that it starts
+  // its loop
+  const std::string dir = FreshDir("unprivileged_require_rt");
+  ChildProcess controller(Unprivileged(dir, {"--require-rt"}), dir + "/controller.log");
+  FakePlant plant(119);
+  ASSERT_TRUE(plant.WaitForController(std::chrono::milliseconds(20000))) << controller.Log();
+  plant.Stream(1, std::chrono::milliseconds(500), {});
+  // THEN it exits 1 before controlling, naming what was refused and why it is fatal.
+  EXPECT_EQ(controller.Wait(seconds(20)), 1) << controller.Log();
+  EXPECT_NE(controller.Log().find(" refused: "), std::string::npos) << controller.Log();
+  EXPECT_NE(controller.Log().find("(--require-rt set)"), std::string::npos) << controller.Log();
+  for (const auto& c : plant.Commands()) EXPECT_TRUE(IsZero(c)) << "torque from command " << c.seq;
 }
 
 TEST(RigFailureTest, LauncherNamesTheProcessThatDied) {

@@ -69,7 +69,7 @@ SensorSet FakePlant::ValidSet(std::uint64_t seq) {
 
 void FakePlant::Publish(SensorSet& set) {
   wheels_->Write(set.wheels);
-  rate_->Write(set.rate);
+  if (set.publish_rate) rate_->Write(set.rate);
   attitude_->Write(set.attitude);
 }
 

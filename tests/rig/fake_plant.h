@@ -31,6 +31,8 @@ struct SensorSet {
   adcs::msg::Attitude attitude;
   adcs::msg::BodyRate rate;
   adcs::msg::WheelTelemetry wheels;
+  /// False: the body-rate topic stays silent for this set (a stream that stops).
+  bool publish_rate{true};
 };
 
 class FakePlant {
