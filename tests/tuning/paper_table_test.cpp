@@ -54,7 +54,8 @@ std::map<std::string, std::vector<double>> ReadCsv(const std::string& path) {
   return cols;
 }
 
-// The metrics from the CSV, by their written definitions (README.md, "Reproducing the paper"), independently of metrics.cpp.
+// The metrics from the CSV, by their written definitions (controller/README.md, "Case 1 against
+// the paper"), independently of metrics.cpp.
 struct CsvMetrics {
   double effort{0.0}, cost{0.0}, reaching{-1.0}, reaching_band{0.0}, settle2{0.0}, settle5{0.0};
 };

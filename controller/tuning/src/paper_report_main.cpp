@@ -1,9 +1,11 @@
 // adcs_paper_report: the paper's Table 4 / Section 4.2 numbers regenerated next to the
 // published ones, with Table 3's and the tuned gains, plus the time series for the figures.
 #include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
 #include <filesystem>
 #include <fstream>
-#include <spdlog/spdlog.h>
+#include <stdexcept>
 
 #include "adcs/common/cli_parse.h"
 #include "adcs/tuning/paper_table.h"
@@ -41,8 +43,9 @@ std::vector<ReportRun> BuildRuns(const Options& o) {
       for (const auto& [label, dir] : sets) {
         const fs::path file = fs::path(dir) / (preset + ".yaml");
         if (!fs::exists(file)) {
-          spdlog::warn("no preset {}: {} gains of {} skipped", file.string(), label, preset);
-          continue;
+          // A report with a row missing would look complete: refuse it, naming the file.
+          throw std::runtime_error("preset '" + preset + "' has no " + label + " file '" +
+                                   file.string() + "' (--presets, --table3-dir, --tuned-dir)");
         }
         const std::string tag = label == "tuned" ? "tuned" : "table3";
         const std::string stem = tag + "_" + preset + "_" + fs::path(scenario).stem().string();
@@ -52,7 +55,7 @@ std::vector<ReportRun> BuildRuns(const Options& o) {
       if (!o.tuning_scenario.empty() && scenario == o.scenarios.front()) {
         for (const auto& [label, dir] : sets) {
           const fs::path file = fs::path(dir) / (preset + ".yaml");
-          if (fs::exists(file)) runs.push_back({label, file.string(), o.tuning_scenario, "", 0.0});
+          runs.push_back({label, file.string(), o.tuning_scenario, "", 0.0});
         }
       }
     }
