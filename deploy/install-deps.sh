@@ -35,5 +35,8 @@ fi
 echo "install-deps: installing ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+# Progress: one line per 25 packages set up (a fresh machine sets up a few hundred).
+$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}" |
+  awk '/^Setting up / { n++; if (n % 25 == 0) { printf "install-deps: %d packages set up\n", n; fflush() } }
+       END { printf "install-deps: %d packages set up\n", n }'
 echo "install-deps: done"
