@@ -9,7 +9,7 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"wheel_bridge: torque commands over Fast DDS to wheel CAN frames over SocketCAN "
-               "(see README.md, 'Wheel bridge')"};
+               "(see wheel_bridge/README.md)"};
   adcs::wheel::BridgeOptions options;
   adcs::dds::AddRigOptions(app, options.rig);
   app.add_option("-i,--interface", options.interface, "CAN interface (vcan0, can0, ...)")

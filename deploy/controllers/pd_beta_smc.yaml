@@ -13,7 +13,7 @@ gains:
 fractional:
   method: oustaloup           # recursive approximation, ~40 ns/step (controller/FRACTIONAL.md)
   form: riemann_liouville     # no initial-value term; 'caputo' for eq. (21) literally
-  oustaloup_low_radps: 0.1    # band [0.1, 1e3] rad/s: a memory of ~1/wb = 10 s (README, "Fractional memory")
+  oustaloup_low_radps: 0.1    # band [0.1, 1e3] rad/s: a memory of ~1/wb = 10 s (controller/README.md, "Fractional memory")
   oustaloup_high_radps: 1.0e+3
   oustaloup_order: 5
   memory_s: 10.0              # used only with method: grunwald_letnikov

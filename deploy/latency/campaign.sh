@@ -2,7 +2,7 @@
 # deploy/latency/campaign.sh — the standard latency campaign: the controller loop's wake-up
 # latency next to cyclictest's, run alongside on the same machine, over rates x transports x
 # load x scheduling. Writes reports/latency/<UTC stamp>/report.md (Markdown table, machine,
-# ratios) and PNG plots (gnuplot). See README.md, "Monitoring a run, latency campaigns and reports".
+# ratios) and PNG plots (gnuplot). See monitor/README.md, "A latency campaign".
 set -u -o pipefail
 
 REPO="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"

@@ -2,7 +2,7 @@
 name: tuning_nominal_20ms
 duration_s: 200.0
 plant_step_s: 0.02         # RK4 step, 20x the final runs (tau_w = 0.1 s is 5 steps)
-control_period_s: 0.02     # the law every plant step; the ranking at 1 ms is checked in PAPER.md
+control_period_s: 0.02     # the law every plant step; the ranking at 1 ms is checked in controller/README.md
 renormalize_quaternion: true
 plant:
   inertia_kgm2: [50.0, 75.0, 100.0]     # J0 = diag, body frame B

@@ -1,5 +1,5 @@
 // With Caputo's derivative (eq. 21) in the PD^β surface and ω_e(0) ≠ 0, S = 0 holds the
-// attitude at an offset that decays only like t^−β (paper-notes "Fractional operators"):
+// attitude at an offset that decays only like t^−β (controller/FRACTIONAL.md):
 //   q_e(t) ≈ (K_D / 2K_P) ω_e(0) t^−β / Γ(1 − β)
 // while the initial-value-free (Riemann–Liouville) form converges.
 #include <gtest/gtest.h>

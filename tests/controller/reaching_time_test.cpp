@@ -1,5 +1,5 @@
 // With the torque limit and the wheel lag (almost) removed, Ṡ is the reaching law exactly, so
-// the reaching time per axis has a closed form (paper-notes "Signs and frames"):
+// the reaching time per axis has a closed form (controller/SIGNS.md):
 //   PD-SMC:          t_i(ε) = (|S_i(0)| − ε) J_i / (K_D K)
 //   power-rate law:  t_i(ε) = (|S_i(0)|^(1−α) − ε^(1−α)) / (K_m (1 − α))
 // where ε is the band |S_i| < ε that counts as reached.

@@ -37,7 +37,8 @@ TEST(RigidBodyPlantTest, InertialMomentumAndQuaternionNormConservedWithoutContro
   const Eigen::Vector3d H0_I = RigidBodyPlant::InertialMomentum(x0, u.J_B);
   // WHEN it is propagated for 200 s at 1 ms
   const PlantState x = Propagate(plant, x0, u, 200.0);
-  // THEN momentum in I is conserved and |q| stays 1 (achieved: ~1e-13 relative, see README)
+  // THEN momentum in I is conserved and |q| stays 1 (achieved: ~1e-13 relative, see
+  // plant_sim/README.md, "Physics checks")
   constexpr double kMomentumRelTol = 1e-10;
   constexpr double kNormTol = 1e-10;
   const Eigen::Vector3d H_I = RigidBodyPlant::InertialMomentum(x, u.J_B);

@@ -46,7 +46,7 @@ int RunLockstep(const adcs::wheel::EmulatorConfig& config, adcs::wheel::CanSocke
 
 int main(int argc, char** argv) {
   CLI::App app{"wheel_emulator: three simulated reaction wheels on SocketCAN (see "
-               "README.md, 'Wheel bridge')"};
+               "wheel_bridge/README.md, 'wheel_emulator')"};
   std::string config_path{"deploy/wheels/emulator.yaml"};
   std::string interface;
   std::string profile_path;

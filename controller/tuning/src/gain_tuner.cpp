@@ -95,7 +95,7 @@ std::string TunedPresetComment(const TuningOutcome& outcome, const plant::Scenar
   c << ".\nThe optimum is a family: with sgn the law depends only on kp/kd = " << n.kp_over_kd
     << "\nand the effective reaching gain "
     << (control::IsPowerRate(space.law()) ? "k*kd^(alpha-1)" : "k") << " = "
-    << n.effective_reaching_gain << " (README.md, 'Reproducing the paper').\n";
+    << n.effective_reaching_gain << " (controller/README.md, 'Tuning').\n";
   return c.str();
 }
 

@@ -4,7 +4,7 @@
 # Best start 476: cost_eq30 = 93.627685 (ITAE_w 59.35109, effort 39.207226, ISE_w 0.29656696, ITAE_q 192.48439).
 # Bands: kp [0, 10] kd [1, 20] k [0.5, 2.5] beta [0.5, 0.99] alpha [0.05, 0.95].
 # The optimum is a family: with sgn the law depends only on kp/kd = 0.052562937
-# and the effective reaching gain k*kd^(alpha-1) = 0.054682151 (deploy/report/PAPER.md).
+# and the effective reaching gain k*kd^(alpha-1) = 0.054682151 (controller/README.md, 'Tuning').
 # Saturation switching, the same gains (one gain set per law, as Table 3).
 name: pd_beta_smc_modified_sat_tuned
 law: pd_beta_smc_modified

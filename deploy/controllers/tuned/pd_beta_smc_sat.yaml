@@ -4,7 +4,7 @@
 # Best start 458: cost_eq30 = 82.002737 (ITAE_w 55.922275, effort 71.385715, ISE_w 0.31334256, ITAE_q 149.72937).
 # Bands: kp [0, 10] kd [0.1, 20] k [0.5, 2.5] beta [0.5, 0.99].
 # The optimum is a family: with sgn the law depends only on kp/kd = 0.36996871
-# and the effective reaching gain k = 1.4180555 (deploy/report/PAPER.md).
+# and the effective reaching gain k = 1.4180555 (controller/README.md, 'Tuning').
 # Saturation switching, the same gains (one gain set per law, as Table 3).
 name: pd_beta_smc_sat_tuned
 law: pd_beta_smc

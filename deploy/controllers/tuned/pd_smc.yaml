@@ -4,7 +4,7 @@
 # Best start 256: cost_eq30 = 141.8086 (ITAE_w 44.494375, effort 585.91019, ISE_w 0.34857818, ITAE_q 111.29465).
 # Bands: kp [0, 10] kd [0.1, 20] k [0, 2.5].
 # The optimum is a family: with sgn the law depends only on kp/kd = 0.25131465
-# and the effective reaching gain k = 2.2567601 (deploy/report/PAPER.md).
+# and the effective reaching gain k = 2.2567601 (controller/README.md, 'Tuning').
 name: pd_smc_tuned
 law: pd_smc
 switching: sign

@@ -4,7 +4,7 @@
 # Best start 213: cost_eq30 = 59.328632 (ITAE_w 37.285532, effort 45.746652, ISE_w 0.33045452, ITAE_q 113.46844).
 # Bands: kp [0, 10] kd [0.1, 20] k [0, 2.5] alpha [0.05, 0.95].
 # The optimum is a family: with sgn the law depends only on kp/kd = 1.2705828
-# and the effective reaching gain k*kd^(alpha-1) = 0.1534835 (deploy/report/PAPER.md).
+# and the effective reaching gain k*kd^(alpha-1) = 0.1534835 (controller/README.md, 'Tuning').
 name: pd_smc_modified_tuned
 law: pd_smc_modified
 switching: sign

@@ -3,7 +3,7 @@
 /// Quaternions in adcs-hil: Hamilton product, and stored and exchanged **scalar last**
 /// `[x, y, z, w]`, as in the paper (eqs. 4, 10) and in every IDL type. `q_IB` maps vectors
 /// expressed in the body frame B into the inertial frame I. Mind that Eigen's Quaterniond
-/// constructor takes w first; convert only through the helpers below. See README.md, "Conventions".
+/// constructor takes w first; convert only through the helpers below. See common/CONVENTIONS.md.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>

@@ -10,7 +10,7 @@
 
 namespace adcs::control {
 
-/// Which reading of the paper's signs (paper-notes "Signs and frames").
+/// Which reading of the paper's signs (controller/README.md, "Decisions"; controller/SIGNS.md).
 enum class SignConvention {
   /// q_e = vec(q_IR⁻¹ ⊗ q_IB), ω_e = ω_IB − ω_IR, T_w = −T_control: Ṡ equals the reaching law.
   kConsistent,

@@ -15,7 +15,7 @@ struct PlantParams {
   /// Limit on the commanded wheel torque T_w, applied before the lag [N m].
   double wheel_torque_limit_nm{1.0};
   /// Rotor inertia of one wheel about its spin axis [kg m²]. Only used to report wheel speed;
-  /// it does not enter eq. (9) (see README, "Decisions").
+  /// it does not enter eq. (9) (see controller/README.md, "Decisions").
   double wheel_rotor_inertia_kgm2{0.7259e-4};
 };
 

@@ -2,7 +2,7 @@
 /// @file
 /// The search space of one law: which gains are tuned, in which order, and Table 2's band for
 /// each. Maps a search vector x to the law's gains and back, and reports the gains in the
-/// normalised form under which eq. (30) is invariant (controller/tuning/README in PAPER.md).
+/// normalised form under which eq. (30) is invariant (controller/README.md, "Tuning").
 
 #include <optional>
 #include <string>
@@ -24,7 +24,7 @@ struct ParameterBand {
 /// [K_P, K_D, K_mf, β, α]. With `fixed_kd` set, K_D is not searched but held at that value.
 class ParameterSpace {
  public:
-  /// Table 2's bands, with three choices the paper does not make (PAPER.md, "Tuning"):
+  /// Table 2's bands, with three choices the paper does not make (controller/README.md, "Tuning"):
   /// K_D's lower bound 0.1 instead of 0 (the laws divide by K_D), β's upper bound 0.99
   /// instead of 1 (the operators need 0 < β < 1), α in [0.05, 0.95].
   /// Throws std::invalid_argument if fixed_kd is not positive.

@@ -12,7 +12,7 @@ namespace adcs::wheel {
 /// at base id + k) with its SG_ lines, comments and GenMsgCycleTime attributes. Deterministic.
 std::string GenerateDbc();
 
-/// The same table as Markdown (one row per signal), for the README.
+/// The same table as Markdown (one row per signal), for wheel_bridge/README.md.
 std::string GenerateMarkdownTable();
 
 }  // namespace adcs::wheel

@@ -23,7 +23,7 @@ struct SignalSpec {
   double min{0.0};               ///< Smallest valid physical value.
   double max{0.0};               ///< Largest valid physical value.
   std::string_view unit{};       ///< DBC unit string ("" when dimensionless).
-  std::string_view comment{};    ///< Meaning, for the DBC and the README.
+  std::string_view comment{};    ///< Meaning, for the DBC and wheel_bridge/README.md.
 };
 
 /// Which node sends a message. Wheels are nodes Wheel0..Wheel2.
