@@ -127,11 +127,12 @@ TEST(RigFailureTest, LockstepPlantGivesUpWhenTheControllerStopsAnswering) {
 // The controller as a process without the privileges real time needs: no CAP_SYS_NICE or
 // CAP_IPC_LOCK (dropped from the bounding set, so root loses them at exec) and rlimits that
 // allow neither SCHED_FIFO nor locking its memory.
-std::vector<std::string> Unprivileged(const std::string& dir, std::vector<std::string> extra) {
+std::vector<std::string> Unprivileged(const std::string& dir, int domain,
+                                      std::vector<std::string> extra) {
   std::vector<std::string> argv{"/usr/bin/prlimit", "--rtprio=0", "--memlock=65536",
                                 "/usr/bin/setpriv", "--inh-caps=-all",
                                 "--bounding-set=-sys_nice,-ipc_lock", BinPath("controller"),
-                                "--domain", "119", "--priority", "80", "--scenario",
+                                "--domain", std::to_string(domain), "--priority", "80", "--scenario",
                                 SourcePath("deploy/scenarios/nominal.yaml"), "--controller",
                                 SourcePath("deploy/controllers/pd_smc.yaml"), "--stats",
                                 dir + "/stats.json", "--discovery-timeout", "20"};
@@ -148,7 +149,7 @@ std::size_t Count(const std::string& text, const std::string& what) {
 TEST(RigFailureTest, WithoutRtPrivilegesTheControllerWarnsOnceAndStillControls) {
   // GIVEN an unprivileged controller asking for SCHED_FIFO 80 and locked memory
   const std::string dir = FreshDir("unprivileged");
-  ChildProcess controller(Unprivileged(dir, {}), dir + "/controller.log");
+  ChildProcess controller(Unprivileged(dir, 119, {}), dir + "/controller.log");
   FakePlant plant(119);
   ASSERT_TRUE(plant.WaitForController(std::chrono::milliseconds(20000))) << controller.Log();
   // WHEN it runs on valid data (until it commands torque, at most 20 s)
@@ -176,10 +177,10 @@ TEST(RigFailureTest, WithoutRtPrivilegesTheControllerWarnsOnceAndStillControls) 
 
 TEST(RigFailureTest, WithoutRtPrivilegesRequireRtIsAClearError) {
   // GIVEN the same unprivileged controller with --require-rt, and a plant so that it starts
-  // its loop
+  // its loop (domain 121: ctest -j runs the test above beside this one)
   const std::string dir = FreshDir("unprivileged_require_rt");
-  ChildProcess controller(Unprivileged(dir, {"--require-rt"}), dir + "/controller.log");
-  FakePlant plant(119);
+  ChildProcess controller(Unprivileged(dir, 121, {"--require-rt"}), dir + "/controller.log");
+  FakePlant plant(121);
   ASSERT_TRUE(plant.WaitForController(std::chrono::milliseconds(20000))) << controller.Log();
   plant.Stream(1, std::chrono::milliseconds(500), {});
   // THEN it exits 1 before controlling, naming what was refused and why it is fatal.
