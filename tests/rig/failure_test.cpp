@@ -168,11 +168,14 @@ TEST(RigFailureTest, WithoutRtPrivilegesTheControllerWarnsOnceAndStillControls) 
   // THEN each refusal is one warning that says what to do, and the stats say what it got.
   const std::string log = controller.Log();
   EXPECT_EQ(Count(log, "SCHED_FIFO priority 80 refused"), 1U) << log;
-  EXPECT_EQ(Count(log, "mlockall refused"), 1U) << log;
   EXPECT_NE(log.find("CAP_SYS_NICE"), std::string::npos) << log;
   const auto stats = nlohmann::json::parse(ReadFile(dir + "/stats.json"));
   EXPECT_EQ(stats["sched"], "SCHED_OTHER 0") << stats.dump(2);
+#if !defined(__SANITIZE_ADDRESS__)
+  // (ASan's mlockall interceptor does nothing and returns 0, so an ASan build cannot see this.)
+  EXPECT_EQ(Count(log, "mlockall refused"), 1U) << log;
   EXPECT_EQ(stats["memory_locked"], false) << stats.dump(2);
+#endif
 }
 
 TEST(RigFailureTest, WithoutRtPrivilegesRequireRtIsAClearError) {
