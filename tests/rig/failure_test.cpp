@@ -171,8 +171,8 @@ TEST(RigFailureTest, WithoutRtPrivilegesTheControllerWarnsOnceAndStillControls) 
   EXPECT_NE(log.find("CAP_SYS_NICE"), std::string::npos) << log;
   const auto stats = nlohmann::json::parse(ReadFile(dir + "/stats.json"));
   EXPECT_EQ(stats["sched"], "SCHED_OTHER 0") << stats.dump(2);
-#if !defined(__SANITIZE_ADDRESS__)
-  // (ASan's mlockall interceptor does nothing and returns 0, so an ASan build cannot see this.)
+#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+  // (the sanitizers' mlockall interceptor does nothing and returns 0: their builds cannot see this.)
   EXPECT_EQ(Count(log, "mlockall refused"), 1U) << log;
   EXPECT_EQ(stats["memory_locked"], false) << stats.dump(2);
 #endif
