@@ -11,7 +11,7 @@ echo "== 1/3 install: Debian packages that are missing (deploy/install-deps.sh)"
 deploy/install-deps.sh
 echo "== 2/3 build: preset default (deploy/build.sh; about 11 min on a fresh 2-core machine)"
 deploy/build.sh default | deploy/build-progress.sh
-echo "== 3/3 run: deploy/hil run (lockstep, 200 s simulated)"
+echo "== 3/3 run: deploy/hil run, the paper's case 1 in lockstep${*:+ (with: $*)}"
 log="$(mktemp)"
 deploy/hil run --scenario deploy/scenarios/nominal.yaml \
   --controller deploy/controllers/pd_beta_smc_modified.yaml --clock lockstep "$@" | tee "$log"
