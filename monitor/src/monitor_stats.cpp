@@ -4,11 +4,9 @@
 
 namespace adcs::monitor {
 
-std::int64_t PeriodOf(double rate_hz) noexcept { return ControlPeriodNs(rate_hz); }
-
 namespace {
 TopicStats Make(double rate_hz, const MonitorStatsOptions& o) {
-  return TopicStats(PeriodOf(rate_hz), o.age_clock, o.raw_limit);
+  return TopicStats(ControlPeriodNs(rate_hz), o.age_clock, o.raw_limit);
 }
 }  // namespace
 

@@ -114,8 +114,7 @@ long Scenario::ControlPeriods() const { return std::lround(duration_s / control_
 
 void Scenario::SetControlRate(double rate_hz) {
   const double period_s = ControlPeriodS(rate_hz);
-  const double ratio = period_s / plant_step_s;
-  if (std::abs(ratio - std::round(ratio)) > 1e-9 || ratio < 1.0) {
+  if (!IsWholeMultiple(period_s, plant_step_s)) {
     throw std::runtime_error("rate " + std::to_string(rate_hz) + " Hz: the control period is not "
                              "a whole number of plant steps of " + std::to_string(plant_step_s) +
                              " s (" + file + ")");

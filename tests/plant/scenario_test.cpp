@@ -23,15 +23,20 @@ std::string ReadFile(const std::string& path) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-// Writes nominal.yaml with one regex substitution to a temporary file, returns its path.
-std::string NominalWith(const std::string& pattern, const std::string& replacement) {
+// Writes a shipped scenario with one regex substitution to a temporary file, returns its path.
+std::string ScenarioWith(const std::string& file, const std::string& pattern,
+                         const std::string& replacement) {
   const std::string text =
-      std::regex_replace(ReadFile(kScenarioDir + "nominal.yaml"), std::regex(pattern), replacement);
+      std::regex_replace(ReadFile(kScenarioDir + file), std::regex(pattern), replacement);
   const std::string path = (std::filesystem::temp_directory_path() /
                             ("adcs_scenario_" + std::to_string(std::hash<std::string>{}(text)) +
                              ".yaml")).string();
   std::ofstream(path) << text;
   return path;
+}
+
+std::string NominalWith(const std::string& pattern, const std::string& replacement) {
+  return ScenarioWith("nominal.yaml", pattern, replacement);
 }
 
 std::string LoadError(const std::string& path) {
@@ -85,17 +90,6 @@ TEST(ScenarioTest, UnknownKeyAndBadQuaternionAndPeriodAreRefused) {
   EXPECT_THAT(LoadError(NominalWith("control_period_s: 0.001", "control_period_s: 0.0015")),
               HasSubstr("key 'control_period_s': expected a whole multiple of plant_step_s"));
   EXPECT_EQ(LoadError("/nonexistent/x.yaml"), "/nonexistent/x.yaml: no such file");
-}
-
-// Writes another shipped scenario with one substitution (as NominalWith).
-std::string ScenarioWith(const std::string& file, const std::string& pattern,
-                         const std::string& replacement) {
-  const std::string text =
-      std::regex_replace(ReadFile(kScenarioDir + file), std::regex(pattern), replacement);
-  const std::string path =
-      (std::filesystem::temp_directory_path() / ("adcs_scenario_with_" + file)).string();
-  std::ofstream(path) << text;
-  return path;
 }
 
 TEST(ScenarioTest, ValuesPastTheirPhysicalBoundsAreRefused) {

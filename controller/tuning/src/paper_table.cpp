@@ -85,8 +85,8 @@ std::string Rule(std::size_t n) {
 const char* kDefinitions =
     "Definitions (plant_sim/src/metrics.cpp, truth at every plant step): *settling* = last time "
     "any |q_e,i| > p·max_i|q_e,i(0)| or any |ω_e,i| > p·max_t,i|ω_e,i|, p = 2 % or 5 % (\"not "
-    "settled\" if still outside at the run's end); *reaching* = max over axes of the first time |S_i| < 1e-3 (\"never\" if an axis does not "
-    "get there); *reaching band* = max over axes of the last time |S_i| > 1 % of |S_i(0)|, S(0) the "
+    "settled\" if still outside at the run's end); *reaching* = max over axes of the first "
+    "time |S_i| < 1e-3 (\"never\" if an axis does not get there); *reaching band* = max over axes of the last time |S_i| > 1 % of |S_i(0)|, S(0) the "
     "first command's (\"never\" if still above at the end); "
     "*effort* = Σ_i ∫ T_w,i² dt over 200 s [N² m² s], T_w the limited wheel command held over "
     "each step; *cost* = eq. (30) with C = [0.31, 0.15, 0.18, 0.36], left-rectangle rule. "

@@ -55,7 +55,4 @@ class MonitorStats {
   std::uint64_t timing_wrong_satellite_{0};
 };
 
-/// The nominal period [ns] of a rate [Hz]; 0 for a rate <= 0.
-std::int64_t PeriodOf(double rate_hz) noexcept;
-
 }  // namespace adcs::monitor
