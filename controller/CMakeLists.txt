@@ -3,6 +3,7 @@ file(GLOB _fractional_sources ${CMAKE_CURRENT_SOURCE_DIR}/src/fractional/*.cpp)
 add_library(adcs_control
   src/sliding_mode.cpp
   src/controller_config.cpp
+  src/law_registry.cpp
   src/laws/pd_smc.cpp
   src/laws/pd_smc_modified.cpp
   src/laws/pd_beta_smc.cpp

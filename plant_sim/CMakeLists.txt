@@ -9,7 +9,7 @@ add_library(adcs_plant
   src/trajectory_csv.cpp)
 target_include_directories(adcs_plant PUBLIC include)
 target_link_libraries(adcs_plant PUBLIC adcs_common adcs_config nlohmann_json::nlohmann_json
-  PRIVATE adcs_warnings)
+  PRIVATE fmt::fmt adcs_warnings)
 
 # adcs_offline: the closed loop in one process (plant + law), and the adcs_sim tool.
 add_library(adcs_offline offline/closed_loop.cpp)

@@ -1,13 +1,5 @@
 # wheel_bridge: the wheel CAN protocol, SocketCAN access, the bridge core, the wheel emulator.
 
-# The plant's wheel formulas (wheel_model.h), shared with the emulator and the bridge.
-add_library(adcs_wheel_formulas INTERFACE)
-if(TARGET adcs_plant)
-  target_link_libraries(adcs_wheel_formulas INTERFACE adcs_plant)
-else()
-  target_include_directories(adcs_wheel_formulas INTERFACE ${PROJECT_SOURCE_DIR}/plant_sim/include)
-endif()
-
 # Pure protocol: signal table, codecs, counters, CRC, DBC text. No bus.
 add_library(adcs_can_protocol STATIC
   protocol/signal_codec.cpp

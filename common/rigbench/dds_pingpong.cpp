@@ -26,10 +26,10 @@ constexpr const char* kPongTopic = "bench/pong";
 
 int RunPong(adcs::dds::Participant& participant) {
   adcs::dds::Writer<adcs::msg::WheelTorqueCommandPubSubType> writer(participant, kPongTopic,
-                                                                    "lockstep_writer");
+                                                                    adcs::idl::qos::kLockstepWriter);
   adcs::msg::WheelTorqueCommand answer;
   adcs::dds::Reader<adcs::msg::AttitudePubSubType> reader(
-      participant, kPingTopic, "lockstep_reader",
+      participant, kPingTopic, adcs::idl::qos::kLockstepReader,
       [&](const adcs::msg::Attitude& a, const adcs::dds::fdds::SampleInfo&, std::int64_t) {
         answer.stamp().seq(a.stamp().seq());
         answer.answers(a.stamp());
@@ -44,9 +44,9 @@ int RunPing(adcs::dds::Participant& participant, long count, long warmup, double
   std::condition_variable cv;
   std::uint64_t answered = 0;
   std::int64_t answered_rx_ns = 0;
-  adcs::dds::Writer<adcs::msg::AttitudePubSubType> writer(participant, kPingTopic, "lockstep_writer");
+  adcs::dds::Writer<adcs::msg::AttitudePubSubType> writer(participant, kPingTopic, adcs::idl::qos::kLockstepWriter);
   adcs::dds::Reader<adcs::msg::WheelTorqueCommandPubSubType> reader(
-      participant, kPongTopic, "lockstep_reader",
+      participant, kPongTopic, adcs::idl::qos::kLockstepReader,
       [&](const adcs::msg::WheelTorqueCommand& c, const adcs::dds::fdds::SampleInfo&, std::int64_t rx) {
         {
           const std::lock_guard<std::mutex> lock(mutex);

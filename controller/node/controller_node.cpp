@@ -9,6 +9,7 @@
 
 #include "adcs/common/control_rate.h"
 #include "adcs/control/controller_config.h"
+#include "adcs/idl/topics.h"
 #include "adcs/plant/scenario.h"
 #include "adcs/rt/clock.h"
 #include "adcs/rt/stop_signal.h"
@@ -55,7 +56,7 @@ ControllerNode::ControllerNode(const ControllerOptions& options) : options_(opti
   participant_ = std::make_unique<dds::Participant>(dds::EffectiveParticipant(options.rig, "controller"));
   command_writer_ = std::make_unique<dds::Writer<adcs::msg::WheelTorqueCommandPubSubType>>(
       *participant_, idl::kWheelTorqueCommandTopic,
-      Lockstep(options) ? "lockstep_writer" : "rt_command_writer");
+      Lockstep(options) ? adcs::idl::qos::kLockstepWriter : adcs::idl::qos::kRtCommandWriter);
   command_.satellite_id(options.rig.satellite_id);
   if (Lockstep(options)) {
     lockstep_input_ = std::make_unique<LockstepInput>(

@@ -1,11 +1,12 @@
 #include "lockstep_input.h"
+#include "adcs/idl/topics.h"
 
 namespace adcs::controller {
 
 LockstepInput::LockstepInput(dds::Participant& participant, std::uint32_t satellite_id, OnSet on_set)
     : satellite_id_(satellite_id),
       on_set_(std::move(on_set)),
-      reader_(participant, idl::kSensorSetTopic, "lockstep_reader",
+      reader_(participant, idl::kSensorSetTopic, adcs::idl::qos::kLockstepReader,
               [this](const adcs::msg::SensorSet& s, const dds::fdds::SampleInfo& info,
                      std::int64_t rx_ns) { OnSample(s, info, rx_ns); }) {}
 

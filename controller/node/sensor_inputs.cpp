@@ -2,9 +2,11 @@
 
 #include <algorithm>
 
+#include "adcs/idl/topics.h"
+
 namespace adcs::controller {
 namespace {
-constexpr const char* kReaderProfile = "rt_sensor_reader";
+constexpr const char* kReaderProfile = adcs::idl::qos::kRtSensorReader;
 }  // namespace
 
 SensorInputs::SensorInputs(dds::Participant& participant, std::uint32_t satellite_id)

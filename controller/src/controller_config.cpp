@@ -4,56 +4,35 @@
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include "adcs/config/yaml_reader.h"
+#include "adcs/control/law_registry.h"
 #include "adcs/control/law_setup.h"
-#include "adcs/control/laws/pd_beta_smc.h"
-#include "adcs/control/laws/pd_beta_smc_modified.h"
-#include "adcs/control/laws/pd_smc.h"
-#include "adcs/control/laws/pd_smc_modified.h"
 
 namespace adcs::control {
 namespace {
 
 using config::YamlReader;
 
-LawKind ParseLaw(const std::string& name) {
-  if (name == "pd_smc") return LawKind::kPdSmc;
-  if (name == "pd_smc_modified") return LawKind::kPdSmcModified;
-  if (name == "pd_beta_smc") return LawKind::kPdBetaSmc;
-  return LawKind::kPdBetaSmcModified;
-}
-
-std::string_view ReachingGainKey(LawKind law) {
-  switch (law) {
-    case LawKind::kPdSmc: return "k";
-    case LawKind::kPdSmcModified: return "km";
-    case LawKind::kPdBetaSmc: return "kf";
-    case LawKind::kPdBetaSmcModified: return "kmf";
-  }
-  return "k";
-}
-
-LawGains ReadGains(const YamlReader& r, LawKind law) {
-  const std::string_view k_key = ReachingGainKey(law);
-  if (IsFractional(law) && IsPowerRate(law)) {
-    r.RejectUnknownKeys({"kp", "kd", k_key, "beta", "alpha"});
-  } else if (IsFractional(law)) {
-    r.RejectUnknownKeys({"kp", "kd", k_key, "beta"});
-  } else if (IsPowerRate(law)) {
-    r.RejectUnknownKeys({"kp", "kd", k_key, "alpha"});
-  } else {
-    r.RejectUnknownKeys({"kp", "kd", k_key});
-  }
-  LawGains g;
-  g.kp = r.NonNegativeNumber("kp");
-  g.kd = r.PositiveNumber("kd");
-  g.k = r.NonNegativeNumber(k_key);
+// A preset's gains: exactly the law's keys (law_registry.h), each in its range.
+LawGains ReadGains(const YamlReader& r, const LawInfo& law) {
+  std::vector<std::string_view> keys;
+  for (const GainSpec& g : law.gains) keys.emplace_back(g.key);
+  r.RejectUnknownKeys(keys);
+  LawGains gains;
   constexpr double kOpenUnitLo = 1e-6;
   constexpr double kOpenUnitHi = 1.0 - 1e-6;
-  if (IsPowerRate(law)) g.alpha = r.NumberIn("alpha", kOpenUnitLo, kOpenUnitHi);
-  if (IsFractional(law)) g.beta = r.NumberIn("beta", kOpenUnitLo, kOpenUnitHi);
-  return g;
+  for (const GainSpec& g : law.gains) {
+    switch (g.range) {
+      case GainSpec::Range::kNonNegative: gains.*g.member = r.NonNegativeNumber(g.key); break;
+      case GainSpec::Range::kPositive: gains.*g.member = r.PositiveNumber(g.key); break;
+      case GainSpec::Range::kOpenUnit:
+        gains.*g.member = r.NumberIn(g.key, kOpenUnitLo, kOpenUnitHi);
+        break;
+    }
+  }
+  return gains;
 }
 
 FractionalConfig ReadFractional(const YamlReader& r) {
@@ -82,23 +61,9 @@ FractionalConfig ReadFractional(const YamlReader& r) {
 
 }  // namespace
 
-std::string_view LawName(LawKind law) {
-  switch (law) {
-    case LawKind::kPdSmc: return "pd_smc";
-    case LawKind::kPdSmcModified: return "pd_smc_modified";
-    case LawKind::kPdBetaSmc: return "pd_beta_smc";
-    case LawKind::kPdBetaSmcModified: return "pd_beta_smc_modified";
-  }
-  return "unknown";
-}
-
-bool IsFractional(LawKind law) {
-  return law == LawKind::kPdBetaSmc || law == LawKind::kPdBetaSmcModified;
-}
-
-bool IsPowerRate(LawKind law) {
-  return law == LawKind::kPdSmcModified || law == LawKind::kPdBetaSmcModified;
-}
+std::string_view LawName(LawKind law) { return Info(law).name; }
+bool IsFractional(LawKind law) { return Info(law).fractional; }
+bool IsPowerRate(LawKind law) { return Info(law).power_rate; }
 
 ControllerConfig LoadControllerConfig(const std::string& path) {
   const YamlReader r = YamlReader::Load(path);
@@ -107,9 +72,11 @@ ControllerConfig LoadControllerConfig(const std::string& path) {
   ControllerConfig c;
   c.file = path;
   c.name = r.String("name");
-  c.law = ParseLaw(r.Choice("law", {"pd_smc", "pd_smc_modified", "pd_beta_smc",
-                                    "pd_beta_smc_modified"}));
-  c.gains = ReadGains(r.Child("gains"), c.law);
+  std::vector<std::string_view> names;
+  for (const LawInfo& law : Laws()) names.emplace_back(law.name);
+  const LawInfo& law = *FindLaw(r.Choice("law", names));
+  c.law = law.kind;
+  c.gains = ReadGains(r.Child("gains"), law);
   c.switching.kind = r.Choice("switching", {"sign", "saturation"}) == "saturation"
                          ? SwitchingKind::kSaturation
                          : SwitchingKind::kSign;
@@ -141,10 +108,8 @@ void SaveControllerConfig(const ControllerConfig& c, const std::string& path,
       << (c.convention == SignConvention::kConsistent ? "consistent" : "paper_literal") << "\n";
   const Eigen::Vector3d& J = c.model_inertia_kgm2;
   out << "model_inertia_kgm2: [" << J.x() << ", " << J.y() << ", " << J.z() << "]\n";
-  out << "gains:\n  kp: " << c.gains.kp << "\n  kd: " << c.gains.kd << "\n  "
-      << ReachingGainKey(c.law) << ": " << c.gains.k << "\n";
-  if (IsFractional(c.law)) out << "  beta: " << c.gains.beta << "\n";
-  if (IsPowerRate(c.law)) out << "  alpha: " << c.gains.alpha << "\n";
+  out << "gains:\n";
+  for (const GainSpec& g : Info(c.law).gains) out << "  " << g.key << ": " << c.gains.*g.member << "\n";
   if (IsFractional(c.law)) {
     const FractionalConfig& f = c.fractional;
     out << "fractional:\n  method: "
@@ -173,19 +138,7 @@ std::unique_ptr<AttitudeLaw> MakeLaw(const ControllerConfig& c, const Reference&
   setup.switching = c.switching;
   setup.control_period_s = control_period_s;
   setup.fractional = c.fractional;
-  const LawGains& g = c.gains;
-  switch (c.law) {
-    case LawKind::kPdSmc:
-      return std::make_unique<PdSmc>(PdSmcGains{g.kp, g.kd, g.k}, setup);
-    case LawKind::kPdSmcModified:
-      return std::make_unique<PdSmcModified>(PdSmcModifiedGains{g.kp, g.kd, g.k, g.alpha}, setup);
-    case LawKind::kPdBetaSmc:
-      return std::make_unique<PdBetaSmc>(PdBetaSmcGains{g.kp, g.kd, g.k, g.beta}, setup);
-    case LawKind::kPdBetaSmcModified:
-      return std::make_unique<PdBetaSmcModified>(
-          PdBetaSmcModifiedGains{g.kp, g.kd, g.k, g.beta, g.alpha}, setup);
-  }
-  throw std::invalid_argument("unknown law");
+  return Info(c.law).make(c.gains, setup);
 }
 
 }  // namespace adcs::control

@@ -2,7 +2,8 @@
 name: nominal
 duration_s: 200.0
 plant_step_s: 0.001        # RK4 step
-control_period_s: 0.001    # the law runs every plant step, as the paper's continuous model
+# control period: the tool's (adcs_sim --rate-hz, default every plant step as the paper's
+# continuous law; the rig's --rate-hz). A control_period_s here must agree with it.
 renormalize_quaternion: true
 plant:
   inertia_kgm2: [50.0, 75.0, 100.0]     # J0 = diag, body frame B

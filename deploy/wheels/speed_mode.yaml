@@ -10,4 +10,4 @@ wheel_profile:
   rotor_inertia_kgm2: 0.7259e-4   # [kg m^2] I_w
   time_constant_s: 0.1            # [s] tau_w of the motor torque (emulator)
   speed_loop_time_constant_s: 0.2 # [s] the wheel's own speed loop (emulator; >= 2 tau_w: damped)
-  max_speed_rad_s: 2.0e6          # [rad/s]
+  max_speed_radps: 2.0e6          # [rad/s]

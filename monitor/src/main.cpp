@@ -3,10 +3,20 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <array>
+
 #include "adcs/common/cli_parse.h"
+#include "adcs/common/control_rate.h"
 #include "adcs/dds/qos_file.h"
+#include "adcs/idl/topics.h"
 #include "adcs/monitor/monitor_runner.h"
 #include "adcs/rt/stop_signal.h"
+
+namespace {
+/// The monitor's stream reader profiles (monitor/qos/monitor_qos.xml): realtime, lockstep.
+constexpr std::array<const char*, 2> kMonitorStreamProfiles{"monitor_realtime_reader",
+                                                            "monitor_lockstep_reader"};
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace adcs::monitor;
@@ -46,11 +56,17 @@ int main(int argc, char** argv) {
   if (const int rc = adcs::cli::Parse(app, argc, argv); rc >= 0) return rc;
   spdlog::set_level(spdlog::level::from_str(log_level));
   stats_options.age_clock = age_clock == "realtime" ? AgeClock::kRealtime : AgeClock::kMonotonic;
-  node_options.stream_profile = clock == "lockstep" ? "monitor_lockstep_reader" : "monitor_realtime_reader";
+  node_options.stream_profile = clock == "lockstep" ? kMonitorStreamProfiles[1] : kMonitorStreamProfiles[0];
   runner.screen = quiet ? ScreenMode::kQuiet : plain ? ScreenMode::kPlain : ScreenMode::kAuto;
   try {
-    adcs::dds::LoadQosFile(adcs::dds::ResolveQosFile(qos));
-    adcs::dds::LoadQosFile(ResolveMonitorQosFile(monitor_qos));
+    const std::string rig_qos = adcs::dds::ResolveQosFile(qos);
+    adcs::dds::LoadQosFile(rig_qos);
+    const std::string monitor_qos_file = ResolveMonitorQosFile(monitor_qos);
+    adcs::dds::LoadQosFile(monitor_qos_file);
+    // The monitor's readers request the rig's deadlines: the same two-period rule.
+    const std::int64_t period_ns = adcs::ControlPeriodNs(stats_options.rate_hz);
+    adcs::dds::CheckDeadlines(rig_qos, adcs::idl::qos::kControlLoopProfiles, period_ns);
+    adcs::dds::CheckDeadlines(monitor_qos_file, kMonitorStreamProfiles, period_ns);
     adcs::rt::InstallStopHandlers();
     MonitorNode node(node_options);
     MonitorRunner monitor(node, stats_options, runner);

@@ -1,3 +1,4 @@
+#include "adcs/idl/topics.h"
 #include "adcs/monitor/probe_loop.h"
 
 #include "adcs/rt/clock.h"
@@ -6,13 +7,13 @@ namespace adcs::monitor {
 
 ProbeCycle::ProbeCycle(dds::Participant& participant, std::uint32_t satellite_id)
     : satellite_id_(satellite_id),
-      attitude_(participant, idl::kAttitudeTopic, "rt_sensor_reader",
+      attitude_(participant, idl::kAttitudeTopic, adcs::idl::qos::kRtSensorReader,
                 [this](const adcs::msg::Attitude& s, const eprosima::fastdds::dds::SampleInfo&,
                        std::int64_t) {
                   if (s.satellite_id() != satellite_id_) return;
                   latest_.Store({s.stamp().seq(), s.stamp().mono_ns(), s.stamp().real_ns()});
                 }),
-      command_(participant, idl::kWheelTorqueCommandTopic, "rt_command_writer") {
+      command_(participant, idl::kWheelTorqueCommandTopic, adcs::idl::qos::kRtCommandWriter) {
   sample_.satellite_id(satellite_id);
 }
 

@@ -13,6 +13,7 @@
 #include "adcs/common/cli_parse.h"
 #include "adcs/common/control_rate.h"
 #include "adcs/dds/qos_file.h"
+#include "adcs/idl/topics.h"
 #include "adcs/monitor/probe_loop.h"
 #include "adcs/rt/clock.h"
 #include "adcs/rt/cyclic_loop.h"
@@ -62,7 +63,7 @@ int Run(const ProbeOptions& o) {
   std::filesystem::create_directories(o.out);
   adcs::dds::Participant dds(o.participant);  // before the RT thread: DDS threads stay SCHED_OTHER
   adcs::monitor::ProbeCycle cycle(dds, o.satellite_id);
-  adcs::dds::Writer<adcs::msg::LoopTimingPubSubType> timing(dds, adcs::idl::kLoopTimingTopic, "timing_writer");
+  adcs::dds::Writer<adcs::msg::LoopTimingPubSubType> timing(dds, adcs::idl::kLoopTimingTopic, adcs::idl::qos::kTimingWriter);
   const auto period_ns = adcs::ControlPeriodNs(o.rate_hz);
   const auto total_cycles = static_cast<std::uint64_t>(o.seconds * o.rate_hz);
   adcs::rt::CyclicLoop loop(period_ns, o.rt, {period_ns, o.phase_us * 1000});

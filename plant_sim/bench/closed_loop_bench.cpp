@@ -2,9 +2,11 @@
 // runs of 200 s and 2000 s at 1 kHz (per-step cost must stay flat as simulated time grows).
 #include <benchmark/benchmark.h>
 
+#include <cstdint>
 #include <string>
 
 #include "adcs/control/controller_config.h"
+#include "adcs/control/law_registry.h"
 #include "adcs/offline/closed_loop.h"
 #include "adcs/plant/rigid_body_plant.h"
 #include "adcs/plant/scenario.h"
@@ -13,8 +15,11 @@ namespace {
 
 const std::string kDeploy = std::string(ADCS_SOURCE_DIR) + "/deploy/";
 
-const char* const kPresets[] = {"pd_smc", "pd_smc_modified", "pd_beta_smc",
-                                "pd_beta_smc_modified"};
+// The sgn preset of each law: deploy/controllers/<law>.yaml (law_registry.h).
+std::string Preset(std::int64_t i) {
+  return adcs::control::Laws()[static_cast<std::size_t>(i)].name;
+}
+const auto kLastLaw = static_cast<std::int64_t>(adcs::control::Laws().size()) - 1;
 
 void PlantStep(benchmark::State& state) {
   const adcs::plant::PlantParams params;
@@ -32,7 +37,7 @@ void PlantStep(benchmark::State& state) {
 BENCHMARK(PlantStep);
 
 void LawStep(benchmark::State& state) {
-  const std::string preset = kPresets[state.range(0)];
+  const std::string preset = Preset(state.range(0));
   state.SetLabel(preset);
   const auto config = adcs::control::LoadControllerConfig(kDeploy + "controllers/" + preset + ".yaml");
   const auto law = adcs::control::MakeLaw(config, {}, 1e-3);
@@ -44,11 +49,11 @@ void LawStep(benchmark::State& state) {
     benchmark::DoNotOptimize(out);
   }
 }
-BENCHMARK(LawStep)->DenseRange(0, 3);
+BENCHMARK(LawStep)->DenseRange(0, kLastLaw);
 
 // A whole nominal run; range(1) is the simulated duration [s].
 void ClosedLoopRun(benchmark::State& state) {
-  const std::string preset = kPresets[state.range(0)];
+  const std::string preset = Preset(state.range(0));
   adcs::plant::Scenario sc = adcs::plant::LoadScenario(kDeploy + "scenarios/nominal.yaml");
   sc.duration_s = static_cast<double>(state.range(1));
   state.SetLabel(preset + " " + std::to_string(state.range(1)) + " s");
@@ -62,9 +67,9 @@ void ClosedLoopRun(benchmark::State& state) {
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(ClosedLoopRun)
-    ->ArgsProduct({{0, 1, 2, 3}, {200}})
+    ->ArgsProduct({benchmark::CreateDenseRange(0, kLastLaw, 1), {200}})
     ->Args({0, 2000})
-    ->Args({3, 2000})
+    ->Args({kLastLaw, 2000})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

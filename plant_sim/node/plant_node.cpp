@@ -9,7 +9,8 @@
 #include <limits>
 #include <thread>
 
-#include "adcs/plant/wheel_model.h"
+#include "adcs/idl/topics.h"
+#include "adcs/common/wheel_model.h"
 #include "adcs/rt/clock.h"
 #include "adcs/rt/stop_signal.h"
 
@@ -55,16 +56,16 @@ PlantNode::PlantNode(const PlantOptions& options) : options_(options) {
 
   participant_ = std::make_unique<dds::Participant>(dds::EffectiveParticipant(options.rig, "plant_sim"));
   sensors_ = std::make_unique<SensorOutput>(*participant_,
-                                            Lockstep(options) ? "lockstep_writer" : "rt_sensor_writer",
+                                            Lockstep(options) ? adcs::idl::qos::kLockstepWriter : adcs::idl::qos::kRtSensorWriter,
                                             options.rig.satellite_id, scenario_.plant,
                                             Lockstep(options), scenario_.sensor_faults);
   commands_ = std::make_unique<CommandInput>(
-      *participant_, Lockstep(options) ? "lockstep_reader" : "rt_command_reader",
+      *participant_, Lockstep(options) ? adcs::idl::qos::kLockstepReader : adcs::idl::qos::kRtCommandReader,
       options.rig.satellite_id);
   if (options.wheel_source == WheelSource::kBus) {
     wheels_ = std::make_unique<WheelInput>(
         *participant_, options.measured_wheel_topic,
-        Lockstep(options) ? "lockstep_reader" : "rt_sensor_reader", options.rig.satellite_id);
+        Lockstep(options) ? adcs::idl::qos::kLockstepReader : adcs::idl::qos::kRtSensorReader, options.rig.satellite_id);
     spdlog::info("plant_sim: wheels measured on the bus, from '{}'", options.measured_wheel_topic);
   }
   spdlog::info("plant_sim: scenario {} ({} s, plant step {} s, {:.1f} Hz sensors/control, "

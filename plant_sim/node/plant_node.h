@@ -58,7 +58,7 @@ struct PlantOptions {
   /// The plant's own wheel model, or the wheels measured on the bus.
   WheelSource wheel_source{WheelSource::kModel};
   /// Bus mode: the topic of wheel_bridge's measured telemetry.
-  std::string measured_wheel_topic{kMeasuredWheelTopic};
+  std::string measured_wheel_topic{idl::kMeasuredWheelTelemetryTopic};
 };
 
 /// The peer never appeared (exit code 2) or stopped answering in lockstep (exit code 3).

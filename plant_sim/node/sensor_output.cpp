@@ -3,7 +3,7 @@
 #include <cmath>
 #include <limits>
 
-#include "adcs/plant/wheel_model.h"
+#include "adcs/common/wheel_model.h"
 #include "adcs/rt/clock.h"
 
 namespace adcs::plant_node {
@@ -56,7 +56,7 @@ std::int64_t SensorOutput::Publish(std::uint64_t seq, double t_s, const plant::P
     rate_.w_IB_B()[i] = measured.w_IB_B(k);
     auto& w = wheels_.wheels()[i];
     w.momentum_nms(state.h_w_B()(k));
-    w.speed_radps(plant::WheelSpeed(state.h_w_B()(k), params_.wheel_rotor_inertia_kgm2));
+    w.speed_radps(adcs::WheelSpeed(state.h_w_B()(k), params_.wheel_rotor_inertia_kgm2));
     w.applied_torque_nm(state.hdot_w_B()(k));
     w.temperature_c(std::numeric_limits<double>::quiet_NaN());  // not modelled
     w.status(adcs::msg::WHEEL_STATUS_ENABLED |

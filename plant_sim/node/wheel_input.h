@@ -20,10 +20,6 @@
 
 namespace adcs::plant_node {
 
-/// The default topic of the bridge's measured telemetry in bus mode (idl/TOPICS.md); distinct
-/// from adcs/wheel_telemetry, which the plant keeps publishing.
-inline constexpr const char* kMeasuredWheelTopic = "adcs/wheel_telemetry_bus";
-
 /// One accepted measurement of the three wheels (wheel k about body axis k).
 struct MeasuredWheels {
   /// CLOCK_MONOTONIC here when it was accepted [ns].

@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
   app.add_option("--metrics", metrics_path, "write the metrics JSON here (default: stdout only)");
   app.add_option("--rate-hz", rate_hz,
                  "control rate [Hz], 50..1000, as the rig's --rate-hz (the same period); "
-                 "default: the scenario's control_period_s")
+                 "default: the scenario's control_period_s, else every plant step")
       ->check(CLI::Range(50.0, 1000.0));
   app.add_option("--duration", duration_s, "override the scenario's duration [s]")
       ->check(CLI::PositiveNumber);

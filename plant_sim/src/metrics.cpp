@@ -6,7 +6,7 @@
 #include <utility>
 
 #include "adcs/plant/rigid_body_plant.h"
-#include "adcs/plant/wheel_model.h"
+#include "adcs/common/wheel_model.h"
 
 namespace adcs::plant {
 namespace {

@@ -1,7 +1,7 @@
 #include "adcs/plant/rigid_body_plant.h"
 
 #include "adcs/common/demand.h"
-#include "adcs/plant/wheel_model.h"
+#include "adcs/common/wheel_model.h"
 
 namespace adcs::plant {
 

@@ -1,5 +1,7 @@
 #include "adcs/plant/scenario.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -114,10 +116,20 @@ long Scenario::ControlPeriods() const { return std::lround(duration_s / control_
 
 void Scenario::SetControlRate(double rate_hz) {
   const double period_s = ControlPeriodS(rate_hz);
+  const std::string rate = fmt::format("--rate-hz {:g} (control period {:g} s)", rate_hz, period_s);
+  if (control_period_from_file && std::abs(period_s - control_period_s) > 1e-12 * period_s) {
+    throw config::ConfigError(fmt::format(
+        "{}: key 'control_period_s': {:g} s ({:g} Hz) disagrees with {}; one scenario file is "
+        "one run: remove the key to run at the tool's rate, or give the matching --rate-hz",
+        file, control_period_s, 1.0 / control_period_s, rate));
+  }
   if (!IsWholeMultiple(period_s, plant_step_s)) {
-    throw std::runtime_error("rate " + std::to_string(rate_hz) + " Hz: the control period is not "
-                             "a whole number of plant steps of " + std::to_string(plant_step_s) +
-                             " s (" + file + ")");
+    throw config::ConfigError(fmt::format("{}: key 'plant_step_s': {} is not a whole number of "
+                                          "plant steps of {:g} s", file, rate, plant_step_s));
+  }
+  if (!IsWholeMultiple(duration_s, period_s)) {
+    throw config::ConfigError(fmt::format("{}: key 'duration_s': {:g} s is not a whole number of "
+                                          "control periods at {}", file, duration_s, rate));
   }
   control_period_s = period_s;
 }
@@ -135,7 +147,11 @@ Scenario LoadScenario(const std::string& path) {
   if (s.plant_step_s > kMaxPlantStep_s) {
     r.Fail("plant_step_s", "expected at most 0.1 s");
   }
-  s.control_period_s = r.PositiveNumber("control_period_s");
+  // The controller's period: stated, or the tool's rate (SetControlRate), one plant step until
+  // then (the paper's continuous law).
+  s.control_period_from_file = r.Has("control_period_s");
+  s.control_period_s =
+      s.control_period_from_file ? r.PositiveNumber("control_period_s") : s.plant_step_s;
   if (!IsWholeMultiple(s.control_period_s, s.plant_step_s)) {
     r.Fail("control_period_s", "expected a whole multiple of plant_step_s");
   }

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "adcs/plant/wheel_model.h"
+#include "adcs/common/wheel_model.h"
 
 namespace adcs::plant {
 

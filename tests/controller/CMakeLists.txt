@@ -2,6 +2,7 @@
 file(GLOB _fractional_tests ${CMAKE_CURRENT_SOURCE_DIR}/fractional_*_test.cpp)
 adcs_add_gtest(adcs_controller_unit_tests LABEL unit
   SOURCES ${_fractional_tests} sliding_mode_test.cpp controller_config_test.cpp
+          law_registry_test.cpp
   LIBS adcs_control adcs_test_alloc)
 target_compile_definitions(adcs_controller_unit_tests PRIVATE ADCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

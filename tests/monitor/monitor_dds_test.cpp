@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "adcs/dds/qos_file.h"
+#include "adcs/idl/topics.h"
 #include "adcs/monitor/monitor_node.h"
 #include "adcs/monitor/monitor_runner.h"
 #include "adcs/monitor/pattern_source.h"
@@ -40,7 +41,7 @@ class MonitorDdsTest : public ::testing::Test {
   static dds::ParticipantOptions On(std::uint32_t domain, const char* name) {
     dds::ParticipantOptions o;
     o.domain_id = domain;
-    o.profile = "adcs_udp_loopback";
+    o.profile = adcs::idl::qos::kUdpLoopback;
     o.name = name;
     return o;
   }
@@ -250,7 +251,7 @@ TEST_F(MonitorDdsTest, LoopTimingSamplesBecomeProcessTiming) {
   MonitorNode node(NodeOn(64));
   MonitorStats stats(StatsAt(kRate_hz));
   dds::Participant participant(On(64, "controller"));
-  dds::Writer<adcs::msg::LoopTimingPubSubType> writer(participant, idl::kLoopTimingTopic, "timing_writer");
+  dds::Writer<adcs::msg::LoopTimingPubSubType> writer(participant, idl::kLoopTimingTopic, adcs::idl::qos::kTimingWriter);
   ASSERT_TRUE(writer.WaitForMatch(1, kDiscovery));
   // A best-effort reader drops samples of writers it has not matched yet: wait for its side too.
   const auto end = std::chrono::steady_clock::now() + kDiscovery;

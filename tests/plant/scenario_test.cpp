@@ -87,9 +87,45 @@ TEST(ScenarioTest, UnknownKeyAndBadQuaternionAndPeriodAreRefused) {
               HasSubstr("key 'initial.q_IB': expected a unit quaternion [x, y, z, w]"));
   EXPECT_THAT(LoadError(NominalWith("q_IB: \\[0.5, 0.5, 0.5, 0.5\\]", "q_IB: [1, 0, 0]")),
               HasSubstr("key 'initial.q_IB': expected a list of 4 numbers, got a list of 3"));
-  EXPECT_THAT(LoadError(NominalWith("control_period_s: 0.001", "control_period_s: 0.0015")),
+  EXPECT_THAT(LoadError(NominalWith("duration_s:", "control_period_s: 0.0015\nduration_s:")),
               HasSubstr("key 'control_period_s': expected a whole multiple of plant_step_s"));
   EXPECT_EQ(LoadError("/nonexistent/x.yaml"), "/nonexistent/x.yaml: no such file");
+}
+
+std::string SetRateError(const std::string& path, double rate_hz) {
+  Scenario s = LoadScenario(path);
+  try {
+    s.SetControlRate(rate_hz);
+  } catch (const config::ConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(ScenarioTest, TheControlPeriodIsTheToolsUnlessTheFileStatesOne) {
+  // GIVEN nominal.yaml, which states no control period: the law every plant step until a
+  // tool sets its rate, and any rate that divides the steps and the run is taken.
+  const std::string nominal = kScenarioDir + "nominal.yaml";
+  Scenario s = LoadScenario(nominal);
+  EXPECT_FALSE(s.control_period_from_file);
+  EXPECT_EQ(s.control_period_s, s.plant_step_s);
+  s.SetControlRate(100.0);
+  EXPECT_EQ(s.control_period_s, 0.01);
+  EXPECT_EQ(s.ControlPeriods(), 20000);
+  // WHEN a file states 1 ms THEN 1 kHz is taken and 100 Hz is refused, naming file and key.
+  const std::string stated = NominalWith("duration_s:", "control_period_s: 0.001\nduration_s:");
+  EXPECT_EQ(SetRateError(stated, 1000.0), "no error");
+  EXPECT_THAT(SetRateError(stated, 100.0),
+              HasSubstr(stated + ": key 'control_period_s': 0.001 s (1000 Hz) disagrees with "
+                        "--rate-hz 100 (control period 0.01 s)"));
+  // A rate whose period is not a whole number of plant steps, or of periods in the run.
+  EXPECT_THAT(SetRateError(nominal, 300.0),
+              HasSubstr("key 'plant_step_s': --rate-hz 300 (control period 0.00333333 s) is not "
+                        "a whole number of plant steps"));
+  EXPECT_THAT(SetRateError(NominalWith("duration_s: 200.0", "duration_s: 200.008"), 125.0),
+              HasSubstr("no error"));
+  EXPECT_THAT(SetRateError(NominalWith("duration_s: 200.0", "duration_s: 200.004"), 125.0),
+              HasSubstr("key 'duration_s': 200.004 s is not a whole number of control periods"));
 }
 
 TEST(ScenarioTest, ValuesPastTheirPhysicalBoundsAreRefused) {

@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <fstream>
+#include <map>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -47,6 +49,56 @@ TEST(RigFailureTest, UnknownTransportProfileIsAClearError) {
   EXPECT_EQ(o.rc, 1) << o.log;
   EXPECT_NE(o.log.find("participant profile 'no_such_profile' not found"), std::string::npos)
       << o.log;
+}
+
+TEST(RigFailureTest, ADeadlineUnderTwoControlPeriodsIsAClearErrorForEveryProcess) {
+  // GIVEN the rig's QoS file with the sensor readers' deadline cut from 50 to 15 ms
+  const std::string dir = FreshDir("short_deadline");
+  const std::string qos = dir + "/qos.xml";
+  std::string text = ReadFile(SourcePath("deploy/qos/adcs_qos.xml"));
+  const std::string reader = "<data_reader profile_name=\"rt_sensor_reader\">";
+  const std::string deadline = "<nanosec>50000000</nanosec>";
+  const auto at = text.find(deadline, text.find(reader));
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, deadline.size(), "<nanosec>15000000</nanosec>");
+  std::ofstream(qos) << text;
+  // WHEN each process starts with it at 100 Hz (10 ms: 15 ms is under two periods)
+  const std::vector<std::string> scenario{"--scenario", SourcePath("deploy/scenarios/nominal.yaml")};
+  const std::vector<std::string> preset{"--controller", SourcePath("deploy/controllers/pd_smc.yaml")};
+  const std::map<std::string, std::vector<std::string>> own_args{
+      {"controller", {scenario[0], scenario[1], preset[0], preset[1]}},
+      {"plant_sim", scenario}, {"wheel_bridge", {}}, {"monitor", {}}};
+  for (const auto& [exe, args] : own_args) {
+    std::vector<std::string> argv{BinPath(exe), "--qos", qos, "--rate-hz", "100", "--domain", "108"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    const Outcome o = RunToEnd(argv, "short_deadline_" + exe);
+    // THEN it exits 1 before any discovery, naming the file, the profile and both durations.
+    EXPECT_EQ(o.rc, 1) << exe << ": " << o.log;
+    EXPECT_NE(o.log.find(qos + ": profile 'rt_sensor_reader': deadline 15 ms is less than two "
+                         "control periods (2 x 10 ms)"), std::string::npos) << exe << ": " << o.log;
+  }
+  // and at 200 Hz (5 ms) the same file is taken.
+  const Outcome ok = RunToEnd({BinPath("controller"), "--qos", qos, "--rate-hz", "200", "--domain",
+                               "108", "--discovery-timeout", "1", "--scenario",
+                               SourcePath("deploy/scenarios/nominal.yaml"), "--controller",
+                               SourcePath("deploy/controllers/pd_smc.yaml")},
+                              "short_deadline_200hz");
+  EXPECT_EQ(ok.log.find("deadline"), std::string::npos) << ok.log;
+}
+
+TEST(RigFailureTest, AScenarioWhoseControlPeriodDisagreesWithTheRigIsRefused) {
+  // GIVEN nominal.yaml stating a 1 ms control period, WHEN plant_sim runs it at 100 Hz
+  const std::string dir = FreshDir("stated_period");
+  std::string text = ReadFile(SourcePath("deploy/scenarios/nominal.yaml"));
+  text.replace(text.find("duration_s:"), 0, "control_period_s: 0.001\n");
+  std::ofstream(dir + "/scenario.yaml") << text;
+  const Outcome o = RunToEnd({BinPath("plant_sim"), "--rate-hz", "100", "--domain", "108",
+                              "--scenario", dir + "/scenario.yaml", "--out", dir + "/out"},
+                             "stated_period_plant");
+  // THEN it exits 1 at start naming the file and the key.
+  EXPECT_EQ(o.rc, 1) << o.log;
+  EXPECT_NE(o.log.find(dir + "/scenario.yaml: key 'control_period_s': 0.001 s (1000 Hz) "
+                       "disagrees with --rate-hz 100"), std::string::npos) << o.log;
 }
 
 TEST(RigFailureTest, APhaseNotLessThanThePeriodIsAClearError) {
@@ -184,8 +236,13 @@ TEST(RigFailureTest, WithoutRtPrivilegesRequireRtIsAClearError) {
   const std::string dir = FreshDir("unprivileged_require_rt");
   ChildProcess controller(Unprivileged(dir, 121, {"--require-rt"}), dir + "/controller.log");
   FakePlant plant(121);
-  ASSERT_TRUE(plant.WaitForController(std::chrono::milliseconds(20000))) << controller.Log();
-  plant.Stream(1, std::chrono::milliseconds(500), {});
+  // Sensor data until it has gone: not WaitForController, which can miss a controller that
+  // matched and exited at once (its endpoints unmatch again; seen under ctest -j2).
+  std::uint64_t seq = 1;
+  const auto until = std::chrono::steady_clock::now() + seconds(30);
+  while (controller.running() && std::chrono::steady_clock::now() < until) {
+    seq = plant.Stream(seq, std::chrono::milliseconds(100), {});
+  }
   // THEN it exits 1 before controlling, naming what was refused and why it is fatal.
   EXPECT_EQ(controller.Wait(seconds(20)), 1) << controller.Log();
   EXPECT_NE(controller.Log().find(" refused: "), std::string::npos) << controller.Log();

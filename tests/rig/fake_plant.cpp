@@ -3,6 +3,7 @@
 #include <thread>
 
 #include "adcs/dds/qos_file.h"
+#include "adcs/idl/topics.h"
 #include "adcs/rt/clock.h"
 #include "child_process.h"
 
@@ -11,15 +12,15 @@ namespace adcs::rigtest {
 FakePlant::FakePlant(std::uint32_t domain) {
   dds::LoadQosFile(SourcePath("deploy/qos/adcs_qos.xml"));
   participant_ = std::make_unique<dds::Participant>(
-      dds::ParticipantOptions{domain, "adcs_udp_loopback", "fake_plant"});
+      dds::ParticipantOptions{domain, adcs::idl::qos::kUdpLoopback, "fake_plant"});
   attitude_ = std::make_unique<dds::Writer<adcs::msg::AttitudePubSubType>>(
-      *participant_, idl::kAttitudeTopic, "rt_sensor_writer");
+      *participant_, idl::kAttitudeTopic, adcs::idl::qos::kRtSensorWriter);
   rate_ = std::make_unique<dds::Writer<adcs::msg::BodyRatePubSubType>>(
-      *participant_, idl::kBodyRateTopic, "rt_sensor_writer");
+      *participant_, idl::kBodyRateTopic, adcs::idl::qos::kRtSensorWriter);
   wheels_ = std::make_unique<dds::Writer<adcs::msg::WheelTelemetryPubSubType>>(
-      *participant_, idl::kWheelTelemetryTopic, "rt_sensor_writer");
+      *participant_, idl::kWheelTelemetryTopic, adcs::idl::qos::kRtSensorWriter);
   command_reader_ = std::make_unique<dds::Reader<adcs::msg::WheelTorqueCommandPubSubType>>(
-      *participant_, idl::kWheelTorqueCommandTopic, "rt_command_reader",
+      *participant_, idl::kWheelTorqueCommandTopic, adcs::idl::qos::kRtCommandReader,
       [this](const adcs::msg::WheelTorqueCommand& c, const dds::fdds::SampleInfo&, std::int64_t rx) {
         const std::lock_guard<std::mutex> lock(mutex_);
         commands_.push_back({c.stamp().seq(), c.answers().seq(), c.wheel_torque_cmd_nm(),

@@ -36,11 +36,11 @@ class LockstepPeer {
   explicit LockstepPeer(std::uint32_t domain) {
     dds::LoadQosFile(SourcePath("deploy/qos/adcs_qos.xml"));
     participant_ = std::make_unique<dds::Participant>(
-        dds::ParticipantOptions{domain, "adcs_udp_loopback", "lockstep_peer"});
+        dds::ParticipantOptions{domain, adcs::idl::qos::kUdpLoopback, "lockstep_peer"});
     writer_ = std::make_unique<dds::Writer<adcs::msg::SensorSetPubSubType>>(
-        *participant_, idl::kSensorSetTopic, "lockstep_writer");
+        *participant_, idl::kSensorSetTopic, adcs::idl::qos::kLockstepWriter);
     reader_ = std::make_unique<dds::Reader<adcs::msg::WheelTorqueCommandPubSubType>>(
-        *participant_, idl::kWheelTorqueCommandTopic, "lockstep_reader",
+        *participant_, idl::kWheelTorqueCommandTopic, adcs::idl::qos::kLockstepReader,
         [this](const adcs::msg::WheelTorqueCommand& c, const dds::fdds::SampleInfo&, std::int64_t) {
           const std::lock_guard<std::mutex> lock(mutex_);
           last_ = c;

@@ -214,7 +214,7 @@ TEST(BabbleVcanTest, RandomFramesWithNoWheelOnTheBusNeverMakeAWheelPresent) {
     EXPECT_EQ(frames.size(), static_cast<std::size_t>(rig.cycles())) << k;
     for (const SpeedCommand& c : frames) {
       EXPECT_TRUE(c.failsafe) << "wheel " << k;
-      EXPECT_EQ(c.speed_ref_rad_s, 0.0) << "wheel " << k;
+      EXPECT_EQ(c.speed_ref_radps, 0.0) << "wheel " << k;
     }
   }
   for (const can_frame& f : rig.captured()) {
@@ -256,7 +256,7 @@ TEST(BabbleVcanTest, AfterATimeoutBabbleIsImplausibleAndTheRealWheelReturnsQuick
   EXPECT_GT(passing_on_0x180, 1000U);
   EXPECT_GT(p.implausible_speed, passing_on_0x180 * 9 / 10);
   EXPECT_EQ(rig.core().status().implausible_speeds, p.implausible_speed);
-  EXPECT_NEAR(rig.core().telemetry().wheels[0].speed_rad_s, 100.0, 1e-9);
+  EXPECT_NEAR(rig.core().telemetry().wheels[0].speed_radps, 100.0, 1e-9);
   // WHEN the real wheel returns at 120 rad/s, one frame per cycle, THEN it is present after
   // one run (at 1 kHz: 5 ms)
   int frames_to_present = 0;
@@ -270,21 +270,21 @@ TEST(BabbleVcanTest, AfterATimeoutBabbleIsImplausibleAndTheRealWheelReturnsQuick
   // moved by the commanded step T·dt / I_w every cycle and nothing else (never to a value
   // from the noise); wheels 1 and 2, never present, were held at 0 rad/s throughout
   rig.Capture(std::chrono::milliseconds(200));
-  const double step_rad_s = 0.3 * 1e-3 / rig.core().profile().rotor_inertia_kgm2;
+  const double step_radps = 0.3 * 1e-3 / rig.core().profile().rotor_inertia_kgm2;
   const std::vector<SpeedCommand> wheel0 = SpeedFrames(rig.captured(), 0);
   ASSERT_EQ(wheel0.size(), static_cast<std::size_t>(rig.cycles()));
   std::size_t seeded_at = 0;
   while (seeded_at < wheel0.size() && wheel0[seeded_at].failsafe) ++seeded_at;
   ASSERT_LT(seeded_at, wheel0.size());
-  EXPECT_NEAR(wheel0[seeded_at].speed_ref_rad_s, 100.0 + step_rad_s, 2e-3);
+  EXPECT_NEAR(wheel0[seeded_at].speed_ref_radps, 100.0 + step_radps, 2e-3);
   for (std::size_t i = seeded_at + 1; i < wheel0.size(); ++i) {
     ASSERT_FALSE(wheel0[i].failsafe) << i;
-    ASSERT_NEAR(wheel0[i].speed_ref_rad_s - wheel0[i - 1].speed_ref_rad_s, step_rad_s, 2e-3) << i;
+    ASSERT_NEAR(wheel0[i].speed_ref_radps - wheel0[i - 1].speed_ref_radps, step_radps, 2e-3) << i;
   }
   for (std::size_t k = 1; k < kWheelCount; ++k) {
     for (const SpeedCommand& c : SpeedFrames(rig.captured(), k)) {
       EXPECT_TRUE(c.failsafe) << k;
-      EXPECT_EQ(c.speed_ref_rad_s, 0.0) << k;
+      EXPECT_EQ(c.speed_ref_radps, 0.0) << k;
     }
   }
 }

@@ -13,7 +13,7 @@ namespace {
 constexpr std::int64_t kPeriod_ns = 1'000'000;
 constexpr std::int64_t kDeadline_ns = 20'000'000;
 constexpr double kTorqueTol_Nm = 1e-4;
-constexpr double kSpeedTol_RadS = 2e-3;
+constexpr double kSpeedTol_radps = 2e-3;
 
 BridgeCoreConfig Config() {
   BridgeCoreConfig c{};
@@ -50,13 +50,13 @@ WheelProfile SpeedProfile() {
 class Wheel {
  public:
   explicit Wheel(std::uint8_t k, std::uint8_t first_counter = 0) : k_(k), next_(first_counter) {}
-  void Send(BridgeCore& core, double speed_rad_s, std::int64_t now_ns) {
-    const ReceivedFrame rx{EncodeWheelMotion(WheelMotion{k_, speed_rad_s, 0.0}, next_++), 0};
+  void Send(BridgeCore& core, double speed_radps, std::int64_t now_ns) {
+    const ReceivedFrame rx{EncodeWheelMotion(WheelMotion{k_, speed_radps, 0.0}, next_++), 0};
     core.OnReceive(ReceiveStatus::kFrame, rx, now_ns);
   }
   // The run that makes the wheel present (TelemetryReceiver::kPresenceRun frames).
-  void MakePresent(BridgeCore& core, double speed_rad_s, std::int64_t now_ns) {
-    for (int i = 0; i < TelemetryReceiver::kPresenceRun; ++i) Send(core, speed_rad_s, now_ns);
+  void MakePresent(BridgeCore& core, double speed_radps, std::int64_t now_ns) {
+    for (int i = 0; i < TelemetryReceiver::kPresenceRun; ++i) Send(core, speed_radps, now_ns);
     EXPECT_TRUE(core.telemetry().wheels[k_].fresh);
   }
 
@@ -178,7 +178,7 @@ TEST(BridgeCoreTest, SpeedModeStepsReferenceByTorqueDtOverInertia) {
   }
   // THEN the reference is 50 + 10 · 0.5 · 1e-3 / I_w rad/s; wheel 1 (no telemetry) is held
   const double expected = 50.0 + 10 * 0.5 * 1e-3 / profile.rotor_inertia_kgm2;
-  EXPECT_NEAR(last.speed_ref_rad_s, expected, kSpeedTol_RadS);
+  EXPECT_NEAR(last.speed_ref_radps, expected, kSpeedTol_radps);
   EXPECT_FALSE(last.failsafe);
   const auto held = std::get<SpeedCommand>(DecodeCommand(core.Cycle(11 * kPeriod_ns).frames[1]).value);
   EXPECT_TRUE(held.failsafe);
@@ -196,7 +196,7 @@ TEST(BridgeCoreTest, SpeedModeHoldsAWheelUntilItIsPresent) {
     const SpeedCommand c = DecodeSpeed(core.Cycle(t).frames[0]);
     // THEN every frame holds (Failsafe 1) at the initial reference, never the measured speed
     EXPECT_TRUE(c.failsafe) << i;
-    EXPECT_EQ(c.speed_ref_rad_s, 0.0) << i;
+    EXPECT_EQ(c.speed_ref_radps, 0.0) << i;
     EXPECT_FALSE(core.telemetry().wheels[0].fresh) << i;
   }
   EXPECT_EQ(core.status().frames_held, static_cast<std::uint64_t>(TelemetryReceiver::kPresenceRun - 1));
@@ -207,7 +207,7 @@ TEST(BridgeCoreTest, SpeedModeHoldsAWheelUntilItIsPresent) {
   core.OnCommand(Cmd(100, 0.5, 0.5, 0.5), t);
   const SpeedCommand c = DecodeSpeed(core.Cycle(t).frames[0]);
   EXPECT_FALSE(c.failsafe);
-  EXPECT_NEAR(c.speed_ref_rad_s, 1234.0 + 0.5 * 1e-3 / SpeedProfile().rotor_inertia_kgm2, kSpeedTol_RadS);
+  EXPECT_NEAR(c.speed_ref_radps, 1234.0 + 0.5 * 1e-3 / SpeedProfile().rotor_inertia_kgm2, kSpeedTol_radps);
   EXPECT_EQ(core.status().wheel_presences, 1U);
   EXPECT_EQ(core.status().seeds_rejected, 0U);
 }
@@ -217,7 +217,7 @@ TEST(BridgeCoreTest, SpeedModeSeedsOnlyFromAPresentWheel) {
   BridgeCore core(Config(), SpeedProfile(), 0);
   Wheel wheel(0);
   wheel.MakePresent(core, 50.0, 0);
-  const double step_rad_s = 0.2 * 1e-3 / SpeedProfile().rotor_inertia_kgm2;
+  const double step_radps = 0.2 * 1e-3 / SpeedProfile().rotor_inertia_kgm2;
   std::uint64_t seq = 1;
   core.OnCommand(Cmd(seq++, 0.2, 0.0, 0.0), 0);
   SpeedCommand c = DecodeSpeed(core.Cycle(0).frames[0]);
@@ -226,11 +226,11 @@ TEST(BridgeCoreTest, SpeedModeSeedsOnlyFromAPresentWheel) {
   std::int64_t t = kPeriod_ns;
   for (; t <= kDeadline_ns + 2 * kPeriod_ns; t += kPeriod_ns) {
     core.OnCommand(Cmd(seq++, 0.2, 0.0, 0.0), t);
-    const double before_rad_s = c.speed_ref_rad_s;
+    const double before_radps = c.speed_ref_radps;
     c = DecodeSpeed(core.Cycle(t).frames[0]);
     // THEN the seeded reference goes on by the commanded steps only (as torque frames go on)
     EXPECT_FALSE(c.failsafe) << t;
-    EXPECT_NEAR(c.speed_ref_rad_s - before_rad_s, step_rad_s, kSpeedTol_RadS) << t;
+    EXPECT_NEAR(c.speed_ref_radps - before_radps, step_radps, kSpeedTol_radps) << t;
   }
   EXPECT_FALSE(core.telemetry().wheels[0].fresh);
   // WHEN the commands stop until the watchdog trips, then return while the wheel is still silent
@@ -251,7 +251,7 @@ TEST(BridgeCoreTest, SpeedModeSeedsOnlyFromAPresentWheel) {
   core.OnCommand(Cmd(seq++, 0.2, 0.0, 0.0), t);
   c = DecodeSpeed(core.Cycle(t).frames[0]);
   EXPECT_FALSE(c.failsafe);
-  EXPECT_NEAR(c.speed_ref_rad_s, 60.0 + step_rad_s, kSpeedTol_RadS);
+  EXPECT_NEAR(c.speed_ref_radps, 60.0 + step_radps, kSpeedTol_radps);
   EXPECT_EQ(core.status().wheel_presences, 2U);
 }
 
@@ -268,7 +268,7 @@ TEST(BridgeCoreTest, AnImplausibleSeedIsRejectedCountedAndNeverUsed) {
   const SpeedCommand c = DecodeSpeed(core.Cycle(kPeriod_ns).frames[0]);
   // THEN the seed is rejected and counted, and the wheel stays held at the initial reference
   EXPECT_TRUE(c.failsafe);
-  EXPECT_EQ(c.speed_ref_rad_s, 0.0);
+  EXPECT_EQ(c.speed_ref_radps, 0.0);
   EXPECT_EQ(core.status().seeds_rejected, 1U);
   EXPECT_EQ(core.encoder().seeds_rejected()[0], 1U);
   EXPECT_FALSE(core.encoder().seeded(0));
@@ -277,14 +277,14 @@ TEST(BridgeCoreTest, AnImplausibleSeedIsRejectedCountedAndNeverUsed) {
   core.OnCommand(Cmd(2, 0.1, 0.1, 0.1), 2 * kPeriod_ns);
   const SpeedCommand after = DecodeSpeed(core.Cycle(2 * kPeriod_ns).frames[0]);
   EXPECT_FALSE(after.failsafe);
-  EXPECT_NEAR(after.speed_ref_rad_s, 51.0 + 0.1 * 1e-3 / SpeedProfile().rotor_inertia_kgm2, kSpeedTol_RadS);
+  EXPECT_NEAR(after.speed_ref_radps, 51.0 + 0.1 * 1e-3 / SpeedProfile().rotor_inertia_kgm2, kSpeedTol_radps);
   EXPECT_EQ(core.status().seeds_rejected, 1U);
 }
 
 TEST(BridgeCoreTest, ASeedBeyondTheProfileMaximumIsRejected) {
   // GIVEN a speed wheel of at most 1000 rad/s, present at 990 rad/s, first seen now
   WheelProfile profile = SpeedProfile();
-  profile.max_speed_rad_s = 1000.0;
+  profile.max_speed_radps = 1000.0;
   BridgeCore core(Config(), profile, 0);
   Wheel wheel(1);
   wheel.MakePresent(core, 990.0, 0);
@@ -309,7 +309,7 @@ TEST(BridgeCoreTest, TelemetryOfAWheelNotPresentIsHeldAndCounted) {
   const WheelReading& w = core.telemetry().wheels[2];
   EXPECT_FALSE(w.fresh);
   EXPECT_EQ(w.torque_nm, 0.0);
-  EXPECT_EQ(w.speed_rad_s, 0.0);
+  EXPECT_EQ(w.speed_radps, 0.0);
   EXPECT_EQ(core.status().frames_held, 2U);
   EXPECT_EQ(core.status().presence_run_restarts, 1U);
   EXPECT_EQ(core.presence(2).held_frames, 2U);

@@ -18,7 +18,7 @@ namespace {
 
 constexpr std::int64_t kPeriod_ns = 1'000'000;
 constexpr std::int64_t kDeadline_ns = 10'000'000;
-constexpr double kMotionSpeedLsb_RadS = 0.25;  // WheelMotion Speed resolution
+constexpr double kMotionSpeedLsb_radps = 0.25;  // WheelMotion Speed resolution
 
 BridgeCoreConfig Config() {
   BridgeCoreConfig c{};
@@ -99,7 +99,7 @@ TEST(BridgeCoreVcanTest, CansendTelemetryIsDecoded) {
   // THEN the telemetry of wheel 2 holds them, stamped by the kernel
   const WheelReading& w = core.telemetry().wheels[2];
   EXPECT_TRUE(w.fresh);
-  EXPECT_NEAR(w.speed_rad_s, -777.125, kMotionSpeedLsb_RadS / 2);
+  EXPECT_NEAR(w.speed_radps, -777.125, kMotionSpeedLsb_radps / 2);
   EXPECT_NEAR(w.torque_nm, 0.5, 1e-4);
   EXPECT_EQ(w.temperature_degc, 44);
   EXPECT_NEAR(w.current_a, 5.0, 1e-3);
@@ -118,7 +118,7 @@ TEST(BridgeCoreVcanTest, EachBadFrameClassIsCountedAndDropped) {
   }
   Settle(core, socket, 0);
   ASSERT_TRUE(core.telemetry().wheels[0].fresh);
-  ASSERT_NEAR(core.telemetry().wheels[0].speed_rad_s, 5.0, 1e-3);
+  ASSERT_NEAR(core.telemetry().wheels[0].speed_radps, 5.0, 1e-3);
   // WHEN cansend sends one frame of each bad class, all claiming 900 rad/s
   const can_frame good = EncodeWheelMotion(WheelMotion{0, 900.0, 0.0}, 11);
   can_frame unknown = good;
@@ -145,7 +145,7 @@ TEST(BridgeCoreVcanTest, EachBadFrameClassIsCountedAndDropped) {
                               FrameStatus::kRepeatedCounter, FrameStatus::kStaleCounter}) {
     EXPECT_EQ(t.rejected_count(s), 1U) << ToString(s);
   }
-  EXPECT_NEAR(t.wheels[0].speed_rad_s, 5.0, 1e-3);
+  EXPECT_NEAR(t.wheels[0].speed_radps, 5.0, 1e-3);
   EXPECT_EQ(t.wheels[0].motion_frames, 1U);
 }
 

@@ -42,11 +42,11 @@ class FakeController {
   FakeController() {
     dds::LoadQosFile(ADCS_DEPLOY_DIR "/qos/adcs_qos.xml");
     participant_ = std::make_unique<dds::Participant>(
-        dds::ParticipantOptions{kDomain, "adcs_udp_loopback", "test_controller"});
+        dds::ParticipantOptions{kDomain, adcs::idl::qos::kUdpLoopback, "test_controller"});
     writer_ = std::make_unique<dds::Writer<adcs::msg::WheelTorqueCommandPubSubType>>(
-        *participant_, idl::kWheelTorqueCommandTopic, "rt_command_writer");
+        *participant_, idl::kWheelTorqueCommandTopic, adcs::idl::qos::kRtCommandWriter);
     reader_ = std::make_unique<dds::Reader<adcs::msg::WheelTelemetryPubSubType>>(
-        *participant_, idl::kWheelTelemetryTopic, "rt_sensor_reader",
+        *participant_, idl::kWheelTelemetryTopic, adcs::idl::qos::kRtSensorReader,
         [this](const adcs::msg::WheelTelemetry& s, const dds::fdds::SampleInfo&, std::int64_t) {
           const std::lock_guard<std::mutex> lock(mutex_);
           latest_ = s;
@@ -308,7 +308,7 @@ TEST(WheelBridgeProcessTest, BabbleWithNoWheelNeverReachesTheTopicOrTheSpeedRefe
     const auto* c = std::get_if<SpeedCommand>(&d.value);
     ASSERT_NE(c, nullptr) << "a speed-mode bridge sent id " << f.can_id;
     EXPECT_TRUE(c->failsafe);
-    EXPECT_EQ(c->speed_ref_rad_s, 0.0);
+    EXPECT_EQ(c->speed_ref_radps, 0.0);
     ++speed_frames;
   }
   EXPECT_GT(speed_frames, 30U);

@@ -58,7 +58,7 @@ TEST(CanSocketTest, ReceivesCansendFrameWithKernelTimestampThroughFilter) {
   EXPECT_EQ(rx.frame.can_id, sent.can_id);
   const auto d = DecodeTelemetry(rx.frame);
   ASSERT_TRUE(d.ok()) << ToString(d.status);
-  EXPECT_NEAR(std::get<WheelMotion>(d.value).speed_rad_s, 321.5, 1e-3);
+  EXPECT_NEAR(std::get<WheelMotion>(d.value).speed_radps, 321.5, 1e-3);
   EXPECT_NEAR(std::get<WheelMotion>(d.value).torque_nm, -0.125, 1e-4);
   EXPECT_EQ(d.counter, 17);
   EXPECT_GT(rx.kernel_stamp_ns, 0);

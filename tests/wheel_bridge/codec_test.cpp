@@ -11,8 +11,8 @@ namespace adcs::wheel {
 namespace {
 
 constexpr double kTorqueLsb_Nm = 1e-4;
-constexpr double kSpeedLsb_RadS = 1e-3;        // SpeedRef
-constexpr double kMotionSpeedLsb_RadS = 0.25;  // WheelMotion Speed
+constexpr double kSpeedLsb_radps = 1e-3;        // SpeedRef
+constexpr double kMotionSpeedLsb_radps = 0.25;  // WheelMotion Speed
 
 TEST(CodecTest, TorqueCommandLayoutMatchesTable) {
   // GIVEN a torque command of 0.5 N m to wheel 1 with counter 42
@@ -39,7 +39,7 @@ TEST(CodecTest, CommandRoundTrips) {
 
   const auto s = DecodeCommand(EncodeSpeedCommand(SpeedCommand{0, 1234.5678, false}, 200));
   ASSERT_EQ(s.status, FrameStatus::kOk);
-  EXPECT_NEAR(std::get<SpeedCommand>(s.value).speed_ref_rad_s, 1234.5678, kSpeedLsb_RadS / 2);
+  EXPECT_NEAR(std::get<SpeedCommand>(s.value).speed_ref_radps, 1234.5678, kSpeedLsb_radps / 2);
 
   const auto h = DecodeCommand(EncodeBridgeHeartbeat(
       BridgeHeartbeat{BridgeState::kFailsafe, 3, 123456789U}, 1));
@@ -55,7 +55,7 @@ TEST(CodecTest, TelemetryRoundTrips) {
   ASSERT_EQ(m.status, FrameStatus::kOk);
   const auto& mv = std::get<WheelMotion>(m.value);
   EXPECT_EQ(mv.wheel, 1);
-  EXPECT_NEAR(mv.speed_rad_s, -15000.25, kMotionSpeedLsb_RadS / 2);
+  EXPECT_NEAR(mv.speed_radps, -15000.25, kMotionSpeedLsb_radps / 2);
   EXPECT_NEAR(mv.torque_nm, 0.9999, kTorqueLsb_Nm / 2);
   EXPECT_EQ(m.counter, 77);
 
@@ -97,7 +97,7 @@ TEST(CodecTest, MotionFrameCarriesTheCommandEcho) {
   ASSERT_TRUE(e.ok()) << ToString(e.status);
   EXPECT_EQ(std::get<WheelMotion>(e.value).cmd_counter, 200 % 128);
   EXPECT_FALSE(std::get<WheelMotion>(e.value).cmd_valid);
-  EXPECT_EQ(std::get<WheelMotion>(e.value).speed_rad_s, -2.5);
+  EXPECT_EQ(std::get<WheelMotion>(e.value).speed_radps, -2.5);
 }
 
 TEST(CodecTest, MotionSpeedKeepsItsWireRangeAtTheCoarserStep) {
@@ -107,8 +107,8 @@ TEST(CodecTest, MotionSpeedKeepsItsWireRangeAtTheCoarserStep) {
   // THEN -2e6 rad/s survives exactly and 5e6 rad/s is saturated to +2e6
   ASSERT_TRUE(at.ok());
   ASSERT_TRUE(beyond.ok());
-  EXPECT_EQ(std::get<WheelMotion>(at.value).speed_rad_s, -2.0e6);
-  EXPECT_NEAR(std::get<WheelMotion>(beyond.value).speed_rad_s, sig::kSpeed.max, kMotionSpeedLsb_RadS);
+  EXPECT_EQ(std::get<WheelMotion>(at.value).speed_radps, -2.0e6);
+  EXPECT_NEAR(std::get<WheelMotion>(beyond.value).speed_radps, sig::kSpeed.max, kMotionSpeedLsb_radps);
 }
 
 TEST(CodecTest, EncoderSaturatesAndSendsNanAsZero) {

@@ -196,9 +196,9 @@ TEST(WheelEmulatorVcanTest, BridgeAndEmulatorCloseTheTorqueLoop) {
   EXPECT_LE(w[0].torque_nm, 0.5 + 1e-4);
   EXPECT_LT(w[1].torque_nm, -0.2);
   EXPECT_NEAR(w[2].torque_nm, 0.0, 1e-4);
-  EXPECT_GT(w[0].speed_rad_s, 0.0);
-  EXPECT_LT(w[1].speed_rad_s, 0.0);
-  EXPECT_NEAR(w[0].momentum_nms, WheelProfile{}.rotor_inertia_kgm2 * w[0].speed_rad_s, 1e-9);
+  EXPECT_GT(w[0].speed_radps, 0.0);
+  EXPECT_LT(w[1].speed_radps, 0.0);
+  EXPECT_NEAR(w[0].momentum_nms, WheelProfile{}.rotor_inertia_kgm2 * w[0].speed_radps, 1e-9);
   EXPECT_FALSE(w[0].status.watchdog_tripped);
   EXPECT_EQ(core.telemetry().rejected_total(), 0U);
   // WHEN the commands stop THEN the bridge's failsafe zeros reach the wheels and their torque
@@ -226,13 +226,13 @@ TEST(WheelEmulatorVcanTest, SpeedModeWheelFollowsTorqueAsSpeedSteps) {
   // sag for a moment, so the whole condition is waited for, not sampled once.
   const auto& w = core.telemetry().wheels;
   ASSERT_TRUE(RunBridgeUntil(core, socket, 0.3, true, [&] {
-    return w[0].speed_rad_s > 100.0 && w[1].speed_rad_s < -100.0 && w[0].torque_nm > 0.05 &&
+    return w[0].speed_radps > 100.0 && w[1].speed_radps < -100.0 && w[0].torque_nm > 0.05 &&
            w[1].torque_nm < -0.05;
-  })) << w[0].speed_rad_s << " rad/s, " << w[0].torque_nm << " N m";
+  })) << w[0].speed_radps << " rad/s, " << w[0].torque_nm << " N m";
   EXPECT_GT(w[0].torque_nm, 0.05);
   EXPECT_LT(w[1].torque_nm, -0.05);
   EXPECT_TRUE(w[0].status.speed_mode);
-  EXPECT_GT(core.encoder().speed_refs()[0], w[0].speed_rad_s);
+  EXPECT_GT(core.encoder().speed_refs()[0], w[0].speed_radps);
   EXPECT_EQ(emulator->Stop(SIGTERM), 0) << ReadFile(log);
   EXPECT_NE(ReadFile(log).find("wrong_mode=0"), std::string::npos) << ReadFile(log);
 }
@@ -265,7 +265,7 @@ TEST(WheelEmulatorVcanTest, InjectedFaultsAreSeenByTheBridge) {
   EXPECT_GT(t.rejected_count(FrameStatus::kRepeatedCounter), 0U);
   EXPECT_TRUE(t.wheels[1].status.stuck);
   EXPECT_TRUE(t.wheels[1].status.fault);
-  EXPECT_EQ(t.wheels[1].speed_rad_s, 0.0);
+  EXPECT_EQ(t.wheels[1].speed_radps, 0.0);
   // The emulator drops none of wheel 1's frames, so it can lose only what the bridge's own
   // socket missed on a loaded machine, which hits every wheel alike; wheel 0 loses that too,
   // plus every 10th frame by design.

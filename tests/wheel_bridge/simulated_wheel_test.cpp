@@ -21,7 +21,7 @@ TEST(SimulatedWheelTest, TorqueFollowsFirstOrderLagAndIntegratesMomentum) {
   EXPECT_NEAR(w.torque_nm(), 0.5 * (1.0 - std::exp(-1.0)), kLagTol_Nm);
   const double h = 0.5 * (p.time_constant_s - p.time_constant_s * (1.0 - std::exp(-1.0)));
   EXPECT_NEAR(w.momentum_nms(), h, 1e-4);
-  EXPECT_DOUBLE_EQ(w.speed_rad_s(), w.momentum_nms() / p.rotor_inertia_kgm2);
+  EXPECT_DOUBLE_EQ(w.speed_radps(), w.momentum_nms() / p.rotor_inertia_kgm2);
   EXPECT_FALSE(w.limited());
 }
 
@@ -47,7 +47,7 @@ TEST(SimulatedWheelTest, SpeedModeTracksReference) {
   SimulatedWheel w(p);
   w.CommandSpeed(1000.0);
   for (int i = 0; i < 30000; ++i) w.Step(kDt_s, false);
-  EXPECT_NEAR(w.speed_rad_s(), 1000.0, 5.0);
+  EXPECT_NEAR(w.speed_radps(), 1000.0, 5.0);
 }
 
 TEST(SimulatedWheelTest, StuckRotorHasNoMotion) {
@@ -56,7 +56,7 @@ TEST(SimulatedWheelTest, StuckRotorHasNoMotion) {
   w.CommandTorque(0.5);
   for (int i = 0; i < 100; ++i) w.Step(kDt_s, false);
   w.Step(kDt_s, true);
-  EXPECT_EQ(w.speed_rad_s(), 0.0);
+  EXPECT_EQ(w.speed_radps(), 0.0);
   EXPECT_EQ(w.torque_nm(), 0.0);
   EXPECT_EQ(w.momentum_nms(), 0.0);
 }

@@ -14,7 +14,7 @@ namespace {
 constexpr double kInertia_kgm2 = 0.7259e-4;
 constexpr std::int64_t kTimeout_ns = 50'000'000;
 constexpr std::int64_t kFramePeriod_ns = 1'000'000;  // a wheel at 1 kHz
-constexpr double kSpeedTol_RadS = 1e-3;
+constexpr double kSpeedTol_radps = 1e-3;
 constexpr int kRun = TelemetryReceiver::kPresenceRun;
 
 ReceivedFrame Rx(const can_frame& f) { return ReceivedFrame{f, 123}; }
@@ -23,13 +23,13 @@ ReceivedFrame Rx(const can_frame& f) { return ReceivedFrame{f, 123}; }
 class MotionStream {
  public:
   MotionStream(std::uint8_t wheel, std::uint8_t first) : wheel_(wheel), next_(first) {}
-  FrameStatus Send(TelemetryReceiver& r, double speed_rad_s, std::int64_t now_ns, double torque_nm = 0.0) {
-    return r.OnFrame(Rx(EncodeWheelMotion(WheelMotion{wheel_, speed_rad_s, torque_nm}, next_++)), now_ns);
+  FrameStatus Send(TelemetryReceiver& r, double speed_radps, std::int64_t now_ns, double torque_nm = 0.0) {
+    return r.OnFrame(Rx(EncodeWheelMotion(WheelMotion{wheel_, speed_radps, torque_nm}, next_++)), now_ns);
   }
-  // Sends `n` frames at `speed_rad_s` from start_ns; returns the time of the last one.
-  std::int64_t SendRun(TelemetryReceiver& r, int n, double speed_rad_s, std::int64_t start_ns) {
+  // Sends `n` frames at `speed_radps` from start_ns; returns the time of the last one.
+  std::int64_t SendRun(TelemetryReceiver& r, int n, double speed_radps, std::int64_t start_ns) {
     std::int64_t t = start_ns;
-    for (int i = 0; i < n; ++i, t += kFramePeriod_ns) EXPECT_EQ(Send(r, speed_rad_s, t), FrameStatus::kOk);
+    for (int i = 0; i < n; ++i, t += kFramePeriod_ns) EXPECT_EQ(Send(r, speed_radps, t), FrameStatus::kOk);
     return t - kFramePeriod_ns;
   }
   std::uint8_t next() const { return next_; }
@@ -42,9 +42,9 @@ class MotionStream {
 TEST(SpeedPlausibilityTest, BoundsSpeedAndItsChangeByTheTorqueLimit) {
   // GIVEN the paper's wheel (1 N m, I_w = 0.7259e-4 kg m²: a_max ≈ 13 776 rad/s²), 5000 rad/s max
   WheelProfile profile{};
-  profile.max_speed_rad_s = 5000.0;
+  profile.max_speed_radps = 5000.0;
   const SpeedPlausibility p = SpeedPlausibility::FromProfile(profile);
-  EXPECT_NEAR(p.max_accel_rad_s2, 1.0 / kInertia_kgm2, 1e-6);
+  EXPECT_NEAR(p.max_accel_radps2, 1.0 / kInertia_kgm2, 1e-6);
   // THEN speeds beyond the maximum, and NaN, are implausible
   EXPECT_TRUE(p.Plausible(4999.0));
   EXPECT_FALSE(p.Plausible(-5002.0));
@@ -68,14 +68,14 @@ TEST(TelemetryReceiverTest, AWheelIsPresentAfterARunOfInSequenceFrames) {
   EXPECT_FALSE(w.fresh);
   EXPECT_FALSE(r.last_frame_used());
   EXPECT_EQ(w.motion_frames, 0U);
-  EXPECT_EQ(w.speed_rad_s, 0.0);
+  EXPECT_EQ(w.speed_radps, 0.0);
   EXPECT_EQ(r.presence(1).held_frames, static_cast<std::uint64_t>(kRun - 1));
   EXPECT_EQ(r.telemetry().rejected_total(), 0U);
   // WHEN the next in-sequence frame arrives THEN the wheel is present with that frame's values
   EXPECT_EQ(wheel.Send(r, 100.25, kRun * kFramePeriod_ns, 0.25), FrameStatus::kOk);
   EXPECT_TRUE(r.last_frame_used());
   EXPECT_TRUE(w.fresh);
-  EXPECT_NEAR(w.speed_rad_s, 100.25, kSpeedTol_RadS);
+  EXPECT_NEAR(w.speed_radps, 100.25, kSpeedTol_radps);
   EXPECT_NEAR(w.momentum_nms, kInertia_kgm2 * 100.25, 1e-9);
   EXPECT_NEAR(w.torque_nm, 0.25, 1e-4);
   EXPECT_EQ(w.motion_kernel_stamp_ns, 123);
@@ -190,7 +190,7 @@ TEST(TelemetryReceiverTest, CountsAndDropsEachBadFrameClass) {
     EXPECT_EQ(t.rejected_count(s), 1U) << ToString(s);
   }
   EXPECT_EQ(t.rejected_total(), 6U);
-  EXPECT_NEAR(t.wheels[0].speed_rad_s, 10.0, kSpeedTol_RadS);
+  EXPECT_NEAR(t.wheels[0].speed_radps, 10.0, kSpeedTol_radps);
   EXPECT_EQ(t.wheels[0].motion_frames, 1U);
   // AND the good frame is still accepted afterwards
   EXPECT_EQ(r.OnFrame(Rx(good), 0), FrameStatus::kOk);
@@ -212,10 +212,10 @@ TEST(TelemetryReceiverTest, SilentWheelTimesOutAndNeedsANewRunAfterRestart) {
   const std::int64_t back_ns = last_ns + kTimeout_ns + 2;
   restarted.SendRun(r, kRun - 1, 2.0, back_ns);
   EXPECT_FALSE(r.telemetry().wheels[2].fresh);
-  EXPECT_NEAR(r.telemetry().wheels[2].speed_rad_s, 1.0, kSpeedTol_RadS);  // the last known
+  EXPECT_NEAR(r.telemetry().wheels[2].speed_radps, 1.0, kSpeedTol_radps);  // the last known
   restarted.SendRun(r, 1, 2.0, back_ns + kRun * kFramePeriod_ns);
   EXPECT_TRUE(r.telemetry().wheels[2].fresh);
-  EXPECT_NEAR(r.telemetry().wheels[2].speed_rad_s, 2.0, kSpeedTol_RadS);
+  EXPECT_NEAR(r.telemetry().wheels[2].speed_radps, 2.0, kSpeedTol_radps);
   EXPECT_EQ(r.presence(2).presences, 2U);
   EXPECT_EQ(r.telemetry().rejected_total(), 0U);
 }
@@ -234,17 +234,17 @@ TEST(TelemetryReceiverTest, AfterATimeoutAnImplausibleSpeedIsDroppedAndCounted) 
   EXPECT_FALSE(r.telemetry().wheels[0].fresh);
   EXPECT_EQ(r.presence(0).implausible_speed, static_cast<std::uint64_t>(2 * kRun));
   EXPECT_EQ(r.presence(0).presences, 1U);
-  EXPECT_NEAR(r.telemetry().wheels[0].speed_rad_s, 100.0, kSpeedTol_RadS);
+  EXPECT_NEAR(r.telemetry().wheels[0].speed_radps, 100.0, kSpeedTol_radps);
   // WHEN the real wheel returns at 150 rad/s (reachable) THEN it is present after one run
   MotionStream(0, 90).SendRun(r, kRun, 150.0, back_ns + 20'000'000);
   EXPECT_TRUE(r.telemetry().wheels[0].fresh);
-  EXPECT_NEAR(r.telemetry().wheels[0].speed_rad_s, 150.0, kSpeedTol_RadS);
+  EXPECT_NEAR(r.telemetry().wheels[0].speed_radps, 150.0, kSpeedTol_radps);
 }
 
 TEST(TelemetryReceiverTest, ASpeedBeyondTheProfileMaximumNeverMakesAWheelPresent) {
   // GIVEN a receiver for a wheel of at most 1000 rad/s WHEN a run at 1500 rad/s arrives
   WheelProfile profile{};
-  profile.max_speed_rad_s = 1000.0;
+  profile.max_speed_radps = 1000.0;
   TelemetryReceiver r(kInertia_kgm2, kTimeout_ns, SpeedPlausibility::FromProfile(profile));
   MotionStream(1, 0).SendRun(r, 2 * kRun, 1500.0, 0);
   // THEN it is not present and every frame is counted as implausible

@@ -5,4 +5,4 @@ add_library(adcs_wheel_bridge_core STATIC
 target_include_directories(adcs_wheel_bridge_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../include)
 target_link_libraries(adcs_wheel_bridge_core
   PUBLIC adcs_can_protocol adcs_can adcs_wheel_profile
-  PRIVATE adcs_wheel_formulas adcs_warnings)
+  PRIVATE adcs_common adcs_warnings)

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "adcs/plant/wheel_model.h"
+#include "adcs/common/wheel_model.h"
 #include "adcs/wheel/protocol/codec.h"
 
 namespace adcs::wheel {
@@ -16,10 +16,10 @@ bool CommandEncoder::TrackSpeed(std::size_t k, const WheelReading& measured,
                                 std::int64_t now_ns) noexcept {
   const bool plausible =
       speed_known_[k]
-          ? plausibility_.Plausible(measured.speed_rad_s, known_speed_rad_s_[k], now_ns - known_ns_[k])
-          : plausibility_.Plausible(measured.speed_rad_s);
+          ? plausibility_.Plausible(measured.speed_radps, known_speed_radps_[k], now_ns - known_ns_[k])
+          : plausibility_.Plausible(measured.speed_radps);
   if (plausible) {
-    known_speed_rad_s_[k] = measured.speed_rad_s;
+    known_speed_radps_[k] = measured.speed_radps;
     known_ns_[k] = now_ns;
     speed_known_[k] = true;
   }
@@ -33,7 +33,7 @@ std::array<can_frame, kWheelCount> CommandEncoder::Encode(
   for (std::size_t k = 0; k < frames.size(); ++k) {
     const auto wheel = static_cast<std::uint8_t>(k);
     const double torque_nm =
-        failsafe ? 0.0 : plant::LimitWheelTorque(torque_cmd_nm[k], profile_.torque_limit_nm);
+        failsafe ? 0.0 : adcs::LimitWheelTorque(torque_cmd_nm[k], profile_.torque_limit_nm);
     limited_[k] = !failsafe && torque_nm != torque_cmd_nm[k];
     const std::uint8_t counter = counters_[k]++;
     if (profile_.mode == WheelMode::kTorque) {
@@ -49,7 +49,7 @@ std::array<can_frame, kWheelCount> CommandEncoder::Encode(
       // telemetry timeout (commands still reach it, as torque frames do in torque mode).
       if (!seeded_[k] && measured.fresh) {
         if (plausible) {
-          speed_ref_rad_s_[k] = measured.speed_rad_s;
+          speed_ref_radps_[k] = measured.speed_radps;
           seeded_[k] = true;
         } else {
           ++seeds_rejected_[k];  // never used: the wheel stays held
@@ -57,15 +57,15 @@ std::array<can_frame, kWheelCount> CommandEncoder::Encode(
       }
       if (seeded_[k]) {
         // Δω = T·dt / I_w: the speed a momentum step T·dt gives (one formula, wheel_model.h).
-        speed_ref_rad_s_[k] += plant::WheelSpeed(torque_nm * command_period_s_,
+        speed_ref_radps_[k] += adcs::WheelSpeed(torque_nm * command_period_s_,
                                                  profile_.rotor_inertia_kgm2);
-        speed_ref_rad_s_[k] =
-            std::clamp(speed_ref_rad_s_[k], -profile_.max_speed_rad_s, profile_.max_speed_rad_s);
+        speed_ref_radps_[k] =
+            std::clamp(speed_ref_radps_[k], -profile_.max_speed_radps, profile_.max_speed_radps);
       }
     }
     // Without a trusted measured speed to start from, a speed wheel is held (fail safe).
     const bool hold = failsafe || !seeded_[k];
-    frames[k] = EncodeSpeedCommand(SpeedCommand{wheel, speed_ref_rad_s_[k], hold}, counter);
+    frames[k] = EncodeSpeedCommand(SpeedCommand{wheel, speed_ref_radps_[k], hold}, counter);
   }
   return frames;
 }

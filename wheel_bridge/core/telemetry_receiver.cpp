@@ -9,19 +9,19 @@
 namespace adcs::wheel {
 
 SpeedPlausibility SpeedPlausibility::FromProfile(const WheelProfile& profile) noexcept {
-  return SpeedPlausibility{profile.max_speed_rad_s,
+  return SpeedPlausibility{profile.max_speed_radps,
                            profile.torque_limit_nm / profile.rotor_inertia_kgm2};
 }
 
-bool SpeedPlausibility::Plausible(double speed_rad_s) const noexcept {
-  return std::abs(speed_rad_s) <= max_speed_rad_s + kSlack_rad_s;  // false for NaN
+bool SpeedPlausibility::Plausible(double speed_radps) const noexcept {
+  return std::abs(speed_radps) <= max_speed_radps + kSlack_radps;  // false for NaN
 }
 
-bool SpeedPlausibility::Plausible(double speed_rad_s, double last_rad_s,
+bool SpeedPlausibility::Plausible(double speed_radps, double last_radps,
                                   std::int64_t dt_ns) const noexcept {
   const double dt_s = static_cast<double>(std::max<std::int64_t>(dt_ns, 0)) * 1e-9;
-  const double reach_rad_s = kAccelMargin * max_accel_rad_s2 * dt_s + kSlack_rad_s;
-  return Plausible(speed_rad_s) && std::abs(speed_rad_s - last_rad_s) <= reach_rad_s;
+  const double reach_radps = kAccelMargin * max_accel_radps2 * dt_s + kSlack_radps;
+  return Plausible(speed_radps) && std::abs(speed_radps - last_radps) <= reach_radps;
 }
 
 TelemetryReceiver::TelemetryReceiver(double rotor_inertia_kgm2, std::int64_t timeout_ns) noexcept
@@ -41,8 +41,8 @@ bool TelemetryReceiver::AdvanceRun(std::size_t k, const WheelMotion& m, std::uin
   PresenceCounters& p = presence_[k];
   const WheelReading& w = telemetry_.wheels[k];
   const bool plausible =
-      speed_known_[k] ? plausibility_.Plausible(m.speed_rad_s, w.speed_rad_s, now_ns - last_motion_ns_[k])
-                      : plausibility_.Plausible(m.speed_rad_s);
+      speed_known_[k] ? plausibility_.Plausible(m.speed_radps, w.speed_radps, now_ns - last_motion_ns_[k])
+                      : plausibility_.Plausible(m.speed_radps);
   if (!plausible) {
     ++p.implausible_speed;  // not the wheel's frame: dropped, the run goes on without it
     return false;
@@ -83,8 +83,8 @@ FrameStatus TelemetryReceiver::OnFrame(const ReceivedFrame& rx, std::int64_t now
       if (s != FrameStatus::kOk) return Reject(s);
       w.lost_frames += tracker.lost() - lost_before;
     }
-    w.speed_rad_s = m->speed_rad_s;
-    w.momentum_nms = rotor_inertia_kgm2_ * m->speed_rad_s;  // h = I_w ω (inverse of WheelSpeed)
+    w.speed_radps = m->speed_radps;
+    w.momentum_nms = rotor_inertia_kgm2_ * m->speed_radps;  // h = I_w ω (inverse of WheelSpeed)
     w.torque_nm = m->torque_nm;
     w.cmd_echo = m->cmd_counter;
     w.cmd_echo_valid = m->cmd_valid;

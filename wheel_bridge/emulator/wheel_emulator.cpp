@@ -65,8 +65,8 @@ int WheelEmulator::OnCommandFrame(const can_frame& frame, double t_s) noexcept {
   if (is_speed) {
     const auto& sc = std::get<SpeedCommand>(d.value);
     failsafe = sc.failsafe;
-    if (!failsafe) w.CommandSpeed(std::clamp(sc.speed_ref_rad_s, -config_.profile.max_speed_rad_s,
-                                             config_.profile.max_speed_rad_s));
+    if (!failsafe) w.CommandSpeed(std::clamp(sc.speed_ref_radps, -config_.profile.max_speed_radps,
+                                             config_.profile.max_speed_radps));
   } else {
     const auto& tc = std::get<TorqueCommand>(d.value);
     failsafe = tc.failsafe;
@@ -132,7 +132,7 @@ void WheelEmulator::SendWheelFrames(CanSocket& socket, int k, bool stuck, bool h
   const SimulatedWheel& w = wheels_[static_cast<std::size_t>(k)];
   const auto wheel = static_cast<std::uint8_t>(k);
   SendTelemetry(socket, k,
-                EncodeWheelMotion(WheelMotion{wheel, w.speed_rad_s(), w.torque_nm(),
+                EncodeWheelMotion(WheelMotion{wheel, w.speed_radps(), w.torque_nm(),
                                               s.last_cmd_counter, !s.watchdog_tripped},
                                   s.motion_counter++),
                 t_s);

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "adcs/common/control_rate.h"
+#include "adcs/idl/topics.h"
 #include "adcs/rt/clock.h"
 #include "adcs/rt/stop_signal.h"
 #include "adcs/rt/timing_stats.h"
@@ -53,11 +54,11 @@ BridgeNode::BridgeNode(const BridgeOptions& options)
   core_ = std::make_unique<BridgeCore>(config, profile_, rt::NowNs());
   participant_ = std::make_unique<dds::Participant>(dds::EffectiveParticipant(options.rig, "wheel_bridge"));
   commands_ = std::make_unique<CommandInput>(
-      *participant_, Lockstep(options) ? "lockstep_reader" : "rt_command_reader",
+      *participant_, Lockstep(options) ? adcs::idl::qos::kLockstepReader : adcs::idl::qos::kRtCommandReader,
       options.rig.satellite_id, command_wakeup_);
   telemetry_writer_ = std::make_unique<dds::Writer<adcs::msg::WheelTelemetryPubSubType>>(
       *participant_, options.telemetry_topic,
-      Lockstep(options) ? "lockstep_writer" : "rt_sensor_writer");
+      Lockstep(options) ? adcs::idl::qos::kLockstepWriter : adcs::idl::qos::kRtSensorWriter);
   sample_.satellite_id(options.rig.satellite_id);
   command_to_frame_ns_.reserve(1 << 20);
   frame_to_sample_ns_.reserve(1 << 20);
@@ -349,7 +350,7 @@ nlohmann::json BridgeNode::Stats() const {
   for (std::size_t k = 0; k < t.wheels.size(); ++k) {
     const WheelReading& w = t.wheels[k];
     const PresenceCounters& p = core_->presence(k);
-    wheels.push_back({{"speed_rad_s", w.speed_rad_s}, {"torque_nm", w.torque_nm},
+    wheels.push_back({{"speed_radps", w.speed_radps}, {"torque_nm", w.torque_nm},
                       {"fresh", w.fresh}, {"motion_frames", w.motion_frames},
                       {"health_frames", w.health_frames}, {"lost_frames", w.lost_frames},
                       {"timeouts", w.timeouts}, {"wheel_rx_errors", w.wheel_rx_errors},

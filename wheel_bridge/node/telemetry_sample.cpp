@@ -26,7 +26,7 @@ std::uint64_t FillTelemetrySample(const BridgeCore& core, std::uint64_t rejected
   for (std::size_t k = 0; k < t.wheels.size(); ++k) {
     const WheelReading& w = t.wheels[k];
     adcs::msg::WheelState& s = sample.wheels()[k];
-    s.speed_radps(w.speed_rad_s);
+    s.speed_radps(w.speed_radps);
     s.momentum_nms(w.momentum_nms);
     s.applied_torque_nm(w.torque_nm);
     s.temperature_c(w.temperature_degc);
@@ -38,7 +38,7 @@ std::uint64_t FillTelemetrySample(const BridgeCore& core, std::uint64_t rejected
     std::uint32_t faults = 0;
     if (!w.fresh || bus_lost) faults |= adcs::msg::WHEEL_FAULT_TIMEOUT;
     if (w.status.over_temperature) faults |= adcs::msg::WHEEL_FAULT_OVERTEMP;
-    if (std::abs(w.speed_rad_s) > core.profile().max_speed_rad_s) faults |= adcs::msg::WHEEL_FAULT_OVERSPEED;
+    if (std::abs(w.speed_radps) > core.profile().max_speed_radps) faults |= adcs::msg::WHEEL_FAULT_OVERSPEED;
     if (rejected != rejected_before) faults |= adcs::msg::WHEEL_FAULT_BAD_FRAME;
     s.faults(faults);
     s.commands_rx(status.commands_accepted);

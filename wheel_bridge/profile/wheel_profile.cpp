@@ -10,7 +10,7 @@ WheelProfile LoadWheelProfile(const std::string& path) {
   root.RejectUnknownKeys({"wheel_profile"});
   const auto p = root.Child("wheel_profile");
   p.RejectUnknownKeys({"name", "mode", "torque_limit_nm", "rotor_inertia_kgm2", "time_constant_s",
-                       "speed_loop_time_constant_s", "max_speed_rad_s"});
+                       "speed_loop_time_constant_s", "max_speed_radps"});
   WheelProfile out{};
   out.name = p.String("name");
   out.mode = p.Choice("mode", {"torque", "speed"}) == "speed" ? WheelMode::kSpeed
@@ -22,9 +22,9 @@ WheelProfile LoadWheelProfile(const std::string& path) {
   out.time_constant_s = p.PositiveNumber("time_constant_s");
   out.speed_loop_time_constant_s =
       p.PositiveNumber("speed_loop_time_constant_s", out.speed_loop_time_constant_s);
-  if (p.Has("max_speed_rad_s")) {
-    out.max_speed_rad_s = p.NumberIn("max_speed_rad_s", 0.0, sig::kSpeedRef.max);
-    if (!(out.max_speed_rad_s > 0.0)) p.Fail("max_speed_rad_s", "expected a positive number, got '0'");
+  if (p.Has("max_speed_radps")) {
+    out.max_speed_radps = p.NumberIn("max_speed_radps", 0.0, sig::kSpeedRef.max);
+    if (!(out.max_speed_radps > 0.0)) p.Fail("max_speed_radps", "expected a positive number, got '0'");
   }
   return out;
 }

@@ -117,7 +117,7 @@ can_frame EncodeTorqueCommand(const TorqueCommand& cmd, std::uint8_t counter) no
 }
 
 can_frame EncodeSpeedCommand(const SpeedCommand& cmd, std::uint8_t counter) noexcept {
-  std::uint64_t w = Put(0, sig::kSpeedRef, cmd.speed_ref_rad_s);
+  std::uint64_t w = Put(0, sig::kSpeedRef, cmd.speed_ref_radps);
   w = PutBit(w, sig::kSpeedFailsafe, cmd.failsafe);
   return Finish(kSpeedCommandMsg, cmd.wheel, w, counter);
 }
@@ -130,7 +130,7 @@ can_frame EncodeBridgeHeartbeat(const BridgeHeartbeat& hb, std::uint8_t counter)
 }
 
 can_frame EncodeWheelMotion(const WheelMotion& m, std::uint8_t counter) noexcept {
-  std::uint64_t w = Put(0, sig::kSpeed, m.speed_rad_s);
+  std::uint64_t w = Put(0, sig::kSpeed, m.speed_radps);
   w = Put(w, sig::kTorque, m.torque_nm);
   w = InsertRaw(w, sig::kCmdCounter, m.cmd_counter);  // low 7 bits (InsertRaw masks)
   w = PutBit(w, sig::kCmdValid, m.cmd_valid);

@@ -127,6 +127,11 @@ std::string YamlReader::String(std::string_view key) const {
 
 std::string YamlReader::Choice(std::string_view key,
                                std::initializer_list<std::string_view> choices) const {
+  return Choice(key, std::span<const std::string_view>(choices.begin(), choices.size()));
+}
+
+std::string YamlReader::Choice(std::string_view key,
+                               std::span<const std::string_view> choices) const {
   const std::string value = String(key);
   std::string list;
   for (const std::string_view choice : choices) {
@@ -178,6 +183,10 @@ std::string YamlReader::Choice(std::string_view key,
 }
 
 void YamlReader::RejectUnknownKeys(std::initializer_list<std::string_view> known) const {
+  RejectUnknownKeys(std::span<const std::string_view>(known.begin(), known.size()));
+}
+
+void YamlReader::RejectUnknownKeys(std::span<const std::string_view> known) const {
   for (const auto& entry : node_) {
     const std::string key = entry.first.as<std::string>();
     bool found = false;

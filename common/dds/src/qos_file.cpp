@@ -1,6 +1,8 @@
 #include "adcs/dds/qos_file.h"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <cstdlib>
@@ -45,6 +47,35 @@ void LoadQosFile(const std::string& path) {
   }
   loaded.insert(canonical);
   spdlog::debug("loaded QoS profiles from {}", path);
+}
+
+void CheckDeadlines(const std::string& path, std::span<const char* const> profiles,
+                    std::int64_t control_period_ns) {
+  using eprosima::fastrtps::xmlparser::XMLP_ret;
+  using eprosima::fastrtps::xmlparser::XMLProfileManager;
+  for (const char* name : profiles) {
+    eprosima::fastrtps::PublisherAttributes writer;
+    eprosima::fastrtps::SubscriberAttributes reader;
+    eprosima::fastrtps::Duration_t deadline;
+    if (XMLProfileManager::fillPublisherAttributes(name, writer, false) == XMLP_ret::XML_OK) {
+      deadline = writer.qos.m_deadline.period;
+    } else if (XMLProfileManager::fillSubscriberAttributes(name, reader, false) ==
+               XMLP_ret::XML_OK) {
+      deadline = reader.qos.m_deadline.period;
+    } else {
+      throw std::runtime_error(fmt::format("{}: profile '{}' not found (the rig needs it)", path, name));
+    }
+    if (deadline == eprosima::fastrtps::c_TimeInfinite) continue;
+    const std::int64_t deadline_ns =
+        static_cast<std::int64_t>(deadline.seconds) * 1'000'000'000 + deadline.nanosec;
+    if (deadline_ns < 2 * control_period_ns) {
+      throw std::runtime_error(fmt::format(
+          "{}: profile '{}': deadline {:g} ms is less than two control periods (2 x {:g} ms); "
+          "a deadline this close to the period misses spuriously",
+          path, name, static_cast<double>(deadline_ns) * 1e-6,
+          static_cast<double>(control_period_ns) * 1e-6));
+    }
+  }
 }
 
 }  // namespace adcs::dds

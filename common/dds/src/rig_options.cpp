@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 
+#include "adcs/common/control_rate.h"
 #include "adcs/dds/qos_file.h"
 #include "adcs/rt/clock.h"
 
@@ -55,6 +56,7 @@ std::string SetUpRig(const RigOptions& options) {
   spdlog::set_level(spdlog::level::from_str(options.log_level));
   const std::string path = ResolveQosFile(options.qos_file);
   LoadQosFile(path);
+  CheckDeadlines(path, idl::qos::kControlLoopProfiles, ControlPeriodNs(options.rate_hz));
   return path;
 }
 

@@ -1,4 +1,5 @@
 #include "adcs/dds/timing_reporter.h"
+#include "adcs/idl/topics.h"
 
 #include <spdlog/spdlog.h>
 
@@ -21,7 +22,7 @@ TimingReporter::TimingReporter(Participant& participant, std::string process,
       satellite_id_(satellite_id),
       period_ns_(period_ns),
       stats_(expected_cycles),
-      writer_(participant, idl::kLoopTimingTopic, "timing_writer") {}
+      writer_(participant, idl::kLoopTimingTopic, adcs::idl::qos::kTimingWriter) {}
 
 void TimingReporter::Drain(rt::CyclicLoop::Ring& ring) {
   while (const auto record = ring.TryPop()) stats_.Add(*record);

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "adcs/common/cli_parse.h"
+#include "adcs/control/law_registry.h"
 #include "adcs/tuning/paper_table.h"
 
 namespace {
@@ -15,10 +16,18 @@ namespace {
 namespace fs = std::filesystem;
 using adcs::tuning::ReportRun;
 
+// The two presets of every law (law_registry.h): sgn, then sat.
+std::vector<std::string> EveryPreset() {
+  std::vector<std::string> presets;
+  for (const auto& law : adcs::control::Laws()) {
+    presets.emplace_back(law.name);
+    presets.push_back(std::string(law.name) + "_sat");
+  }
+  return presets;
+}
+
 struct Options {
-  std::vector<std::string> presets{"pd_smc", "pd_smc_sat", "pd_smc_modified",
-                                   "pd_smc_modified_sat", "pd_beta_smc", "pd_beta_smc_sat",
-                                   "pd_beta_smc_modified", "pd_beta_smc_modified_sat"};
+  std::vector<std::string> presets = EveryPreset();
   std::vector<std::string> scenarios;
   std::string table3_dir{"deploy/controllers"}, tuned_dir{"deploy/controllers/tuned"};
   std::string tuning_scenario{"deploy/tuning/tuning_nominal_20ms.yaml"};

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <thread>
 
+#include "adcs/control/law_registry.h"
 #include "adcs/offline/closed_loop.h"
 #include "adcs/tuning/gain_tuner.h"
 
@@ -46,15 +47,7 @@ std::string Paper(const std::optional<double>& v, int decimals) {
 std::string Settling(const plant::EventTime& e) { return Event(e, 2, "not settled"); }
 std::string Reaching(const plant::EventTime& e) { return Event(e, 3, "never"); }
 
-std::string LawLabel(control::LawKind law) {
-  switch (law) {
-    case control::LawKind::kPdSmc: return "PD-SMC";
-    case control::LawKind::kPdSmcModified: return "PD-SMC modified";
-    case control::LawKind::kPdBetaSmc: return "PD^β-SMC";
-    case control::LawKind::kPdBetaSmcModified: return "PD^β-SMC modified";
-  }
-  return "?";
-}
+std::string LawLabel(control::LawKind law) { return control::Info(law).label; }
 
 std::string SwitchingLabel(const control::ControllerConfig& c) {
   return c.switching.kind == control::SwitchingKind::kSign

@@ -3,40 +3,22 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "adcs/control/law_registry.h"
+
 namespace adcs::tuning {
-namespace {
-
-// Table 2 (paper) with the choices documented in parameter_space.h.
-constexpr double kKpMax = 10.0;
-constexpr double kKdMin = 0.1;
-constexpr double kKdMinFractionalModified = 1.0;
-constexpr double kKdMax = 20.0;
-constexpr double kGainMax = 2.5;
-constexpr double kFractionalGainMin = 0.5;
-constexpr double kBetaMin = 0.5;
-constexpr double kBetaMax = 0.99;
-constexpr double kAlphaMin = 0.05;
-constexpr double kAlphaMax = 0.95;
-
-}  // namespace
 
 ParameterSpace ParameterSpace::TableTwo(control::LawKind law, std::optional<double> fixed_kd) {
-  using control::LawKind;
   if (fixed_kd && !(*fixed_kd > 0.0)) {
     throw std::invalid_argument("fixed K_D must be positive, got " + std::to_string(*fixed_kd));
   }
   ParameterSpace s;
   s.law_ = law;
   s.fixed_kd_ = fixed_kd;
-  s.bands_.push_back({"kp", 0.0, kKpMax});
-  if (!fixed_kd) {
-    const double kd_min = law == LawKind::kPdBetaSmcModified ? kKdMinFractionalModified : kKdMin;
-    s.bands_.push_back({"kd", kd_min, kKdMax});
+  // Table 2's bands, from the law registry.
+  for (const control::GainSpec& g : control::Info(law).gains) {
+    if (fixed_kd && g.member == &control::LawGains::kd) continue;
+    s.bands_.push_back({g.field, g.lower, g.upper});
   }
-  const double k_min = control::IsFractional(law) ? kFractionalGainMin : 0.0;
-  s.bands_.push_back({"k", k_min, kGainMax});
-  if (control::IsFractional(law)) s.bands_.push_back({"beta", kBetaMin, kBetaMax});
-  if (control::IsPowerRate(law)) s.bands_.push_back({"alpha", kAlphaMin, kAlphaMax});
   return s;
 }
 

@@ -26,8 +26,8 @@ struct PatternOptions {
   /// Without: the telemetry answers nothing, bus state NONE.
   bool with_commands{false};
   /// Writer profile of the sensor topics (and commands).
-  std::string sensor_profile{"rt_sensor_writer"};
-  std::string command_profile{"rt_command_writer"};
+  std::string sensor_profile{adcs::idl::qos::kRtSensorWriter};
+  std::string command_profile{adcs::idl::qos::kRtCommandWriter};
 };
 
 class PatternSource {

@@ -26,6 +26,9 @@ struct Scenario {
   double duration_s{200.0};         ///< [s]
   double plant_step_s{0.001};       ///< RK4 step [s]
   double control_period_s{0.001};   ///< the controller's period, a whole number of steps [s]
+  /// True when the file states control_period_s; else the period is the tool's (the rig's
+  /// --rate-hz, adcs_sim --rate-hz), one plant step until one is set.
+  bool control_period_from_file{false};
   bool renormalize_quaternion{true};
   PlantParams plant;
   PlantState initial;               ///< Table 1: q [0.5 0.5 0.5 0.5], ω [0.02 −0.07 0.05]
@@ -40,9 +43,10 @@ struct Scenario {
   int StepsPerControlPeriod() const;
   /// Number of control periods in duration_s.
   long ControlPeriods() const;
-  /// Runs the controller at `rate_hz` instead of the file's control_period_s: the period is
-  /// ControlPeriodS(rate_hz) (common/control_rate.h, the rig's own). Throws if it is not a
-  /// whole number of plant steps.
+  /// Runs the controller at `rate_hz`: the period is ControlPeriodS(rate_hz)
+  /// (common/control_rate.h, the rig's own). Throws config::ConfigError naming the file and key
+  /// when the file states another control_period_s (one file is one run), or when the period
+  /// is not a whole number of plant steps or does not divide duration_s.
   void SetControlRate(double rate_hz);
 };
 

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <initializer_list>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -46,6 +47,7 @@ class YamlReader {
   std::string String(std::string_view key) const;
   /// A string that must be one of `choices`.
   std::string Choice(std::string_view key, std::initializer_list<std::string_view> choices) const;
+  std::string Choice(std::string_view key, std::span<const std::string_view> choices) const;
   /// A sequence of exactly N numbers.
   Eigen::Vector3d Vector3(std::string_view key) const;
   Eigen::Vector4d Vector4(std::string_view key) const;
@@ -60,6 +62,7 @@ class YamlReader {
 
   /// Refuses keys not in `known` (catches typos such as 'kp ' or 'step').
   void RejectUnknownKeys(std::initializer_list<std::string_view> known) const;
+  void RejectUnknownKeys(std::span<const std::string_view> known) const;
 
   /// Throws ConfigError "<file>: key '<path.key>': <what>".
   [[noreturn]] void Fail(std::string_view key, std::string_view what) const;

@@ -19,6 +19,8 @@
 #include <map>
 #include <string>
 
+#include "adcs/idl/topics.h"
+
 namespace adcs::dds {
 
 namespace fdds = eprosima::fastdds::dds;
@@ -29,7 +31,7 @@ struct ParticipantOptions {
   std::uint32_t domain_id{0};
   /// Participant profile of the loaded QoS file: the transport (adcs_udp_loopback, adcs_shm,
   /// adcs_udp).
-  std::string profile{"adcs_udp_loopback"};
+  std::string profile{adcs::idl::qos::kUdpLoopback};
   /// Participant name seen by other participants (e.g. "controller").
   std::string name{"adcs"};
   /// SCHED_FIFO priority for Fast DDS's own threads (receive, events), 1..99; 0 = inherit

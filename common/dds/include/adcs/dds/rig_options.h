@@ -8,6 +8,7 @@
 #include <string>
 
 #include "adcs/dds/participant.h"
+#include "adcs/idl/topics.h"
 #include "adcs/rt/rt_setup.h"
 
 namespace adcs::dds {
@@ -20,7 +21,7 @@ struct RigOptions {
   std::string qos_file;
   /// Fast DDS threads at SCHED_FIFO 60: below the plant (70) and controller (80) loops, above
   /// everything SCHED_OTHER, so a loaded machine cannot starve the receive path.
-  ParticipantOptions participant{0, "adcs_udp_loopback", "adcs", 60};
+  ParticipantOptions participant{0, adcs::idl::qos::kUdpLoopback, "adcs", 60};
   std::uint32_t satellite_id{1};
   ClockMode clock{ClockMode::kRealtime};
   /// Sensor and control rate [Hz], 50..1000 (the QoS deadlines are sized for this range).
@@ -36,8 +37,9 @@ struct RigOptions {
 /// to app.
 void AddRigOptions(CLI::App& app, RigOptions& options);
 
-/// Applies --log-level, resolves and loads the QoS file (throws with a clear message when it
-/// is missing or cannot be parsed). Returns the path loaded.
+/// Applies --log-level, resolves and loads the QoS file and checks its control-loop deadlines
+/// against --rate-hz (throws with a clear message when it is missing, cannot be parsed, or a
+/// deadline is under two periods). Returns the path loaded.
 std::string SetUpRig(const RigOptions& options);
 
 /// The participant options to use: those given, with thread_priority capped below the loop's

@@ -42,7 +42,7 @@ class CommandEncoder {
                                             std::int64_t now_ns) noexcept;
 
   /// Current speed references [rad/s] (speed mode).
-  const std::array<double, kWheelCount>& speed_refs() const noexcept { return speed_ref_rad_s_; }
+  const std::array<double, kWheelCount>& speed_refs() const noexcept { return speed_ref_radps_; }
   /// True when this cycle's torque was clamped by the limit, per wheel.
   const std::array<bool, kWheelCount>& limited() const noexcept { return limited_; }
   /// True while wheel k's reference is seeded (speed mode: its frames carry no Failsafe bit).
@@ -59,11 +59,11 @@ class CommandEncoder {
   double command_period_s_;
   SpeedPlausibility plausibility_;
   std::array<std::uint8_t, kWheelCount> counters_{};
-  std::array<double, kWheelCount> speed_ref_rad_s_{};
+  std::array<double, kWheelCount> speed_ref_radps_{};
   std::array<bool, kWheelCount> seeded_{};
   std::array<bool, kWheelCount> limited_{};
   std::array<bool, kWheelCount> speed_known_{};         ///< A plausible speed was seen.
-  std::array<double, kWheelCount> known_speed_rad_s_{};  ///< The last plausible speed [rad/s].
+  std::array<double, kWheelCount> known_speed_radps_{};  ///< The last plausible speed [rad/s].
   std::array<std::int64_t, kWheelCount> known_ns_{};     ///< When it was seen [ns].
   std::array<std::uint64_t, kWheelCount> seeds_rejected_{};
 };

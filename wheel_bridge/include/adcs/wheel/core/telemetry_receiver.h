@@ -37,22 +37,22 @@ namespace adcs::wheel {
 
 /// Whether a measured wheel speed can be true: |ω| within the wheel's maximum, and, when a
 /// last known speed ω_last exists from Δt ago, |ω − ω_last| ≤ kAccelMargin · a_max · Δt +
-/// kSlack_rad_s, with a_max = torque_limit / I_w (the motor cannot spin the rotor faster).
+/// kSlack_radps, with a_max = torque_limit / I_w (the motor cannot spin the rotor faster).
 struct SpeedPlausibility {
   /// Margin on a_max: a wheel may exceed the bridge's torque limit a little.
   static constexpr double kAccelMargin = 2.0;
   /// Allowance for quantisation (0.25 rad/s on the wire) and the stamps' cycle granularity.
-  static constexpr double kSlack_rad_s = 1.0;
+  static constexpr double kSlack_radps = 1.0;
 
-  double max_speed_rad_s{2.0e6};   ///< |ω| bound [rad/s] (profile; the wire's by default).
-  double max_accel_rad_s2{3.0 / 0.7259e-4};  ///< a_max [rad/s²] (wire torque 3 N m / I_w).
+  double max_speed_radps{2.0e6};   ///< |ω| bound [rad/s] (profile; the wire's by default).
+  double max_accel_radps2{3.0 / 0.7259e-4};  ///< a_max [rad/s²] (wire torque 3 N m / I_w).
 
-  /// The profile's bounds: max_speed_rad_s and torque_limit_nm / rotor_inertia_kgm2.
+  /// The profile's bounds: max_speed_radps and torque_limit_nm / rotor_inertia_kgm2.
   static SpeedPlausibility FromProfile(const WheelProfile& profile) noexcept;
   /// Within the speed bound only (no last known speed).
-  bool Plausible(double speed_rad_s) const noexcept;
-  /// Within the speed bound and reachable from last_rad_s in dt_ns [ns] (dt < 0 counts as 0).
-  bool Plausible(double speed_rad_s, double last_rad_s, std::int64_t dt_ns) const noexcept;
+  bool Plausible(double speed_radps) const noexcept;
+  /// Within the speed bound and reachable from last_radps in dt_ns [ns] (dt < 0 counts as 0).
+  bool Plausible(double speed_radps, double last_radps, std::int64_t dt_ns) const noexcept;
 };
 
 /// What the presence rule did with one wheel's frames.

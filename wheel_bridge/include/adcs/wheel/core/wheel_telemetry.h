@@ -15,7 +15,7 @@ namespace adcs::wheel {
 
 /// One wheel (wheel k spins about body axis k).
 struct WheelReading {
-  double speed_rad_s{0.0};     ///< Relative to the body [rad/s] (WheelMotion).
+  double speed_radps{0.0};     ///< Relative to the body [rad/s] (WheelMotion).
   double momentum_nms{0.0};    ///< I_w · speed [N m s], I_w from the profile.
   double torque_nm{0.0};       ///< Measured ḣ_w [N m] (WheelMotion).
   double current_a{std::numeric_limits<double>::quiet_NaN()};        ///< [A]; NaN until known.

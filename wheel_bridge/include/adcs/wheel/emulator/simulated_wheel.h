@@ -17,13 +17,13 @@ class SimulatedWheel {
   /// Torque mode: the commanded torque T_w [N m] (limited inside).
   void CommandTorque(double torque_cmd_nm) noexcept;
   /// Speed mode: the speed reference [rad/s].
-  void CommandSpeed(double speed_ref_rad_s) noexcept;
+  void CommandSpeed(double speed_ref_radps) noexcept;
   /// Fail safe: zero commanded torque (a speed wheel stops accelerating).
   void Hold() noexcept;
   /// Advances by dt_s [s] > 0. A stuck rotor has zero speed, momentum and torque.
   void Step(double dt_s, bool stuck) noexcept;
 
-  double speed_rad_s() const noexcept { return speed_rad_s_; }
+  double speed_radps() const noexcept { return speed_radps_; }
   double momentum_nms() const noexcept { return momentum_nms_; }
   double torque_nm() const noexcept { return torque_nm_; }
   /// True when the last step's command exceeded the torque limit.
@@ -34,10 +34,10 @@ class SimulatedWheel {
   WheelProfile profile_;
   bool holding_{true};
   double torque_cmd_nm_{0.0};
-  double speed_ref_rad_s_{0.0};
+  double speed_ref_radps_{0.0};
   double torque_nm_{0.0};
   double momentum_nms_{0.0};
-  double speed_rad_s_{0.0};
+  double speed_radps_{0.0};
   bool limited_{false};
 };
 

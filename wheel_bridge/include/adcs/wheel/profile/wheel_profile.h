@@ -28,12 +28,12 @@ struct WheelProfile {
   /// Speed-mode wheels: time constant of the wheel's own speed loop [s] (emulator).
   double speed_loop_time_constant_s{0.2};
   /// Largest speed the wheel reaches [rad/s]; speed references are clamped to it.
-  double max_speed_rad_s{2.0e6};
+  double max_speed_radps{2.0e6};
 };
 
 /// Reads a profile file. Keys (mapping `wheel_profile`): name, mode (torque|speed),
 /// torque_limit_nm (0 < x <= 3), rotor_inertia_kgm2 (> 0), time_constant_s (> 0),
-/// speed_loop_time_constant_s (> 0, optional), max_speed_rad_s (> 0, <= 2e6, optional).
+/// speed_loop_time_constant_s (> 0, optional), max_speed_radps (> 0, <= 2e6, optional).
 /// Throws adcs::config::ConfigError naming the file, the key and what was expected.
 WheelProfile LoadWheelProfile(const std::string& path);
 

@@ -27,14 +27,14 @@ struct TorqueCommand {
 /// Speed reference to one wheel (ids 0x110 + k), speed-mode profile.
 struct SpeedCommand {
   std::uint8_t wheel{0};
-  double speed_ref_rad_s{0.0};  ///< Wheel speed reference relative to the body [rad/s].
+  double speed_ref_radps{0.0};  ///< Wheel speed reference relative to the body [rad/s].
   bool failsafe{false};         ///< True when the bridge watchdog holds the speed.
 };
 
 /// Fast telemetry of one wheel (ids 0x180 + k).
 struct WheelMotion {
   std::uint8_t wheel{0};
-  double speed_rad_s{0.0};  ///< Wheel speed relative to the body [rad/s], 0.25 rad/s LSB.
+  double speed_radps{0.0};  ///< Wheel speed relative to the body [rad/s], 0.25 rad/s LSB.
   double torque_nm{0.0};    ///< Measured wheel torque ḣ_w [N m].
   /// Counter (mod 128) of the command frame the wheel is applying; meaningful when cmd_valid.
   std::uint8_t cmd_counter{0};

@@ -1,13 +1,13 @@
 #pragma once
 /// @file
 /// The reaction-wheel formulas of eqs. (5)–(8), one implementation shared by the plant, the
-/// wheel emulator and the bridge. Per wheel, scalar: the wheel torque ḣ_w [N m] follows the
+/// wheel emulator and the bridge (in common/, so neither part includes the other). Per wheel, scalar: the wheel torque ḣ_w [N m] follows the
 /// commanded torque T_w [N m] with a first-order lag, after T_w is limited to ±limit.
 
 #include <algorithm>
 #include <cmath>
 
-namespace adcs::plant {
+namespace adcs {
 
 /// The commanded wheel torque as the wheel can deliver it: clamped to ±limit_nm [N m].
 /// A NaN command gives 0 (fail safe).
@@ -27,4 +27,4 @@ constexpr double WheelSpeed(double wheel_momentum_nms, double rotor_inertia_kgm2
   return wheel_momentum_nms / rotor_inertia_kgm2;
 }
 
-}  // namespace adcs::plant
+}  // namespace adcs
