@@ -23,6 +23,11 @@
   Supported control rates: 50 Hz to 1 kHz (a writer below 25 Hz would miss 40 ms).
   Real-time streams: KEEP_LAST 1, best effort (the newest sample is the only one that
   matters). Lockstep: reliable (every step must arrive). Liveliness: AUTOMATIC with a lease.
+  The UDP transports send non-blocking: a loop thread writes its sample itself (synchronous
+  publish), and Fast DDS 2.9's per-send socket timeout for best-effort writers is out of range
+  (setsockopt SO_SNDTIMEO fails with EDOM), which left the send blocking with no timeout. A
+  full socket buffer now drops the datagram (best effort: a lost sample; reliable: resent)
+  instead of stalling the loop (tests/rig/loop_syscalls_test.sh).
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -31,10 +36,12 @@
         <transport_id>adcs_udp_lo</transport_id>
         <type>UDPv4</type>
         <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
+        <non_blocking_send>true</non_blocking_send>
       </transport_descriptor>
       <transport_descriptor>
         <transport_id>adcs_udp_any</transport_id>
         <type>UDPv4</type>
+        <non_blocking_send>true</non_blocking_send>
       </transport_descriptor>
       <transport_descriptor>
         <transport_id>adcs_shm_t</transport_id>

@@ -25,14 +25,12 @@ set_tests_properties(soak.rig_2min PROPERTIES LABELS "rig;sanitizer_timing")
 # interleaves with an existing memory mapping").
 set_tests_properties(faults.campaign_ci PROPERTIES LABELS "rig;sanitizer_timing")
 
-# The RT-thread allocation counter replaces operator new and delete (with malloc and free) but
-# not the nothrow forms of new. Under ASan those stay ASan's, and Fast DDS allocates through
-# them (foonathan::memory::new_allocator_impl::allocate, operator new(size_t, nothrow_t const&)),
-# then frees through the replaced delete, i.e. free(): ASan reports alloc-dealloc-mismatch
-# (operator new vs free) in PDP::addReaderProxyData when the ControllerNode creates its first
-# reader. (Without ASan, libstdc++'s nothrow new calls the replaced new, so the default build is
-# consistent.) Remove once tests/rig/thread_allocation_counter.cpp also replaces
-# operator new(std::size_t, const std::nothrow_t&) and its [] / align_val_t forms.
+# The RT-thread allocation counter (tests/support/allocation_counter.cpp) replaces every form of
+# operator new and delete, but under ASan not malloc and free, which stay ASan's. Under ASan,
+# Fast DDS allocated through nothrow new (foonathan::memory::new_allocator_impl::allocate) and
+# ASan reported alloc-dealloc-mismatch in PDP::addReaderProxyData when the ControllerNode
+# created its first reader; the counter then lacked the nothrow forms. It has them now; these
+# two stay out of the ASan run until they are run there again.
 set_tests_properties(LoopAllocationTest.ControllerLoopAllocatesNothingWhileClosingTheLoop
                      LoopAllocationTest.PlantAndControllerLoopsAllocateNothingTogether
                      PROPERTIES LABELS "rig;no_asan")
@@ -42,3 +40,7 @@ set_tests_properties(LoopAllocationTest.ControllerLoopAllocatesNothingWhileClosi
 # counted memory unchanged, exact counts) pass. It runs in the default and ASan builds.
 set_tests_properties(MonitorStatsTest.MemoryConstantOverTenMillionSamples
                      PROPERTIES LABELS "monitor;no_tsan")
+
+# strace of the loop threads' system calls: a property of the default build's code; a
+# sanitizer runtime's own calls would not be the program's (not tried under either).
+set_tests_properties(rig.loop_syscalls PROPERTIES LABELS "rig;no_asan;no_tsan")

@@ -12,7 +12,7 @@ target_compile_definitions(adcs_rig_test_support PUBLIC ADCS_SOURCE_DIR="${PROJE
 
 adcs_add_gtest(adcs_rig_tests LABEL rig TIMEOUT 240
   SOURCES lockstep_test.cpp bad_input_test.cpp failure_test.cpp
-          restart_test.cpp lockstep_bad_input_test.cpp
+          restart_test.cpp lockstep_bad_input_test.cpp stale_wheels_test.cpp
   LIBS adcs_rig_test_support adcs_offline)
 add_dependencies(adcs_rig_tests plant_sim controller)
 
@@ -32,8 +32,8 @@ adcs_add_gtest(adcs_rig_unit_tests LABEL unit
 
 # The controller's RT thread allocates nothing (own binary: it replaces global operator new).
 adcs_add_gtest(adcs_rig_alloc_tests LABEL rig TIMEOUT 120
-  SOURCES loop_allocation_test.cpp thread_allocation_counter.cpp
-  LIBS adcs_rig_test_support adcs_controller_node adcs_plant_node)
+  SOURCES loop_allocation_test.cpp
+  LIBS adcs_rig_test_support adcs_controller_node adcs_plant_node adcs_test_alloc)
 
 # The "idle machine" realtime run: its own binary so ctest runs it alone (RUN_SERIAL) and
 # the other rig tests' processes do not load the 2 cores meanwhile.
@@ -58,3 +58,9 @@ set_tests_properties(rig.hil_supervision PROPERTIES LABELS rig TIMEOUT 300)
 add_test(NAME rig.usage_exit_codes
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/usage_exit_test.sh ${PROJECT_BINARY_DIR}/bin)
 set_tests_properties(rig.usage_exit_codes PROPERTIES LABELS rig TIMEOUT 60)
+
+# The RT loop threads make no system call but sleep, send and futex (strace, 6 s realtime).
+add_test(NAME rig.loop_syscalls
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/loop_syscalls_test.sh ${PROJECT_BINARY_DIR}/bin
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(rig.loop_syscalls PROPERTIES LABELS rig TIMEOUT 120)

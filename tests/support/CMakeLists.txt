@@ -1,4 +1,5 @@
-# adcs_test_alloc: replaces global operator new in a test binary to count allocations.
+# adcs_test_alloc: replaces operator new, malloc & co. and pthread_mutex_lock in a test binary
+# to count allocations and locks per thread (allocation_counter.h).
 add_library(adcs_test_alloc STATIC allocation_counter.cpp)
 target_include_directories(adcs_test_alloc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(adcs_test_alloc PRIVATE adcs_warnings)

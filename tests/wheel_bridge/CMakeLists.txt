@@ -17,9 +17,9 @@ target_compile_definitions(wheel_bridge_core_test PRIVATE ADCS_DEPLOY_DIR="${PRO
 # has no CAN). Not discovered per test: that would boot once per test case.
 add_executable(wheel_bridge_vcan_test
   vcan_peer.cpp can_socket_vcan_test.cpp bridge_core_vcan_test.cpp emulator_vcan_test.cpp
-  babble_vcan_test.cpp)
+  babble_vcan_test.cpp hot_path_vcan_test.cpp)
 target_link_libraries(wheel_bridge_vcan_test PRIVATE adcs_wheel_bridge_core adcs_wheel_emulator
-  adcs_rt GTest::gtest_main adcs_warnings)
+  adcs_rt adcs_test_alloc GTest::gtest_main adcs_warnings)
 target_compile_definitions(wheel_bridge_vcan_test PRIVATE
   ADCS_WHEEL_EMULATOR="$<TARGET_FILE:wheel_emulator>"
   ADCS_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")

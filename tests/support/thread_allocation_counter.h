@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// Per-thread heap allocation counts for one test binary (it replaces global operator new):
-/// how many allocations a thread with a given name (pthread_setname_np) has made so far.
+/// Heap allocations by thread name (pthread_setname_np), for a binary that links
+/// adcs_test_alloc (allocation_counter.h: what is counted).
 
 namespace adcs::rigtest {
 
