@@ -30,13 +30,26 @@ struct Method {
   bool prewarp{false};  // frequency table only
 };
 
+// A band edge as the docs write it: 300, 0.1, 1e3, 1e-5.
+std::string Edge(double radps) {
+  const double e = std::round(std::log10(radps));
+  char text[32];
+  if (std::abs(e) > 2 && std::abs(radps - std::pow(10.0, e)) < 1e-12 * radps) {
+    std::snprintf(text, sizeof text, "1e%d", static_cast<int>(e));
+  } else {
+    std::snprintf(text, sizeof text, "%g", radps);
+  }
+  return text;
+}
+
 std::string Describe(const FractionalConfig& c, bool prewarp = false) {
   char text[96];
   if (c.method == FractionalMethod::kGrunwaldLetnikov) {
     std::snprintf(text, sizeof text, "GL, L dt = %g s", c.memory_s);
   } else {
-    std::snprintf(text, sizeof text, "Oustaloup N=%d [%g, %g]%s", c.oustaloup_order,
-                  c.oustaloup_low_radps, c.oustaloup_high_radps, prewarp ? " prewarped" : "");
+    std::snprintf(text, sizeof text, "Oustaloup N=%d [%s, %s]%s", c.oustaloup_order,
+                  Edge(c.oustaloup_low_radps).c_str(), Edge(c.oustaloup_high_radps).c_str(),
+                  prewarp ? " prewarped" : "");
   }
   return text;
 }
@@ -51,10 +64,10 @@ struct Check {
 
 const std::vector<Check>& Checks() {
   static const std::vector<Check> checks{
-      {"D^b t", +1, 0, [](double t, double b) { return std::pow(t, 1 - b) / std::tgamma(2 - b); }},
-      {"RL D^b 1", +1, 1, [](double t, double b) { return std::pow(t, -b) / std::tgamma(1 - b); }},
-      {"D^-b 1", -1, 0, [](double t, double b) { return std::pow(t, b) / std::tgamma(1 + b); }},
-      {"D^-b t", -1, 1, [](double t, double b) { return std::pow(t, 1 + b) / std::tgamma(2 + b); }},
+      {"D^β t", +1, 0, [](double t, double b) { return std::pow(t, 1 - b) / std::tgamma(2 - b); }},
+      {"RL D^β 1", +1, 1, [](double t, double b) { return std::pow(t, -b) / std::tgamma(1 - b); }},
+      {"D^−β 1", -1, 0, [](double t, double b) { return std::pow(t, b) / std::tgamma(1 + b); }},
+      {"D^−β t", -1, 1, [](double t, double b) { return std::pow(t, 1 + b) / std::tgamma(2 + b); }},
   };
   return checks;
 }
@@ -101,7 +114,7 @@ void PrintClosedForms(const std::vector<Method>& methods, const std::vector<doub
         for (const double tp : {1.0, 10.0, 100.0, 200.0}) {
           if (tp > t_end) at += " - |";
         }
-        std::printf("| %s | %s | %g | %g | %s %.2e | %.2e |\n", m.label.c_str(), check.name.c_str(),
+        std::printf("| %s | %s | %g | %g |%s %.2e | %.2e |\n", m.label.c_str(), check.name.c_str(),
                     b, dt * 1e3, at.c_str(), max_abs, max_rel);
       }
     }
@@ -190,7 +203,7 @@ int main(int argc, char** argv) {
   app.add_option("--dt", dt_s, "sample period [s]")->check(CLI::PositiveNumber);
   app.add_option("--t-end", t_end_s, "run length [s]")->check(CLI::PositiveNumber);
   app.add_option("--orders", orders, "orders beta in (0, 1); each is run as D^b and D^-b");
-  app.add_option("--windows", windows_s, "Grünwald–Letnikov memory_s values [s]");
+  app.add_option("--windows", windows_s, "Grünwald–Letnikov memory_s values [s] (0: no GL row)");
   app.add_option("--oustaloup-n", oustaloup_n, "Oustaloup order N (0: none)");
   app.add_option("--low", low_radps, "Oustaloup band low edge [rad/s]");
   app.add_option("--high", high_radps, "Oustaloup band high edge [rad/s]");
@@ -202,6 +215,7 @@ int main(int argc, char** argv) {
 
   std::vector<Method> methods;
   for (const double w : windows_s) {
+    if (w == 0.0) continue;
     FractionalConfig c;
     c.memory_s = w;
     methods.push_back({Describe(c), c});
@@ -217,20 +231,20 @@ int main(int argc, char** argv) {
   }
   if (table == "closed" || table == "all") {
     std::printf(
-        "| method | check | beta | dt [ms] | rel t=1 | t=10 | t=100 | t=200 | max abs | "
+        "| method | check | β | dt [ms] | t=1 | t=10 | t=100 | t=200 | max abs | "
         "max rel |\n|---|---|---|---|---|---|---|---|---|---|\n");
     PrintClosedForms(methods, orders, dt_s, t_end_s);
   }
   if (table == "frequency" || table == "all") {
     std::printf(
-        "\n| method | order | dt [ms] | w=0.01 | 0.1 | 1 | 10 | 100 rad/s |\n"
+        "\n| method | order | dt [ms] | ω = 0.01 | 0.1 | 1 | 10 | 100 rad/s |\n"
         "|---|---|---|---|---|---|---|---|\n");
     PrintFrequency(methods, orders, dt_s);
   }
   if (table == "caputo" || table == "all") {
     std::printf(
-        "\n| method | beta | dt [ms] | Caputo D^b e^-t (exact tail) / RL, t=10 | t=100 | "
-        "t=200 |\n|---|---|---|---|---|---|\n");
+        "\n| method | β | dt [ms] | Caputo D^β e^−t (leading term) / RL, t = 10 s | t = 100 s | "
+        "t = 200 s |\n|---|---|---|---|---|---|\n");
     PrintCaputo(methods, orders, dt_s, t_end_s);
   }
   return 0;
