@@ -1,14 +1,13 @@
 # Sourced by the scripts that write a results file (deploy/bench/results-<date>-<name>.md):
 #   results_header "Title" "the command as run"
 # prints the file's head: the command, the commit it was measured at (with a note when the
-# working tree differs from it), the host and the date. The caller prints the rest to stdout.
+# working tree differs from it, naming the files), the host and the date. The caller prints the rest to stdout.
 results_header() {
-  local title="$1" command="$2" repo commit dirty=""
+  local title="$1" command="$2" repo commit dirty="" changed
   repo="$(git rev-parse --show-toplevel 2>/dev/null || pwd)"
   commit="$(git -C "$repo" rev-parse --short HEAD 2>/dev/null || echo unknown)"
-  if [[ -n "$(git -C "$repo" status --porcelain --untracked-files=no 2>/dev/null)" ]]; then
-    dirty=" (with uncommitted changes to tracked files)"
-  fi
+  changed="$(git -C "$repo" diff HEAD --name-only 2>/dev/null | paste -sd, - | sed 's/,/, /g')"
+  [[ -z "$changed" ]] || dirty=" (the working tree differs from it in: $changed)"
   echo "# $title"
   echo
   echo "- Command: \`$command\`"
