@@ -6,11 +6,15 @@
 
 #include <dirent.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <string>
 #include <thread>
+#include <utility>
 
 #include "adcs/dds/qos_file.h"
 #include "adcs/rt/cyclic_loop.h"
@@ -92,15 +96,23 @@ TEST(LoopAllocationTest, ControllerLoopAllocatesNothingWhileClosingTheLoop) {
   EXPECT_EQ(after - before, 0) << "heap allocations on the RT loop thread";
 }
 
-TEST(LoopAllocationTest, PlantAndControllerLoopsAllocateNothingTogether) {
-  // GIVEN plant_sim's and the controller's nodes closing the loop in realtime (in-process,
-  // intra-process delivery off as above), both loop threads named adcs_rt_loop
+// plant_sim's and the controller's nodes closing the loop in realtime, in-process (intra-process
+// delivery off as above), both loop threads named adcs_rt_loop, on participant profile `profile`.
+struct LoopRun {
+  bool both_running{false};  // two loop threads appeared
+  bool completed{false};     // the plant ran its 4 s
+  long window{-1};           // allocations in 1.5 s after a 0.5 s warm-up (-1: no loop thread)
+  long whole{-1};            // from the loops' start to the last poll (10 ms) before one ended
+};
+
+LoopRun RunPlantAndController(const std::string& profile, int domain) {
   eprosima::fastrtps::LibrarySettingsAttributes library;
   library.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
   eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(library);
   dds::LoadQosFile(SourcePath("deploy/qos/adcs_qos.xml"));
   controller::ControllerOptions c;
-  c.rig.participant.domain_id = 115;
+  c.rig.participant.domain_id = domain;
+  c.rig.participant.profile = profile;
   c.rig.rt.fifo_priority = 0;
   c.rig.rt.lock_memory = false;
   c.controller_file = SourcePath("deploy/controllers/pd_smc.yaml");
@@ -114,24 +126,74 @@ TEST(LoopAllocationTest, PlantAndControllerLoopsAllocateNothingTogether) {
   controller::ControllerNode controller_node(c);
   plant_node::PlantNode plant(p);
   std::thread controller_runner([&] { controller_node.Run(); });
-  bool completed = false;
-  std::thread plant_runner([&] { completed = plant.Run(); });
-  // WHEN both loops run (each starts once discovery matched the other: waited for, since that
-  // takes longer on a loaded machine), for 1.5 s after a 0.5 s warm-up, well inside the plant's 4 s
-  const bool both_running = Eventually(
+  LoopRun run;
+  std::thread plant_runner([&] { run.completed = plant.Run(); });
+  // Each loop starts once discovery matched the other: waited for, since that takes longer on
+  // a loaded machine. The window is well inside the plant's 4 s.
+  run.both_running = Eventually(
       [] { return ThreadsNamed(rt::CyclicLoop::kThreadName) == 2; }, milliseconds(20000));
   std::this_thread::sleep_for(milliseconds(500));
   const long before = AllocationsOfThread(rt::CyclicLoop::kThreadName);
   std::this_thread::sleep_for(milliseconds(1500));
   const long after = AllocationsOfThread(rt::CyclicLoop::kThreadName);
+  if (before >= 0 && after >= 0) run.window = after - before;
+  run.whole = after;
+  while (run.both_running && ThreadsNamed(rt::CyclicLoop::kThreadName) == 2) {
+    const long now = AllocationsOfThread(rt::CyclicLoop::kThreadName);
+    if (ThreadsNamed(rt::CyclicLoop::kThreadName) == 2) run.whole = std::max(run.whole, now);
+    std::this_thread::sleep_for(milliseconds(10));
+  }
   plant_runner.join();
   controller_runner.join();
-  // THEN the loops ran and their threads made no heap allocation in that window.
-  ASSERT_TRUE(both_running) << "not two threads named " << rt::CyclicLoop::kThreadName;
-  ASSERT_GE(before, 0) << "no thread named " << rt::CyclicLoop::kThreadName;
-  EXPECT_TRUE(completed);
-  EXPECT_EQ(after - before, 0) << "heap allocations on the RT loop threads";
+  return run;
 }
+
+TEST(LoopAllocationTest, PlantAndControllerLoopsAllocateNothingTogether) {
+  // GIVEN plant_sim's and the controller's nodes closing the loop in realtime over UDPv4
+  // WHEN both loops run for 1.5 s after a 0.5 s warm-up
+  const LoopRun run = RunPlantAndController("adcs_udp_loopback", 115);
+  // THEN the loops ran and their threads made no heap allocation in that window.
+  ASSERT_TRUE(run.both_running) << "not two threads named " << rt::CyclicLoop::kThreadName;
+  ASSERT_GE(run.window, 0) << "no thread named " << rt::CyclicLoop::kThreadName;
+  EXPECT_TRUE(run.completed);
+  EXPECT_EQ(run.window, 0) << "heap allocations on the RT loop threads";
+}
+
+// Count mode, not a test: with ADCS_LOOP_ALLOC_PROFILE=<participant profile> set, the binary
+// also has LoopAllocationCount.PlantAndControllerRealtimeRun, which runs the loop above on that
+// profile (DDS domain $ADCS_LOOP_ALLOC_DOMAIN, default 160; $ADCS_LOOP_ALLOC_QOS, if set, is a
+// QoS file loaded beside deploy/qos/adcs_qos.xml) and prints the counts on one line:
+//   loop-allocations: profile <p> window <n> whole <n> completed <0|1>
+// It fails only when the loops did not run. deploy/bench/loop-allocations.sh drives it. Without
+// the variable the test does not exist, so ctest never lists it.
+class LoopAllocationCount : public ::testing::Test {
+ public:
+  explicit LoopAllocationCount(std::string profile) : profile_(std::move(profile)) {}
+  void TestBody() override {
+    if (const char* qos = std::getenv("ADCS_LOOP_ALLOC_QOS"); qos != nullptr && *qos != '\0') {
+      dds::LoadQosFile(qos);
+    }
+    const char* domain = std::getenv("ADCS_LOOP_ALLOC_DOMAIN");
+    const LoopRun run = RunPlantAndController(profile_, domain != nullptr ? std::atoi(domain) : 160);
+    std::printf("loop-allocations: profile %s window %ld whole %ld completed %d\n",
+                profile_.c_str(), run.window, run.whole, run.completed ? 1 : 0);
+    ASSERT_TRUE(run.both_running) << "not two threads named " << rt::CyclicLoop::kThreadName;
+    ASSERT_GE(run.window, 0) << "no thread named " << rt::CyclicLoop::kThreadName;
+  }
+
+ private:
+  std::string profile_;
+};
+
+[[maybe_unused]] const bool kCountModeRegistered = [] {
+  const char* profile = std::getenv("ADCS_LOOP_ALLOC_PROFILE");
+  if (profile == nullptr || *profile == '\0') return false;
+  const std::string name(profile);
+  ::testing::RegisterTest("LoopAllocationCount", "PlantAndControllerRealtimeRun", nullptr,
+                          nullptr, __FILE__, __LINE__,
+                          [name]() -> ::testing::Test* { return new LoopAllocationCount(name); });
+  return true;
+}();
 
 }  // namespace
 }  // namespace adcs::rigtest
