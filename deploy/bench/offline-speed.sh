@@ -65,7 +65,7 @@ for what, value, target in rows:
 ratios = [w / c for c, w in med.values() if c > 0]
 print()
 print(f"Wall time was {min(ratios):.1f} to {max(ratios):.1f} times the CPU time "
-      f"(other work on the machine).")
+      f"(the load average above is the machine's other work).")
 print()
 print("Every median (Google Benchmark names; CPU and wall time):")
 print()
