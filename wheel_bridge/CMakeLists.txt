@@ -19,7 +19,8 @@ target_include_directories(adcs_can_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 target_link_libraries(adcs_can_protocol PUBLIC adcs_common PRIVATE fmt::fmt adcs_warnings)
 
 add_executable(dbc_gen tools/dbc_gen.cpp)
-target_link_libraries(dbc_gen PRIVATE adcs_can_protocol CLI11::CLI11 spdlog::spdlog adcs_warnings)
+target_link_libraries(dbc_gen PRIVATE adcs_can_protocol CLI11::CLI11 spdlog::spdlog fmt::fmt
+  nlohmann_json::nlohmann_json adcs_warnings)
 set_target_properties(dbc_gen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 foreach(part can profile core emulator bench)
