@@ -64,3 +64,20 @@ if(TARGET wheel_bridge AND TARGET plant_sim AND TARGET controller)
             $<TARGET_FILE_DIR:plant_sim>)
   set_tests_properties(vcan.hil_wheel_chain PROPERTIES LABELS vcan TIMEOUT 1200 RESOURCE_LOCK vcan0)
 endif()
+
+# DBC interop: deploy/can/adcs_wheels.dbc read by an outside parser (canmatrix) against the
+# signal table (dbc_gen --json), then a candump capture of the real wheel_bridge and
+# wheel_emulator (lockstep, vcan0, DDS domain 162) decoded from the DBC and compared frame by
+# frame with the commands the bridge was sent and the telemetry it published. One boot.
+if(TARGET wheel_bridge)
+  add_executable(dbc_interop_driver dbc_interop_driver.cpp)
+  target_link_libraries(dbc_interop_driver PRIVATE adcs_dds adcs_can_protocol adcs_rt CLI11::CLI11
+    spdlog::spdlog nlohmann_json::nlohmann_json adcs_warnings)
+  add_dependencies(dbc_interop_driver wheel_bridge wheel_emulator dbc_gen)
+  add_test(NAME vcan.dbc_interop
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dbc_interop_vcan_test.sh
+            ${PROJECT_SOURCE_DIR}/deploy/vcan/with-vcan.sh ${PROJECT_SOURCE_DIR}
+            $<TARGET_FILE:wheel_bridge> $<TARGET_FILE:wheel_emulator> $<TARGET_FILE:dbc_gen>
+            $<TARGET_FILE:dbc_interop_driver>)
+  set_tests_properties(vcan.dbc_interop PROPERTIES LABELS vcan TIMEOUT 600 RESOURCE_LOCK vcan0)
+endif()
