@@ -17,6 +17,8 @@ readonly PACKAGES=(
   clang libclang-rt-14-dev
   # reports and measurement
   gnuplot-nox rt-tests stress-ng
+  # the loops' system calls, traced (tests/rig/loop_syscalls_test.sh)
+  strace
   # an outside DBC parser for the DBC interop test (tests/wheel_bridge/dbc_interop_vcan_test.sh)
   python3-canmatrix
 )

@@ -151,7 +151,7 @@ LoopRun RunPlantAndController(const std::string& profile, int domain) {
 TEST(LoopAllocationTest, PlantAndControllerLoopsAllocateNothingTogether) {
   // GIVEN plant_sim's and the controller's nodes closing the loop in realtime over UDPv4
   // WHEN both loops run for 1.5 s after a 0.5 s warm-up
-  const LoopRun run = RunPlantAndController("adcs_udp_loopback", 115);
+  const LoopRun run = RunPlantAndController(idl::qos::kUdpLoopback, 115);
   // THEN the loops ran and their threads made no heap allocation in that window.
   ASSERT_TRUE(run.both_running) << "not two threads named " << rt::CyclicLoop::kThreadName;
   ASSERT_GE(run.window, 0) << "no thread named " << rt::CyclicLoop::kThreadName;

@@ -370,7 +370,7 @@ def check_frames(db, table, args):
     for k in range(wheels):
         if last_motion[k] and last_motion[k][0] == n_commands:
             sig, w = last_motion[k][1], stats["wheels"][k]
-            for name, value in (("Speed", w["speed_rad_s"]), ("Torque", w["torque_nm"])):
+            for name, value in (("Speed", w["speed_radps"]), ("Torque", w["torque_nm"])):
                 if abs(sig[name] - value) > step[name]:
                     fail.add("final", f"wheel {k}: last {name} {sig[name]:.6g} decoded, {value:.6g} in the "
                                       f"bridge's stats")

@@ -69,7 +69,7 @@ nlohmann::json SampleJson(const adcs::msg::WheelTelemetry& t) {
 
 int main(int argc, char** argv) {
   CLI::App app{"DBC interop test driver: lockstep torque commands to wheel_bridge, its telemetry back"};
-  std::string qos, out_path, transport{"adcs_udp_loopback"};
+  std::string qos, out_path, transport{adcs::idl::qos::kUdpLoopback};
   std::uint32_t domain{162}, seed{12};
   int commands{300};
   double answer_wait_s{60.0}, discovery_s{60.0};
@@ -89,9 +89,9 @@ int main(int argc, char** argv) {
   std::condition_variable arrived;
   std::vector<adcs::msg::WheelTelemetry> samples;
   adcs::dds::Writer<adcs::msg::WheelTorqueCommandPubSubType> writer(
-      participant, adcs::idl::kWheelTorqueCommandTopic, "lockstep_writer");
+      participant, adcs::idl::kWheelTorqueCommandTopic, adcs::idl::qos::kLockstepWriter);
   adcs::dds::Reader<adcs::msg::WheelTelemetryPubSubType> reader(
-      participant, adcs::idl::kWheelTelemetryTopic, "lockstep_reader",
+      participant, adcs::idl::kWheelTelemetryTopic, adcs::idl::qos::kLockstepReader,
       [&](const adcs::msg::WheelTelemetry& s, const adcs::dds::fdds::SampleInfo&, std::int64_t) {
         const std::lock_guard<std::mutex> lock(mutex);
         samples.push_back(s);

@@ -93,7 +93,8 @@ HotPathUse RunCycles(const std::string& profile_file, int cycles) {
     } else if (phase >= 400 && phase < 450 && i % 10 == 0) {  // rejected: NaN, repeated seq
       core.OnCommand(TorqueCommandSet{{std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0}, 0,
                                       ++seq}, now_ns);
-      core.OnCommand(TorqueCommandSet{{0.01, 0.0, 0.0}, 0, seq}, now_ns);
+      core.OnCommand(TorqueCommandSet{{0.01, 0.0, 0.0}, 0, ++seq}, now_ns);
+      core.OnCommand(TorqueCommandSet{{0.02, 0.0, 0.0}, 0, seq}, now_ns);  // not newer
     }  // 450..999: no command, the watchdog trips and the bridge sends zero torque
     if (phase < 700 || phase >= 800) emulator.Cycle(emulator_socket);  // 700..799: wheels silent
     core.RunCycle(bridge_socket, now_ns);
