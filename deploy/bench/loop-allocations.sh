@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Heap allocations on the RT loop threads, per DDS transport: plant_sim's and the controller's
 # nodes close the loop in realtime for 4 s in one process (tests/rig/loop_allocation_test.cpp,
-# its count mode) and the binary's replaced operator new and malloc count the allocations made on the two
-# threads named adcs_rt_loop. Profiles: adcs_udp_loopback (UDPv4, the default), adcs_shm (shared
+# its count mode) and the binary's replaced operator new and malloc count the allocations made
+# on the two threads named adcs_rt_loop. Profiles: adcs_udp_loopback (UDPv4, the default), adcs_shm (shared
 # memory only) and an SHM + UDPv4 profile written here. Not a test: it prints counts.
 #   deploy/bench/loop-allocations.sh [build dir] [runs per profile] [DDS domain] \
 #       > deploy/bench/results-<date>-loop-allocations.md
