@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The DBC text (Vector CANdb++ format, read by cantools, SavvyCAN and vendor tools) of the
+/// The DBC text (Vector CANdb++ format; read by canmatrix in vcan.dbc_interop) of the
 /// wheel protocol, generated from signal_table.h. deploy/can/adcs_wheels.dbc is this text; the
 /// test DbcTest.CommittedFileMatchesTable keeps the two identical.
 
