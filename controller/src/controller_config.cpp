@@ -138,7 +138,16 @@ std::unique_ptr<AttitudeLaw> MakeLaw(const ControllerConfig& c, const Reference&
   setup.switching = c.switching;
   setup.control_period_s = control_period_s;
   setup.fractional = c.fractional;
-  return Info(c.law).make(c.gains, setup);
+  try {
+    return Info(c.law).make(c.gains, setup);
+  } catch (const std::invalid_argument& e) {
+    // The fractional operators check what only the control period shows (the memory in
+    // samples): name the preset and its block, as the parser does.
+    std::string what = e.what();
+    const std::string prefix = "MakeFractionalOperator: ";
+    if (what.rfind(prefix, 0) == 0) what = "key 'fractional': " + what.substr(prefix.size());
+    throw config::ConfigError(c.file + ": " + what);
+  }
 }
 
 }  // namespace adcs::control

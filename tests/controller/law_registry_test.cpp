@@ -86,5 +86,23 @@ TEST(LawRegistryTest, AnotherLawsGainKeyOrAnUnknownLawIsRefused) {
                                     "pd_beta_smc, pd_beta_smc_modified], got 'pd_x'"));
 }
 
+TEST(LawRegistryTest, AFractionalMemoryTooLongForThePeriodNamesThePresetAndItsBlock) {
+  // GIVEN pd_beta_smc.yaml on Grünwald–Letnikov with 10^6 s of memory (10^9 samples at 1 ms)
+  std::string text = ReadFile(kPresets + "pd_beta_smc.yaml");
+  text = std::regex_replace(text, std::regex("method: oustaloup"), "method: grunwald_letnikov");
+  text = std::regex_replace(text, std::regex("memory_s: [^ \n]*"), "memory_s: 1000000");
+  const std::string path = (std::filesystem::temp_directory_path() / "adcs_long_memory.yaml").string();
+  std::ofstream(path) << text;
+  const ControllerConfig c = LoadControllerConfig(path);
+  // WHEN the law is built for 1 ms THEN the error names the file and the key.
+  try {
+    MakeLaw(c, {}, 0.001);
+    FAIL() << "no error";
+  } catch (const config::ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr(path + ": key 'fractional': memory_s / dt_s = 1e+09 samples "
+                                           "exceeds the limit 1e+07"));
+  }
+}
+
 }  // namespace
 }  // namespace adcs::control

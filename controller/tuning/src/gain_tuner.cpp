@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "adcs/config/yaml_reader.h"
 #include "adcs/offline/closed_loop.h"
 
 namespace adcs::tuning {
@@ -26,6 +27,8 @@ ObjectiveFactory CostObjective(const control::ControllerConfig& base,
         return Evaluate(config, scenario).cost_eq30;
       } catch (const std::invalid_argument&) {
         return kFailedCost;  // e.g. a fractional operator that cannot be built for this β
+      } catch (const config::ConfigError&) {
+        return kFailedCost;  // MakeLaw's form of the same, naming the preset
       }
     };
   };

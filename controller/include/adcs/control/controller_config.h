@@ -54,8 +54,9 @@ ControllerConfig LoadControllerConfig(const std::string& path);
 void SaveControllerConfig(const ControllerConfig& config, const std::string& path,
                           const std::string& comment = "");
 
-/// Builds the law for a control period [s] and reference. Throws std::invalid_argument for a
-/// combination the law cannot run (e.g. a fractional operator that cannot be built).
+/// Builds the law for a control period [s] and reference. Throws config::ConfigError naming the
+/// preset file for a combination the law cannot run (e.g. a fractional memory too long for the
+/// period), std::invalid_argument for a period that is not positive.
 std::unique_ptr<AttitudeLaw> MakeLaw(const ControllerConfig& config, const Reference& reference,
                                      double control_period_s);
 
