@@ -11,8 +11,6 @@ build="${1:-build/default}"
 reps="${2:-5}"
 bench="$build/bin/adcs_control_bench"
 [[ -x "$bench" ]] || { echo "no $bench: build the adcs_control_bench target first" >&2; exit 1; }
-build_type="$(sed -n 's/^CMAKE_BUILD_TYPE:[A-Z]*=//p' "$build/CMakeCache.txt")"
-flags="$(sed -n "s/^CMAKE_CXX_FLAGS_${build_type^^}:[A-Z]*=//p" "$build/CMakeCache.txt")"
 json="$(mktemp)"
 trap 'rm -f "$json"' EXIT
 "$bench" --benchmark_filter='Grunwald|Oustaloup' --benchmark_repetitions="$reps" \
@@ -20,7 +18,7 @@ trap 'rm -f "$json"' EXIT
 source deploy/bench/results_header.sh
 results_header "Cost of the fractional operators (controller/FRACTIONAL.md)" \
   "deploy/bench/fractional-cost.sh $build $reps"
-echo "- Build: $build, $build_type ($flags)"
+results_build_line "$build"
 echo
 python3 - "$json" "$reps" <<'PY'
 import json, sys

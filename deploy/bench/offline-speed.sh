@@ -12,8 +12,6 @@ build="${1:-build/default}"
 reps="${2:-3}"
 bench="$build/bin/adcs_plant_bench"
 [[ -x "$bench" ]] || { echo "no $bench: build the adcs_plant_bench target first" >&2; exit 1; }
-build_type="$(sed -n 's/^CMAKE_BUILD_TYPE:[A-Z]*=//p' "$build/CMakeCache.txt")"
-flags="$(sed -n "s/^CMAKE_CXX_FLAGS_${build_type^^}:[A-Z]*=//p" "$build/CMakeCache.txt")"
 json="$(mktemp)"
 trap 'rm -f "$json"' EXIT
 "$bench" --benchmark_repetitions="$reps" --benchmark_report_aggregates_only=true \
@@ -21,7 +19,7 @@ trap 'rm -f "$json"' EXIT
 source deploy/bench/results_header.sh
 results_header "Speed of the offline closed loop (plant_sim/README.md)" \
   "deploy/bench/offline-speed.sh $build $reps"
-echo "- Build: $build, $build_type ($flags)"
+results_build_line "$build"
 echo
 python3 - "$json" "$reps" <<'PY'
 import json, sys

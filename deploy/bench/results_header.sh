@@ -1,5 +1,6 @@
 # Sourced by the scripts that write a results file (deploy/bench/results-<date>-<name>.md):
 #   results_header "Title" "the command as run"
+#   results_build_line BUILD_DIR     "- Build: <dir>, <build type> (<its CXX flags>)"
 # prints the file's head: the command, the commit it was measured at (with a note when the
 # working tree differs from it, naming the files), the host and the date. The caller prints the rest to stdout.
 results_header() {
@@ -14,4 +15,11 @@ results_header() {
   echo "- Commit: \`$commit\`$dirty"
   echo "- Host: $(uname -sr), $(nproc) CPUs ($(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //')), load average $(cut -d' ' -f1-3 /proc/loadavg) at the start"
   echo "- Date: $(date -u +%F)"
+}
+
+results_build_line() {
+  local build="$1" build_type flags
+  build_type="$(sed -n 's/^CMAKE_BUILD_TYPE:[A-Z]*=//p' "$build/CMakeCache.txt")"
+  flags="$(sed -n "s/^CMAKE_CXX_FLAGS_${build_type^^}:[A-Z]*=//p" "$build/CMakeCache.txt")"
+  echo "- Build: $build, $build_type ($flags)"
 }

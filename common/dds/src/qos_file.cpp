@@ -11,6 +11,8 @@
 #include <set>
 #include <stdexcept>
 
+#include "adcs/dds/endpoints.h"
+
 namespace adcs::dds {
 namespace fs = std::filesystem;
 
@@ -66,8 +68,7 @@ void CheckDeadlines(const std::string& path, std::span<const char* const> profil
       throw std::runtime_error(fmt::format("{}: profile '{}' not found (the rig needs it)", path, name));
     }
     if (deadline == eprosima::fastrtps::c_TimeInfinite) continue;
-    const std::int64_t deadline_ns =
-        static_cast<std::int64_t>(deadline.seconds) * 1'000'000'000 + deadline.nanosec;
+    const std::int64_t deadline_ns = DurationNs(deadline);
     if (deadline_ns < 2 * control_period_ns) {
       throw std::runtime_error(fmt::format(
           "{}: profile '{}': deadline {:g} ms is less than two control periods (2 x {:g} ms); "

@@ -16,6 +16,11 @@
 
 namespace adcs::dds {
 
+/// A DDS duration in nanoseconds (not for an infinite one).
+inline std::int64_t DurationNs(const eprosima::fastrtps::Duration_t& d) noexcept {
+  return static_cast<std::int64_t>(d.seconds) * rt::kNsPerSecond + d.nanosec;
+}
+
 /// A writer of the generated type PubSubT::type.
 template <typename PubSubT>
 class Writer {
@@ -55,8 +60,7 @@ class Writer {
   }
   /// The offered deadline from the profile [ns].
   std::int64_t deadline_ns() const {
-    const auto& d = writer_->get_qos().deadline().period;
-    return static_cast<std::int64_t>(d.seconds) * rt::kNsPerSecond + d.nanosec;
+    return DurationNs(writer_->get_qos().deadline().period);
   }
 
  private:
@@ -112,8 +116,7 @@ class Reader {
   int alive_writers() const noexcept { return listener_.alive.load(std::memory_order_relaxed); }
   /// The requested deadline from the profile [ns]: data older than this is stale.
   std::int64_t deadline_ns() const {
-    const auto& d = reader_->get_qos().deadline().period;
-    return static_cast<std::int64_t>(d.seconds) * rt::kNsPerSecond + d.nanosec;
+    return DurationNs(reader_->get_qos().deadline().period);
   }
 
  private:
