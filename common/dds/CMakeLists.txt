@@ -5,7 +5,7 @@ if(NOT ADCS_BUILD_RIG)
   return()
 endif()
 add_library(adcs_dds STATIC src/qos_file.cpp src/participant.cpp src/sample_check.cpp
-  src/rig_options.cpp src/timing_reporter.cpp)
+  src/rig_options.cpp src/timing_reporter.cpp src/received.cpp)
 target_include_directories(adcs_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(adcs_dds PUBLIC adcs_idl adcs_rt adcs_common spdlog::spdlog fastrtps
                       CLI11::CLI11 nlohmann_json::nlohmann_json

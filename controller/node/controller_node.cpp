@@ -61,9 +61,7 @@ ControllerNode::ControllerNode(const ControllerOptions& options) : options_(opti
   if (Lockstep(options)) {
     lockstep_input_ = std::make_unique<LockstepInput>(
         *participant_, options.rig.satellite_id,
-        [this](const MeasuredAttitude& a, const MeasuredRate& r, const MeasuredWheels& w) {
-          LockstepStep(a, r, w);
-        });
+        [this](const MeasuredSet& m) { LockstepStep(m.attitude, m.rate, m.wheels); });
   } else {
     inputs_ = std::make_unique<SensorInputs>(*participant_, options.rig.satellite_id);
   }

@@ -1,8 +1,8 @@
 #pragma once
 /// @file
-/// The controller's inputs in realtime: readers of attitude, body rate and wheel telemetry
-/// whose listener threads validate each sample (adcs/dds/sample_check.h) and store the
-/// accepted ones in lock-free latest-value slots that the control loop reads without waiting.
+/// The controller's inputs in realtime: attitude, body rate and wheel telemetry, each admitted
+/// at the boundary (adcs/dds/input.h) into a lock-free latest-value slot that the control loop
+/// reads without waiting.
 /// (Lockstep reads one sensor-set sample instead: lockstep_input.h.)
 
 #include <array>
@@ -10,9 +10,7 @@
 #include <string>
 #include <utility>
 
-#include "adcs/dds/endpoints.h"
-#include "adcs/dds/latest_slot.h"
-#include "adcs/dds/sample_check.h"
+#include "adcs/dds/input.h"
 #include "adcs/idl/topics.h"
 
 namespace adcs::controller {
@@ -43,9 +41,9 @@ class SensorInputs {
   /// Readers with the rt_sensor_reader profile of deploy/qos/adcs_qos.xml.
   SensorInputs(dds::Participant& participant, std::uint32_t satellite_id);
 
-  const dds::LatestSlot<MeasuredAttitude>& attitude() const { return attitude_; }
-  const dds::LatestSlot<MeasuredRate>& rate() const { return rate_; }
-  const dds::LatestSlot<MeasuredWheels>& wheels() const { return wheels_; }
+  const dds::LatestSlot<MeasuredAttitude>& attitude() const { return attitude_.latest(); }
+  const dds::LatestSlot<MeasuredRate>& rate() const { return rate_.latest(); }
+  const dds::LatestSlot<MeasuredWheels>& wheels() const { return wheels_.latest(); }
 
   /// True when each of the three topics has matched at least one writer.
   bool AllMatched() const;
@@ -54,29 +52,18 @@ class SensorInputs {
   /// Requested-deadline misses over the three topics.
   std::uint64_t deadline_misses() const;
   /// The smallest requested deadline of the three readers [ns]: older data is stale.
-  std::int64_t deadline_ns() const { return deadline_ns_; }
+  std::int64_t deadline_ns() const;
 
   /// The rejection counters, each with its key in the controller's stats JSON.
   std::array<std::pair<const char*, dds::FaultCounters*>, 3> fault_counters() {
-    return {{{"attitude", &attitude_faults_}, {"body_rate", &rate_faults_},
-             {"wheel_telemetry", &wheel_faults_}}};
+    return {{{"attitude", &attitude_.faults()}, {"body_rate", &rate_.faults()},
+             {"wheel_telemetry", &wheels_.faults()}}};
   }
 
  private:
-  std::uint32_t satellite_id_;
-  dds::LatestSlot<MeasuredAttitude> attitude_;
-  dds::LatestSlot<MeasuredRate> rate_;
-  dds::LatestSlot<MeasuredWheels> wheels_;
-  dds::FaultCounters attitude_faults_{idl::kAttitudeTopic};
-  dds::FaultCounters rate_faults_{idl::kBodyRateTopic};
-  dds::FaultCounters wheel_faults_{idl::kWheelTelemetryTopic};
-  dds::SequenceGate attitude_gate_;
-  dds::SequenceGate rate_gate_;
-  dds::SequenceGate wheel_gate_;
-  dds::Reader<adcs::msg::AttitudePubSubType> attitude_reader_;
-  dds::Reader<adcs::msg::BodyRatePubSubType> rate_reader_;
-  dds::Reader<adcs::msg::WheelTelemetryPubSubType> wheel_reader_;
-  std::int64_t deadline_ns_{0};
+  dds::Input<adcs::msg::AttitudePubSubType, MeasuredAttitude> attitude_;
+  dds::Input<adcs::msg::BodyRatePubSubType, MeasuredRate> rate_;
+  dds::Input<adcs::msg::WheelTelemetryPubSubType, MeasuredWheels> wheels_;
 };
 
 }  // namespace adcs::controller

@@ -60,12 +60,14 @@ PlantNode::PlantNode(const PlantOptions& options) : options_(options) {
                                             options.rig.satellite_id, scenario_.plant,
                                             Lockstep(options), scenario_.sensor_faults);
   commands_ = std::make_unique<CommandInput>(
-      *participant_, Lockstep(options) ? adcs::idl::qos::kLockstepReader : adcs::idl::qos::kRtCommandReader,
-      options.rig.satellite_id);
+      *participant_, idl::kWheelTorqueCommandTopic,
+      Lockstep(options) ? adcs::idl::qos::kLockstepReader : adcs::idl::qos::kRtCommandReader,
+      options.rig.satellite_id, &dds::TorqueCommandOf);
   if (options.wheel_source == WheelSource::kBus) {
     wheels_ = std::make_unique<WheelInput>(
         *participant_, options.measured_wheel_topic,
-        Lockstep(options) ? adcs::idl::qos::kLockstepReader : adcs::idl::qos::kRtSensorReader, options.rig.satellite_id);
+        Lockstep(options) ? adcs::idl::qos::kLockstepReader : adcs::idl::qos::kRtSensorReader,
+        options.rig.satellite_id, &MeasuredWheelsOf);
     spdlog::info("plant_sim: wheels measured on the bus, from '{}'", options.measured_wheel_topic);
   }
   spdlog::info("plant_sim: scenario {} ({} s, plant step {} s, {:.1f} Hz sensors/control, "
@@ -127,13 +129,15 @@ bool PlantNode::RunLockstep() {
   for (long k = 0; k < periods; ++k) {
     const auto seq = static_cast<std::uint64_t>(k + 1);
     sensors_->Publish(seq, plant_->time_s(), plant_->state(), flags_);
-    const auto answer = commands_->WaitForAnswer(seq, timeout, rt::StopRequested());
+    const auto answer = commands_->slot().WaitFor(
+        [seq](const ReceivedTorqueCommand& c) { return c.answers.seq == seq; }, timeout,
+        rt::StopRequested());
     if (!answer) {
       if (rt::StopRequested().load()) return false;
       throw PeerLost(fmt::format("the controller did not answer step {} (t = {:.3f} s) within "
                                  "{:.1f} s", k, plant_->time_s(), options_.answer_timeout_s));
     }
-    round_trips_ns_.push_back(answer->rx_mono_ns - answer->answers_mono_ns);
+    round_trips_ns_.push_back(answer->rx_mono_ns - answer->answers.mono_ns);
     commands_used_.fetch_add(1, std::memory_order_relaxed);
     flags_.commands_rx = commands_used_.load();
     const Eigen::Vector3d cmd = ToVector(answer->wheel_torque_cmd_nm);
@@ -141,11 +145,14 @@ bool PlantNode::RunLockstep() {
     std::optional<MeasuredWheels> measured;
     if (wheels_) {
       // The wheels on the bus: their state after applying this command drives the period.
-      measured = wheels_->WaitForAnswer(answer->seq, timeout, rt::StopRequested());
+      const std::uint64_t command_seq = answer->stamp.seq;
+      measured = wheels_->slot().WaitFor(
+          [command_seq](const MeasuredWheels& m) { return m.usable && m.answers_seq == command_seq; },
+          timeout, rt::StopRequested());
       if (!measured) {
         if (rt::StopRequested().load()) return false;
         throw PeerLost(fmt::format("the wheels did not answer command {} (step {}, t = {:.3f} s) "
-                                   "on '{}' within {:.1f} s", answer->seq, k, plant_->time_s(),
+                                   "on '{}' within {:.1f} s", answer->stamp.seq, k, plant_->time_s(),
                                    options_.measured_wheel_topic, options_.answer_timeout_s));
       }
       wheel_samples_used_.fetch_add(1, std::memory_order_relaxed);
@@ -192,13 +199,13 @@ bool PlantNode::Step(std::int64_t now_ns) noexcept {
   const bool fresh = cmd && now_ns - cmd->rx_mono_ns <= commands_->deadline_ns() &&
                      cmd->rx_mono_ns > miss_time_ns_;
   if (fresh) {
-    if (cmd->seq != last_cmd_seq_) {
-      last_cmd_seq_ = cmd->seq;
+    if (cmd->stamp.seq != last_cmd_seq_) {
+      last_cmd_seq_ = cmd->stamp.seq;
       commands_used_.fetch_add(1, std::memory_order_relaxed);
-      if (cmd->answers_seq != 0) round_trip_ring_->TryPush(cmd->rx_mono_ns - cmd->answers_mono_ns);
+      if (cmd->answers.seq != 0) round_trip_ring_->TryPush(cmd->rx_mono_ns - cmd->answers.mono_ns);
       // A command with torque computed from an attitude or rate sample a sensor fault made
       // invalid: torque commanded from bad data (the fault campaign's column that must stay 0).
-      if (!cmd->safe_mode && sensors_->Invalid(cmd->answers_seq, cmd->rate_seq) &&
+      if (!cmd->safe_mode && sensors_->Invalid(cmd->answers.seq, cmd->rate_seq) &&
           ToVector(cmd->wheel_torque_cmd_nm).squaredNorm() > 0.0) {
         torque_from_bad_data_.fetch_add(1, std::memory_order_relaxed);
       }

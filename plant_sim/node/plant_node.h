@@ -32,9 +32,9 @@
 #include "adcs/plant/scenario_plant.h"
 #include "adcs/plant/trajectory_csv.h"
 #include "adcs/rt/cyclic_loop.h"
-#include "command_input.h"
+#include "adcs/dds/received.h"
 #include "sensor_output.h"
-#include "wheel_input.h"
+#include "measured_wheels.h"
 
 namespace adcs::plant_node {
 
@@ -104,6 +104,7 @@ class PlantNode {
   std::unique_ptr<plant::TrajectoryCsvWriter> csv_;
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<SensorOutput> sensors_;
+  using CommandInput = dds::TorqueCommandInput<dds::HandoverSlot<ReceivedTorqueCommand>>;
   std::unique_ptr<CommandInput> commands_;
   std::unique_ptr<WheelInput> wheels_;  // bus mode only
   std::unique_ptr<dds::TimingReporter> timing_;

@@ -1,5 +1,5 @@
 # The distributed rig with real processes and real Fast DDS (label rig). Each test uses its own
-# DDS domain (100..128, 201..216) on UDPv4 loopback, so ctest -j does not mix them.
+# DDS domain (100..128, 201..216; input_test.cpp: 125) on UDPv4 loopback, so ctest -j does not mix them.
 if(NOT ADCS_BUILD_RIG)
   return()
 endif()
@@ -12,7 +12,7 @@ target_compile_definitions(adcs_rig_test_support PUBLIC ADCS_SOURCE_DIR="${PROJE
 
 adcs_add_gtest(adcs_rig_tests LABEL rig TIMEOUT 240
   SOURCES lockstep_test.cpp bad_input_test.cpp failure_test.cpp
-          restart_test.cpp lockstep_bad_input_test.cpp stale_wheels_test.cpp
+          restart_test.cpp lockstep_bad_input_test.cpp stale_wheels_test.cpp input_test.cpp
   LIBS adcs_rig_test_support adcs_offline)
 add_dependencies(adcs_rig_tests plant_sim controller)
 

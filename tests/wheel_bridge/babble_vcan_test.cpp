@@ -108,7 +108,9 @@ class BabbleRig {
   void Cycle() {
     const std::int64_t now_ns = cycles_ * kPeriod_ns;
     ++cycles_;
-    core_.OnCommand(TorqueCommandSet{{0.3, -0.3, 0.1}, now_ns, static_cast<std::uint64_t>(cycles_)}, now_ns);
+    core_.OnCommand(ReceivedTorqueCommand{{0.3, -0.3, 0.1}, {0, now_ns, 0},
+                                          static_cast<std::uint64_t>(cycles_)},
+                    now_ns);
     core_.RunCycle(bridge_socket_, now_ns);
     for (std::size_t k = 0; k < kWheelCount; ++k) {
       if (core_.telemetry().wheels[k].fresh) present_cycles_[k].push_back(cycles_ - 1);

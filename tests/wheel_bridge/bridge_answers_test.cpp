@@ -22,8 +22,8 @@ BridgeCoreConfig Config() {
 }
 
 // A controller command with its own stamp (seq, mono, real); `order` is the bridge's ordering.
-TorqueCommandSet Command(std::uint64_t order, std::uint64_t seq, std::int64_t mono_ns) {
-  return TorqueCommandSet{{0.1, 0.2, 0.3}, mono_ns, order, seq, mono_ns + 7};
+ReceivedTorqueCommand Command(std::uint64_t order, std::uint64_t seq, std::int64_t mono_ns) {
+  return ReceivedTorqueCommand{{0.1, 0.2, 0.3}, {seq, mono_ns, mono_ns + 7}, order};
 }
 
 // Runs one cycle at now_ns whose frames are written at tx_ns; returns each wheel's counter.

@@ -24,8 +24,8 @@ BridgeCoreConfig Config() {
   return c;
 }
 
-TorqueCommandSet Cmd(std::uint64_t seq, double t0, double t1, double t2) {
-  return TorqueCommandSet{{t0, t1, t2}, 0, seq};
+ReceivedTorqueCommand Cmd(std::uint64_t seq, double t0, double t1, double t2) {
+  return ReceivedTorqueCommand{{t0, t1, t2}, {}, seq};
 }
 
 TorqueCommand DecodeTorque(const can_frame& f) {

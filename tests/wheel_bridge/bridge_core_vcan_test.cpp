@@ -51,7 +51,7 @@ TEST(BridgeCoreVcanTest, CandumpSeesCommandsMatchingTheTable) {
   test::Candump dump(test::TempPath(".log"));
   // WHEN it runs 20 cycles, each with a fresh command of (0.25, -0.5, 1.5) N m
   for (int i = 0; i < 20; ++i) {
-    core.OnCommand(TorqueCommandSet{{0.25, -0.5, 1.5}, 0, static_cast<std::uint64_t>(i + 1)},
+    core.OnCommand(ReceivedTorqueCommand{{0.25, -0.5, 1.5}, {}, static_cast<std::uint64_t>(i + 1)},
                    i * kPeriod_ns);
     core.RunCycle(socket, i * kPeriod_ns);
   }
@@ -154,12 +154,12 @@ TEST(BridgeCoreVcanTest, WatchdogZeroesWheelsWithinOneDeadline) {
   CanSocket socket(BridgeSocket());
   BridgeCore core(Config(), WheelProfile{}, 0);
   test::Candump dump(test::TempPath(".log"));
-  core.OnCommand(TorqueCommandSet{{0.4, 0.4, 0.4}, 0, 1}, 0);
+  core.OnCommand(ReceivedTorqueCommand{{0.4, 0.4, 0.4}, {}, 1}, 0);
   // WHEN the commands stop after t = 0 and the bridge runs 3 deadlines of cycles, then the
   // commands return at 3 deadlines
   const std::int64_t cycles = 3 * kDeadline_ns / kPeriod_ns;
   for (std::int64_t i = 0; i < cycles; ++i) core.RunCycle(socket, i * kPeriod_ns);
-  core.OnCommand(TorqueCommandSet{{0.1, 0.1, 0.1}, 0, 2}, cycles * kPeriod_ns);
+  core.OnCommand(ReceivedTorqueCommand{{0.1, 0.1, 0.1}, {}, 2}, cycles * kPeriod_ns);
   core.RunCycle(socket, cycles * kPeriod_ns);
   const auto frames = dump.Finish();
   // THEN on the bus: 0.4 N m for cycles 0..deadline, zero torque with the failsafe bit from
@@ -218,7 +218,7 @@ TEST(BridgeCoreVcanTest, InterfaceDownIsCountedWithoutBlockingAndRecovers) {
   // GIVEN a running bridge core
   CanSocket socket(BridgeSocket());
   BridgeCore core(Config(), WheelProfile{}, 0);
-  core.OnCommand(TorqueCommandSet{{0.1, 0.1, 0.1}, 0, 1}, 0);
+  core.OnCommand(ReceivedTorqueCommand{{0.1, 0.1, 0.1}, {}, 1}, 0);
   core.RunCycle(socket, 0);
   ASSERT_EQ(socket.counters().sent, 4U);
   // WHEN vcan0 goes down for 10 cycles (the closest vcan has to a bus-off)
@@ -244,7 +244,7 @@ TEST(BridgeCoreVcanTest, FullTransmitQueueDropsStaleFramesAndRecovers) {
                        "burst", "16", "limit", "16"}), 0);
   CanSocket socket(BridgeSocket());
   BridgeCore core(Config(), WheelProfile{}, 0);
-  core.OnCommand(TorqueCommandSet{{0.2, 0.2, 0.2}, 0, 1}, 0);
+  core.OnCommand(ReceivedTorqueCommand{{0.2, 0.2, 0.2}, {}, 1}, 0);
   // WHEN the bridge runs 50 cycles
   const std::int64_t start = rt::NowNs();
   for (int i = 0; i < 50; ++i) core.RunCycle(socket, i * kPeriod_ns);

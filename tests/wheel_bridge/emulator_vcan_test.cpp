@@ -63,7 +63,9 @@ void RunBridge(BridgeCore& core, CanSocket& socket, int cycles, double torque_nm
   for (int i = 0; i < cycles; ++i) {
     rt::SleepUntil(next);
     const std::int64_t now = rt::NowNs();
-    if (command) core.OnCommand(TorqueCommandSet{{torque_nm, -torque_nm, 0.0}, now, seq++}, now);
+    if (command) {
+      core.OnCommand(ReceivedTorqueCommand{{torque_nm, -torque_nm, 0.0}, {0, now, 0}, seq++}, now);
+    }
     core.RunCycle(socket, now);
     next += kPeriod_ns;
   }

@@ -26,7 +26,7 @@ namespace {
 // No exception can leave the hot path: each function is noexcept (a throw would terminate).
 static_assert(noexcept(std::declval<BridgeCore&>().RunCycle(std::declval<CanSocket&>(), 0)));
 static_assert(noexcept(std::declval<BridgeCore&>().RunCommand(std::declval<CanSocket&>(), 0)));
-static_assert(noexcept(std::declval<BridgeCore&>().OnCommand(TorqueCommandSet{}, 0)));
+static_assert(noexcept(std::declval<BridgeCore&>().OnCommand(ReceivedTorqueCommand{}, 0)));
 static_assert(noexcept(std::declval<WheelEmulator&>().Cycle(std::declval<CanSocket&>())));
 
 // Counts every message that reaches a sink, whatever its level.
@@ -88,13 +88,13 @@ HotPathUse RunCycles(const std::string& profile_file, int cycles) {
     const int phase = i % 1000;
     if (phase < 400 && i % 10 == 0) {  // commands at 100 Hz
       const double t = 0.05 * std::sin(0.01 * i);
-      core.OnCommand(TorqueCommandSet{{t, -t, 0.5 * t}, 0, ++seq}, now_ns);
+      core.OnCommand(ReceivedTorqueCommand{{t, -t, 0.5 * t}, {}, ++seq}, now_ns);
       core.RunCommand(bridge_socket, now_ns);
     } else if (phase >= 400 && phase < 450 && i % 10 == 0) {  // rejected: NaN, repeated seq
-      core.OnCommand(TorqueCommandSet{{std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0}, 0,
-                                      ++seq}, now_ns);
-      core.OnCommand(TorqueCommandSet{{0.01, 0.0, 0.0}, 0, ++seq}, now_ns);
-      core.OnCommand(TorqueCommandSet{{0.02, 0.0, 0.0}, 0, seq}, now_ns);  // not newer
+      constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+      core.OnCommand(ReceivedTorqueCommand{{kNan, 0.0, 0.0}, {}, ++seq}, now_ns);
+      core.OnCommand(ReceivedTorqueCommand{{0.01, 0.0, 0.0}, {}, ++seq}, now_ns);
+      core.OnCommand(ReceivedTorqueCommand{{0.02, 0.0, 0.0}, {}, seq}, now_ns);  // not newer
     }  // 450..999: no command, the watchdog trips and the bridge sends zero torque
     if (phase < 700 || phase >= 800) emulator.Cycle(emulator_socket);  // 700..799: wheels silent
     core.RunCycle(bridge_socket, now_ns);

@@ -55,7 +55,7 @@ void BM_BridgeCoreCycle(benchmark::State& state) {
   std::int64_t now = 0;
   std::uint64_t seq = 1;
   for (auto _ : state) {
-    core.OnCommand(TorqueCommandSet{{0.1, -0.2, 0.3}, now, seq++}, now);
+    core.OnCommand(ReceivedTorqueCommand{{0.1, -0.2, 0.3}, {0, now, 0}, seq++}, now);
     benchmark::DoNotOptimize(core.Cycle(now));
     now += 1'000'000;
   }

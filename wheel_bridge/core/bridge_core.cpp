@@ -46,13 +46,13 @@ BridgeCore::BridgeCore(const BridgeCoreConfig& config, const WheelProfile& profi
       receiver_(profile.rotor_inertia_kgm2, config.telemetry_timeout_ns,
                 SpeedPlausibility::FromProfile(profile)) {}
 
-CommandVerdict BridgeCore::OnCommand(const TorqueCommandSet& command, std::int64_t now_ns) noexcept {
-  if (!std::all_of(command.torque_cmd_nm.begin(), command.torque_cmd_nm.end(),
+CommandVerdict BridgeCore::OnCommand(const ReceivedTorqueCommand& command, std::int64_t now_ns) noexcept {
+  if (!std::all_of(command.wheel_torque_cmd_nm.begin(), command.wheel_torque_cmd_nm.end(),
                    [](double t) { return std::isfinite(t); })) {
     ++counters_.commands_not_finite;
     return CommandVerdict::kNotFinite;
   }
-  if (have_command_ && command.seq <= last_command_.seq) {
+  if (have_command_ && command.order <= last_command_.order) {
     ++counters_.commands_not_newer;
     return CommandVerdict::kNotNewer;
   }
@@ -67,9 +67,8 @@ CommandVerdict BridgeCore::OnCommand(const TorqueCommandSet& command, std::int64
 void BridgeCore::AppendWheelFrames(std::int64_t now_ns, CycleFrames& out) noexcept {
   failsafe_ = watchdog_.Expired(now_ns);
   const auto wheels =
-      encoder_.Encode(last_command_.torque_cmd_nm, failsafe_, receiver_.telemetry(), now_ns);
-  const CommandStamp stamp{last_command_.source_seq, last_command_.stamp_mono_ns,
-                           last_command_.stamp_real_ns};
+      encoder_.Encode(last_command_.wheel_torque_cmd_nm, failsafe_, receiver_.telemetry(), now_ns);
+  const Stamp stamp = last_command_.stamp;
   for (std::size_t k = 0; k < wheels.size(); ++k) {
     const SentFrame sent = Inspect(wheels[k]);
     cycle_slot_[k] = sent.slot;

@@ -1,5 +1,5 @@
 # The wheel_bridge process: the bridge core between Fast DDS and SocketCAN.
-add_library(adcs_wheel_bridge_node STATIC command_input.cpp telemetry_sample.cpp bridge_node.cpp)
+add_library(adcs_wheel_bridge_node STATIC telemetry_sample.cpp bridge_node.cpp)
 target_include_directories(adcs_wheel_bridge_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(adcs_wheel_bridge_node PUBLIC adcs_dds adcs_wheel_bridge_core
                       PRIVATE adcs_warnings)

@@ -54,8 +54,9 @@ BridgeNode::BridgeNode(const BridgeOptions& options)
   core_ = std::make_unique<BridgeCore>(config, profile_, rt::NowNs());
   participant_ = std::make_unique<dds::Participant>(dds::EffectiveParticipant(options.rig, "wheel_bridge"));
   commands_ = std::make_unique<CommandInput>(
-      *participant_, Lockstep(options) ? adcs::idl::qos::kLockstepReader : adcs::idl::qos::kRtCommandReader,
-      options.rig.satellite_id, command_wakeup_);
+      *participant_, idl::kWheelTorqueCommandTopic,
+      Lockstep(options) ? adcs::idl::qos::kLockstepReader : adcs::idl::qos::kRtCommandReader,
+      options.rig.satellite_id, &dds::TorqueCommandOf, command_wakeup_);
   telemetry_writer_ = std::make_unique<dds::Writer<adcs::msg::WheelTelemetryPubSubType>>(
       *participant_, options.telemetry_topic,
       Lockstep(options) ? adcs::idl::qos::kLockstepWriter : adcs::idl::qos::kRtSensorWriter);
@@ -77,16 +78,13 @@ void BridgeNode::TakeNewCommand(std::int64_t now_ns) noexcept {
   const std::uint64_t stores = commands_->latest().stores();
   if (stores == command_stores_seen_) return;
   command_stores_seen_ = stores;
-  if (const auto c = commands_->latest().Load()) {
+  if (auto c = commands_->latest().Load()) {
     // The DDS gate already checked the seq per writer; the slot's store count is the
-    // bridge's own strictly increasing sequence (a restarted controller starts at 1 again).
-    const CommandVerdict verdict = core_->OnCommand(
-        TorqueCommandSet{c->wheel_torque_cmd_nm, c->source_mono_ns, stores, c->seq,
-                         c->source_real_ns},
-        now_ns);
-    if (verdict == CommandVerdict::kAccepted) {
+    // bridge's own strictly increasing order (a restarted controller starts at 1 again).
+    c->order = stores;
+    if (core_->OnCommand(*c, now_ns) == CommandVerdict::kAccepted) {
       unwritten_command_rx_ns_ = c->rx_mono_ns;
-      accepted_seq_ = c->seq;
+      accepted_seq_ = c->stamp.seq;
     }
   }
 }

@@ -33,12 +33,12 @@
 #include "adcs/dds/endpoints.h"
 #include "adcs/dds/rig_options.h"
 #include "adcs/dds/timing_reporter.h"
+#include "adcs/dds/received.h"
 #include "adcs/rt/cyclic_loop.h"
 #include "adcs/rt/loop_wakeup.h"
 #include "adcs/rt/spsc_ring.h"
 #include "adcs/wheel/can/can_socket.h"
 #include "adcs/wheel/core/bridge_core.h"
-#include "command_input.h"
 
 namespace adcs::wheel {
 
@@ -94,6 +94,8 @@ class BridgeNode {
   std::unique_ptr<BridgeCore> core_;
   std::unique_ptr<dds::Participant> participant_;
   rt::LoopWakeup command_wakeup_;
+  /// The command reader; each admitted command wakes the loop (its frames go out at once).
+  using CommandInput = dds::TorqueCommandInput<dds::WakingSlot<ReceivedTorqueCommand>>;
   std::unique_ptr<CommandInput> commands_;
   std::unique_ptr<dds::Writer<adcs::msg::WheelTelemetryPubSubType>> telemetry_writer_;
   std::unique_ptr<dds::TimingReporter> timing_;

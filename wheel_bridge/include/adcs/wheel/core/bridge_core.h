@@ -36,7 +36,7 @@
 #include "adcs/wheel/core/command_encoder.h"
 #include "adcs/wheel/core/command_watchdog.h"
 #include "adcs/wheel/core/telemetry_receiver.h"
-#include "adcs/wheel/core/torque_command_set.h"
+#include "adcs/wheel/core/command_verdict.h"
 #include "adcs/wheel/profile/wheel_profile.h"
 
 namespace adcs::wheel {
@@ -74,7 +74,7 @@ struct BridgeStatus {
 /// bridge first wrote frames carrying that command [ns]. first_tx_mono_ns 0 means none: a
 /// fail-safe or held frame (no command), or not written yet.
 struct FrameOrigin {
-  CommandStamp command{};
+  Stamp command{};
   std::int64_t first_tx_mono_ns{0};
 };
 
@@ -94,7 +94,7 @@ class BridgeCore {
   BridgeCore(const BridgeCoreConfig& config, const WheelProfile& profile, std::int64_t start_ns);
 
   /// A torque command from the controller at now_ns. Accepted ones feed the watchdog.
-  CommandVerdict OnCommand(const TorqueCommandSet& command, std::int64_t now_ns) noexcept;
+  CommandVerdict OnCommand(const ReceivedTorqueCommand& command, std::int64_t now_ns) noexcept;
   /// The frames to send in the periodic cycle at now_ns (watchdog evaluated here): this
   /// period's wheel frames unless CommandFrames sent them already, and the heartbeat when due.
   /// Opens the next period.
@@ -148,7 +148,7 @@ class BridgeCore {
   std::array<bool, kWheelCount> cycle_carries_{};      ///< This cycle's frame carries a command.
   std::array<FrameOrigin, kWheelCount> applied_{};
   std::int64_t command_first_tx_ns_{0};                ///< Of last_command_; 0 = not yet.
-  TorqueCommandSet last_command_{};
+  ReceivedTorqueCommand last_command_{};
   bool have_command_{false};
   bool failsafe_{true};
   bool wheel_frames_due_{true};  ///< this period's wheel frames are still to be sent

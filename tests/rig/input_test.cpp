@@ -1,0 +1,129 @@
+// dds::Input, the one input of every rig process, over real Fast DDS on UDPv4 loopback (domain
+// 125): a reliable writer sends valid and bad samples; only the valid, newer ones reach the
+// slot, each rejection is counted under its reason, and a WakingSlot wakes its loop once per
+// admitted sample. Counts are compared with what the writer sent (reliable, so none is lost).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <limits>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "adcs/dds/input.h"
+#include "adcs/dds/qos_file.h"
+#include "adcs/dds/received.h"
+#include "adcs/idl/topics.h"
+#include "adcs/rt/loop_wakeup.h"
+#include "child_process.h"
+
+namespace adcs {
+namespace {
+
+constexpr std::uint32_t kDomain = 125;
+constexpr std::uint32_t kSatellite = 1;
+using rigtest::SourcePath;
+
+struct Seen {
+  std::uint64_t seq;
+  std::int64_t rx_mono_ns;
+};
+
+Seen SeenOf(const adcs::msg::WheelTorqueCommand& s, std::int64_t rx_ns) { return {s.stamp().seq(), rx_ns}; }
+
+class InputTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dds::LoadQosFile(SourcePath("deploy/qos/adcs_qos.xml"));
+    participant_ = std::make_unique<dds::Participant>(
+        dds::ParticipantOptions{kDomain, adcs::idl::qos::kUdpLoopback, "input_test"});
+  }
+
+  /// Sends: seq 1 valid, 2 NaN, 3 another satellite, 1 again (stale), 4 valid, 4 again.
+  void SendTheSequence(dds::Writer<adcs::msg::WheelTorqueCommandPubSubType>& writer) {
+    const auto send = [&](std::uint64_t seq, double torque_nm, std::uint32_t satellite) {
+      adcs::msg::WheelTorqueCommand c;
+      c.satellite_id(satellite);
+      c.stamp().seq(seq);
+      c.stamp().mono_ns(static_cast<std::int64_t>(seq) * 1000);
+      c.answers().seq(seq + 100);
+      c.wheel_torque_cmd_nm({torque_nm, -torque_nm, 0.5 * torque_nm});
+      c.sliding_variable({0.1, 0.2, 0.3});
+      ASSERT_TRUE(writer.Write(c));
+    };
+    send(1, 0.01, kSatellite);
+    send(2, std::numeric_limits<double>::quiet_NaN(), kSatellite);
+    send(3, 0.03, kSatellite + 1);
+    send(1, 0.01, kSatellite);
+    send(4, 0.04, kSatellite);
+    send(4, 0.04, kSatellite);
+  }
+
+  std::unique_ptr<dds::Participant> participant_;
+};
+
+template <typename In>
+void ExpectTheRejections(In& input) {
+  // Reliable: every sample arrives; wait until all six were seen (admitted + rejected).
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (input.faults().total() < 4 && std::chrono::steady_clock::now() < end) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  EXPECT_EQ(input.faults().count(dds::SampleFault::kNonFinite), 1U);
+  EXPECT_EQ(input.faults().count(dds::SampleFault::kWrongSatellite), 1U);
+  EXPECT_EQ(input.faults().count(dds::SampleFault::kStaleSequence), 2U);  // 1 again, 4 again
+  EXPECT_EQ(input.faults().total(), 4U);
+}
+
+TEST_F(InputTest, OnlyValidNewerSamplesReachTheSinkAndEachRejectionIsCounted) {
+  std::mutex mutex;
+  std::vector<Seen> seen;
+  dds::Input<adcs::msg::WheelTorqueCommandPubSubType, Seen, dds::CallbackSink<Seen>> input(
+      *participant_, idl::kWheelTorqueCommandTopic, idl::qos::kLockstepReader, kSatellite, &SeenOf,
+      [&](const Seen& s) {
+        const std::lock_guard<std::mutex> lock(mutex);
+        seen.push_back(s);
+      });
+  dds::Writer<adcs::msg::WheelTorqueCommandPubSubType> writer(
+      *participant_, idl::kWheelTorqueCommandTopic, idl::qos::kLockstepWriter);
+  ASSERT_TRUE(writer.WaitForMatch(1, std::chrono::seconds(10)));
+  ASSERT_EQ(input.matched(), 1);
+  SendTheSequence(writer);
+  ExpectTheRejections(input);
+  const std::lock_guard<std::mutex> lock(mutex);
+  ASSERT_EQ(seen.size(), 2U);
+  EXPECT_EQ(seen[0].seq, 1U);
+  EXPECT_EQ(seen[1].seq, 4U);
+  EXPECT_GT(seen[0].rx_mono_ns, 0);
+  EXPECT_GE(seen[1].rx_mono_ns, seen[0].rx_mono_ns);
+}
+
+TEST_F(InputTest, TheCommandInputKeepsTheNewestAndWakesTheLoopOncePerAdmittedCommand) {
+  rt::LoopWakeup wakeup;
+  const std::uint32_t before = wakeup.count();
+  dds::TorqueCommandInput<dds::WakingSlot<ReceivedTorqueCommand>> input(
+      *participant_, idl::kWheelTorqueCommandTopic, idl::qos::kLockstepReader, kSatellite,
+      &dds::TorqueCommandOf, wakeup);
+  EXPECT_FALSE(input.latest().Load().has_value());
+  dds::Writer<adcs::msg::WheelTorqueCommandPubSubType> writer(
+      *participant_, idl::kWheelTorqueCommandTopic, idl::qos::kLockstepWriter);
+  ASSERT_TRUE(writer.WaitForMatch(1, std::chrono::seconds(10)));
+  SendTheSequence(writer);
+  ExpectTheRejections(input);
+  EXPECT_EQ(input.latest().stores(), 2U);
+  EXPECT_EQ(wakeup.count() - before, 2U);
+  const auto c = input.latest().Load();
+  ASSERT_TRUE(c.has_value());
+  EXPECT_EQ(c->stamp.seq, 4U);
+  EXPECT_EQ(c->stamp.mono_ns, 4000);
+  EXPECT_EQ(c->answers.seq, 104U);
+  EXPECT_DOUBLE_EQ(c->wheel_torque_cmd_nm[0], 0.04);
+  EXPECT_DOUBLE_EQ(c->wheel_torque_cmd_nm[1], -0.04);
+  EXPECT_DOUBLE_EQ(c->sliding_variable[2], 0.3);
+  EXPECT_EQ(c->order, 0U);  // the receiver's to set
+  EXPECT_GT(c->rx_mono_ns, 0);
+}
+
+}  // namespace
+}  // namespace adcs
