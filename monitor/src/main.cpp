@@ -12,12 +12,6 @@
 #include "adcs/monitor/monitor_runner.h"
 #include "adcs/rt/stop_signal.h"
 
-namespace {
-/// The monitor's stream reader profiles (monitor/qos/monitor_qos.xml): realtime, lockstep.
-constexpr std::array<const char*, 2> kMonitorStreamProfiles{"monitor_realtime_reader",
-                                                            "monitor_lockstep_reader"};
-}  // namespace
-
 int main(int argc, char** argv) {
   using namespace adcs::monitor;
   CLI::App app{"adcs-hil monitor: per-topic rate, jitter, age, losses and deadline misses, "
@@ -56,7 +50,8 @@ int main(int argc, char** argv) {
   if (const int rc = adcs::cli::Parse(app, argc, argv); rc >= 0) return rc;
   spdlog::set_level(spdlog::level::from_str(log_level));
   stats_options.age_clock = age_clock == "realtime" ? AgeClock::kRealtime : AgeClock::kMonotonic;
-  node_options.stream_profile = clock == "lockstep" ? kMonitorStreamProfiles[1] : kMonitorStreamProfiles[0];
+  node_options.stream_profile = clock == "lockstep" ? adcs::idl::qos::kMonitorLockstepReader
+                                                     : adcs::idl::qos::kMonitorRealtimeReader;
   runner.screen = quiet ? ScreenMode::kQuiet : plain ? ScreenMode::kPlain : ScreenMode::kAuto;
   try {
     const std::string rig_qos = adcs::dds::ResolveQosFile(qos);
@@ -66,7 +61,7 @@ int main(int argc, char** argv) {
     // The monitor's readers request the rig's deadlines: the same two-period rule.
     const std::int64_t period_ns = adcs::ControlPeriodNs(stats_options.rate_hz);
     adcs::dds::CheckDeadlines(rig_qos, adcs::idl::qos::kControlLoopProfiles, period_ns);
-    adcs::dds::CheckDeadlines(monitor_qos_file, kMonitorStreamProfiles, period_ns);
+    adcs::dds::CheckDeadlines(monitor_qos_file, adcs::idl::qos::kMonitorStreamProfiles, period_ns);
     adcs::rt::InstallStopHandlers();
     MonitorNode node(node_options);
     MonitorRunner monitor(node, stats_options, runner);

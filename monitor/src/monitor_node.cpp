@@ -105,12 +105,15 @@ struct MonitorNode::Readers {
 
   Readers(dds::Participant& p, const std::string& stream, const std::string& telemetry_topic,
           std::array<std::unique_ptr<SampleRing>, kStreamCount>& rings, TimingRing& timing)
-      : attitude(p, idl::kAttitudeTopic, stream, Push<adcs::msg::Attitude>(*rings[0])),
-        body_rate(p, idl::kBodyRateTopic, stream, Push<adcs::msg::BodyRate>(*rings[1])),
-        command(p, idl::kWheelTorqueCommandTopic, stream,
-                Push<adcs::msg::WheelTorqueCommand>(*rings[2])),
-        telemetry(p, telemetry_topic, stream, Push<adcs::msg::WheelTelemetry>(*rings[3])),
-        timing_reader(p, idl::kLoopTimingTopic, "monitor_timing_reader",
+      : attitude(p, TopicName(Topic::kAttitude), stream,
+                 Push<adcs::msg::Attitude>(*rings[Index(Topic::kAttitude)])),
+        body_rate(p, TopicName(Topic::kBodyRate), stream,
+                  Push<adcs::msg::BodyRate>(*rings[Index(Topic::kBodyRate)])),
+        command(p, TopicName(Topic::kTorqueCommand), stream,
+                Push<adcs::msg::WheelTorqueCommand>(*rings[Index(Topic::kTorqueCommand)])),
+        telemetry(p, telemetry_topic, stream,
+                  Push<adcs::msg::WheelTelemetry>(*rings[Index(Topic::kWheelTelemetry)])),
+        timing_reader(p, TopicName(Topic::kLoopTiming), idl::qos::kMonitorTimingReader,
                       [&timing](const adcs::msg::LoopTiming& s, const fdds::SampleInfo&,
                                 std::int64_t rx) { timing.TryPush(ToTimingEvent(s, rx)); }) {}
 

@@ -8,8 +8,6 @@ namespace {
 constexpr std::array<Topic, kStreamCount> kStreams{Topic::kAttitude, Topic::kBodyRate,
                                                    Topic::kTorqueCommand, Topic::kWheelTelemetry};
 
-std::size_t Index(Topic t) { return static_cast<std::size_t>(t); }
-
 void AppendHistogram(std::FILE* f, const std::string& metric, const LogHistogram& h) {
   for (std::size_t i = 0; i < LogHistogram::kBucketCount; ++i) {
     if (h.bucket_count(i) == 0) continue;

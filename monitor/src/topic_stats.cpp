@@ -5,15 +5,7 @@
 namespace adcs::monitor {
 
 const char* TopicLabel(Topic topic) noexcept {
-  switch (topic) {
-    case Topic::kAttitude: return "attitude";
-    case Topic::kBodyRate: return "body_rate";
-    case Topic::kTorqueCommand: return "torque_cmd";
-    case Topic::kWheelTelemetry: return "wheel_tlm";
-    case Topic::kLoopTiming: return "loop_timing";
-    case Topic::kCount: break;
-  }
-  return "?";
+  return topic < Topic::kCount ? idl::kObservedTopics[static_cast<std::size_t>(topic)].label : "?";
 }
 
 const char* Describe(AgeClock clock) noexcept {

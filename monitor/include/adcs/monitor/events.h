@@ -5,14 +5,32 @@
 
 #include <array>
 #include <cstdint>
+#include <string_view>
+
+#include "adcs/idl/names.h"
 
 namespace adcs::monitor {
 
-/// The monitored topics, in display order.
+/// The monitored topics: an index into idl::kObservedTopics (names and labels live there).
 enum class Topic : std::uint8_t { kAttitude, kBodyRate, kTorqueCommand, kWheelTelemetry, kLoopTiming, kCount };
 inline constexpr std::size_t kTopicCount = static_cast<std::size_t>(Topic::kCount);
+static_assert(kTopicCount == idl::kObservedTopics.size(), "one Topic per idl::kObservedTopics entry");
+
+constexpr std::size_t Index(Topic topic) noexcept { return static_cast<std::size_t>(topic); }
+
+/// The topic's name on the bus ("adcs/attitude", ...).
+constexpr const char* TopicName(Topic topic) noexcept {
+  return idl::kObservedTopics[static_cast<std::size_t>(topic)].name;
+}
+static_assert(std::string_view(TopicName(Topic::kAttitude)) == idl::kAttitudeTopic &&
+              std::string_view(TopicName(Topic::kBodyRate)) == idl::kBodyRateTopic &&
+              std::string_view(TopicName(Topic::kTorqueCommand)) == idl::kWheelTorqueCommandTopic &&
+              std::string_view(TopicName(Topic::kWheelTelemetry)) == idl::kWheelTelemetryTopic &&
+              std::string_view(TopicName(Topic::kLoopTiming)) == idl::kLoopTimingTopic,
+              "Topic and idl::kObservedTopics are in the same order");
 /// The four sample streams (every topic but loop timing, which is per process).
 inline constexpr std::size_t kStreamCount = 4;
+static_assert(kStreamCount == Index(Topic::kLoopTiming), "the streams are the topics before loop timing");
 
 /// The topic's short name for tables and file columns ("attitude", ...).
 const char* TopicLabel(Topic topic) noexcept;

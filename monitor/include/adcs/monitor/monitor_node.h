@@ -22,7 +22,7 @@ struct MonitorNodeOptions {
   dds::ParticipantOptions participant{};
   /// Reader profile of the four periodic topics: monitor_realtime_reader or
   /// monitor_lockstep_reader (the loop-timing topic always uses monitor_timing_reader).
-  std::string stream_profile{"monitor_realtime_reader"};
+  std::string stream_profile{idl::qos::kMonitorRealtimeReader};
   /// The wheel telemetry topic watched: adcs/wheel_telemetry, or adcs/wheel_telemetry_bus for the
   /// wheels measured on the CAN bus (idl/TOPICS.md), where the end-to-end chain through CAN and
   /// the bus state are reported.
