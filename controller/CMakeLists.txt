@@ -21,6 +21,22 @@ foreach(tool_source IN ITEMS tools/fractional_error_table.cpp)
   endif()
 endforeach()
 
+# adcs_offline: a law closed around the plant model in one process (adcs_plant, from plant_sim/;
+# the one direction of import between the two parts), the adcs_sim tool and its benchmark.
+add_library(adcs_offline offline/closed_loop.cpp)
+target_include_directories(adcs_offline PUBLIC offline/include)
+target_link_libraries(adcs_offline PUBLIC adcs_plant adcs_control PRIVATE adcs_warnings)
+
+add_executable(adcs_sim offline/sim_main.cpp)
+target_link_libraries(adcs_sim PRIVATE adcs_offline CLI11::CLI11 spdlog::spdlog adcs_warnings)
+set_target_properties(adcs_sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+if(ADCS_BUILD_BENCHMARKS)
+  add_executable(adcs_offline_bench offline/bench/closed_loop_bench.cpp)
+  target_link_libraries(adcs_offline_bench PRIVATE adcs_offline benchmark::benchmark_main adcs_warnings)
+  target_compile_definitions(adcs_offline_bench PRIVATE ADCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  set_target_properties(adcs_offline_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+endif()
+
 # The controller process (DDS) and the tuner, each in its own folder.
 if(ADCS_BUILD_RIG AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/node/CMakeLists.txt)
   add_subdirectory(node)

@@ -8,9 +8,9 @@
 #include <thread>
 
 #include "adcs/common/control_rate.h"
+#include "adcs/config/scenario_reference.h"
 #include "adcs/control/controller_config.h"
 #include "adcs/idl/topics.h"
-#include "adcs/plant/scenario.h"
 #include "adcs/rt/clock.h"
 #include "adcs/rt/stop_signal.h"
 
@@ -47,9 +47,9 @@ ControllerNode::ControllerNode(const ControllerOptions& options) : options_(opti
         options.phase_us, period_ns / 1000, options.rig.rate_hz));
   }
   const control::ControllerConfig preset = control::LoadControllerConfig(options.controller_file);
-  const plant::Scenario scenario = plant::LoadScenario(options.scenario_file);
+  const config::ScenarioReference reference = config::LoadReference(options.scenario_file);
   const double period_s = ControlPeriodS(options.rig.rate_hz);
-  law_ = control::MakeLaw(preset, {scenario.q_IR, scenario.w_IR_B}, period_s);
+  law_ = control::MakeLaw(preset, {reference.q_IR, reference.w_IR_B}, period_s);
   spdlog::info("controller: law {} ({}), {:.1f} Hz, clock {}", preset.name, law_->name(),
                options.rig.rate_hz, Lockstep(options) ? "lockstep" : "realtime");
 

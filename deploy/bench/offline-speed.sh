@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Speed of the offline closed loop (plant_sim/README.md): one plant step, one control step of each
-# law, and whole nominal runs of 200 s and 2000 s at 1 kHz, from adcs_plant_bench
-# (plant_sim/bench/closed_loop_bench.cpp; Google Benchmark, medians of the repetitions).
+# Speed of the offline closed loop (controller/README.md): one plant step, one control step of each
+# law, and whole nominal runs of 200 s and 2000 s at 1 kHz, from adcs_offline_bench
+# (controller/offline/bench/closed_loop_bench.cpp; Google Benchmark, medians of the repetitions).
 #   deploy/bench/offline-speed.sh [build dir] [repetitions] > deploy/bench/results-<date>-offline-speed.md
 # Defaults: build/default, 3 repetitions (about 1 min). Prints Markdown; the results file is
 # exactly its output. Targets: a 200 s run < 100 ms of CPU for PD-SMC and PD-SMC modified,
@@ -10,14 +10,14 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 build="${1:-build/default}"
 reps="${2:-3}"
-bench="$build/bin/adcs_plant_bench"
-[[ -x "$bench" ]] || { echo "no $bench: build the adcs_plant_bench target first" >&2; exit 1; }
+bench="$build/bin/adcs_offline_bench"
+[[ -x "$bench" ]] || { echo "no $bench: build the adcs_offline_bench target first" >&2; exit 1; }
 json="$(mktemp)"
 trap 'rm -f "$json"' EXIT
 "$bench" --benchmark_repetitions="$reps" --benchmark_report_aggregates_only=true \
   --benchmark_format=json > "$json"
 source deploy/bench/results_header.sh
-results_header "Speed of the offline closed loop (plant_sim/README.md)" \
+results_header "Speed of the offline closed loop (controller/README.md)" \
   "deploy/bench/offline-speed.sh $build $reps"
 results_build_line "$build"
 echo

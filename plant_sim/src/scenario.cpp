@@ -7,11 +7,13 @@
 #include <string>
 
 #include "adcs/common/control_rate.h"
+#include "adcs/config/scenario_reference.h"
 #include "adcs/config/yaml_reader.h"
 
 namespace adcs::plant {
 namespace {
 
+using config::ReadUnitQuaternion;
 using config::YamlReader;
 
 constexpr double kMaxInertia_kgm2 = 1e6;
@@ -36,16 +38,6 @@ PlantParams ReadPlant(const YamlReader& r) {
   }
   p.wheel_rotor_inertia_kgm2 = r.PositiveNumber("wheel_rotor_inertia_kgm2");
   return p;
-}
-
-QuatXyzw ReadUnitQuaternion(const YamlReader& r, std::string_view key) {
-  constexpr double kUnitNormTol = 1e-6;
-  const QuatXyzw q = r.Vector4(key);
-  if (std::abs(q.norm() - 1.0) > kUnitNormTol) {
-    r.Fail(key, "expected a unit quaternion [x, y, z, w] (scalar last), norm is " +
-                    std::to_string(q.norm()));
-  }
-  return q;
 }
 
 DisturbanceConfig ReadDisturbance(const YamlReader& r, double plant_step_s, double duration_s) {
@@ -173,10 +165,9 @@ Scenario LoadScenario(const std::string& path) {
                                                   : Eigen::Vector3d::Zero(),
                          Eigen::Vector3d::Zero());
 
-  const YamlReader reference = r.Child("reference");
-  reference.RejectUnknownKeys({"q_IR", "w_IR_B_radps"});
-  s.q_IR = ReadUnitQuaternion(reference, "q_IR");
-  s.w_IR_B = reference.Vector3("w_IR_B_radps");
+  const config::ScenarioReference reference = config::ReadReference(r);
+  s.q_IR = reference.q_IR;
+  s.w_IR_B = reference.w_IR_B;
 
   if (r.Has("disturbance")) {
     s.disturbance = ReadDisturbance(r.Child("disturbance"), s.plant_step_s, s.duration_s);
