@@ -11,7 +11,7 @@ gains:
   kf: 2.3646
   beta: 0.2587   # outside Table 2's band [0.5, 1], as published
 fractional:
-  method: oustaloup           # recursive approximation, ~40 ns/step (controller/FRACTIONAL.md)
+  method: oustaloup           # recursive approximation; cost per step: deploy/bench/results-2026-12-21-fractional-cost.md
   form: riemann_liouville     # no initial-value term; 'caputo' for eq. (21) literally
   oustaloup_low_radps: 0.1    # band [0.1, 1e3] rad/s: a memory of ~1/wb = 10 s (controller/README.md, "Fractional memory")
   oustaloup_high_radps: 1.0e+3
