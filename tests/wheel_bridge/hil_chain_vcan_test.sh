@@ -20,7 +20,8 @@ readonly WRAPPER="$1" HIL="$2" BIN="$3"
 readonly DURATION_S=60
 # 50 Hz: 3000 lockstep steps. Each step crosses six process hops inside the guest, which cost
 # milliseconds each under user-mode Linux; the nominal case converges at 50 Hz as at 100 Hz
-# (0.00076 deg after 60 s, 2 % settling 33.2 s, in both).
+# (0.00076 deg after 60 s, 2 % settling 33.2 s, in both: `adcs_sim -c <this preset> --rate-hz 50
+# --duration 60 --metrics m.json` prints them).
 readonly RATE_HZ=50
 readonly CONTROLLER="$(cd "$(dirname "$0")/../.." && pwd)/deploy/controllers/pd_smc_modified.yaml"
 # --discovery-timeout 60: how long each process waits for its peers, not a figure under test;
@@ -80,7 +81,7 @@ start_deg, end_csv_deg = err_deg(rows[0]), err_deg(rows[-1])
 end_deg = metrics["values"]["final_attitude_error_deg"]
 if not end_deg < start_deg: fail.append(f"attitude error did not shrink: {start_deg:.2f} -> {end_deg:.2f} deg")
 if not end_csv_deg < start_deg: fail.append(f"CSV attitude error did not shrink: {start_deg:.2f} -> {end_csv_deg:.2f} deg")
-CONVERGED_DEG = 0.1  # offline, this case ends at 1e-4 deg; the chain adds CAN quantisation and lag
+CONVERGED_DEG = 0.1  # offline this case ends at 0.00076 deg; the chain adds CAN quantisation and lag
 if not end_deg < CONVERGED_DEG: fail.append(f"did not converge: final attitude error {end_deg:.4f} deg")
 # The monitor watched the bridge's telemetry and joined it exactly to the commands it answers.
 monitor_cmd = manifest["commands"].get("monitor", "")
