@@ -80,11 +80,4 @@ const LawInfo* FindLaw(std::string_view name) {
   return nullptr;
 }
 
-const GainSpec& ReachingGain(LawKind law) {
-  for (const GainSpec& g : Info(law).gains) {
-    if (std::string_view(g.field) == "k") return g;
-  }
-  throw std::invalid_argument(std::string("law ") + Info(law).name + " has no reaching gain");
-}
-
 }  // namespace adcs::control

@@ -5,6 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -39,7 +40,11 @@ TEST(LawRegistryTest, EveryLawIsFoundByNameAndHasItsKind) {
       EXPECT_LT(g.lower, g.upper) << law.name << "." << g.key;
       EXPECT_GE(g.lower, 0.0) << law.name << "." << g.key;
     }
-    EXPECT_STREQ(ReachingGain(law.kind).field, "k");
+    // Every law has its reaching gain, the field the tuner's effective gain is built from.
+    EXPECT_EQ(std::count_if(law.gains.begin(), law.gains.end(),
+                            [](const GainSpec& g) { return g.member == &LawGains::k; }),
+              1)
+        << law.name;
   }
   EXPECT_EQ(FindLaw("pd_smc_typo"), nullptr);
 }

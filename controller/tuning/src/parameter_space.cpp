@@ -17,7 +17,7 @@ ParameterSpace ParameterSpace::TableTwo(control::LawKind law, std::optional<doub
   // Table 2's bands, from the law registry.
   for (const control::GainSpec& g : control::Info(law).gains) {
     if (fixed_kd && g.member == &control::LawGains::kd) continue;
-    s.bands_.push_back({g.field, g.lower, g.upper});
+    s.bands_.push_back({g.field, g.member, g.lower, g.upper});
   }
   return s;
 }
@@ -42,26 +42,13 @@ control::LawGains ParameterSpace::ToGains(const std::vector<double>& x,
   }
   control::LawGains g = base;
   if (fixed_kd_) g.kd = *fixed_kd_;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    const std::string& n = bands_[i].name;
-    if (n == "kp") g.kp = x[i];
-    else if (n == "kd") g.kd = x[i];
-    else if (n == "k") g.k = x[i];
-    else if (n == "beta") g.beta = x[i];
-    else g.alpha = x[i];
-  }
+  for (std::size_t i = 0; i < x.size(); ++i) g.*bands_[i].member = x[i];
   return g;
 }
 
 std::vector<double> ParameterSpace::FromGains(const control::LawGains& g) const {
   std::vector<double> x;
-  for (const auto& b : bands_) {
-    if (b.name == "kp") x.push_back(g.kp);
-    else if (b.name == "kd") x.push_back(g.kd);
-    else if (b.name == "k") x.push_back(g.k);
-    else if (b.name == "beta") x.push_back(g.beta);
-    else x.push_back(g.alpha);
-  }
+  for (const auto& b : bands_) x.push_back(g.*b.member);
   return x;
 }
 

@@ -46,7 +46,5 @@ std::span<const LawInfo> Laws();
 const LawInfo& Info(LawKind law);
 /// The law of that preset name, or nullptr.
 const LawInfo* FindLaw(std::string_view name);
-/// The gain spec of the reaching gain (field "k") of a law.
-const GainSpec& ReachingGain(LawKind law);
 
 }  // namespace adcs::control

@@ -12,9 +12,11 @@
 
 namespace adcs::tuning {
 
-/// One tuned parameter: its name in the preset ("kp", "kd", "k", "beta", "alpha") and its band.
+/// One tuned parameter: its LawGains field name ("kp", "kd", "k", "beta", "alpha"), that
+/// field, and its band (all from the law registry, adcs/control/law_registry.h).
 struct ParameterBand {
   std::string name;
+  double control::LawGains::*member{nullptr};
   double lower{0.0};
   double upper{0.0};
 };
