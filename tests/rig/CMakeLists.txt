@@ -1,5 +1,5 @@
 # The distributed rig with real processes and real Fast DDS (label rig). Each test uses its own
-# DDS domain (100..128, 201..216) on UDPv4 loopback, so ctest -j does not mix them.
+# DDS domain (100..128, 201..216, 229) on UDPv4 loopback, so ctest -j does not mix them.
 if(NOT ADCS_BUILD_RIG)
   return()
 endif()
@@ -29,6 +29,12 @@ add_dependencies(adcs_rig_lockstep_tests plant_sim controller adcs_sim)
 adcs_add_gtest(adcs_rig_unit_tests LABEL unit
   SOURCES sample_check_test.cpp lockfree_test.cpp loop_wakeup_test.cpp cyclic_loop_phase_test.cpp
   LIBS adcs_dds adcs_rt)
+
+# The node harness (common/dds/node_harness.h: watches, stats file, a supervised real loop) and
+# the exit codes of every rig process (exit_codes.h); one participant on DDS domain 229.
+adcs_add_gtest(adcs_node_harness_tests LABEL unit TIMEOUT 60
+  SOURCES node_harness_test.cpp
+  LIBS adcs_rig_test_support adcs_dds adcs_rt)
 
 # The controller's RT thread allocates nothing (own binary: it replaces global operator new).
 adcs_add_gtest(adcs_rig_alloc_tests LABEL rig TIMEOUT 120
