@@ -1,9 +1,8 @@
 // controller: the attitude law as a separate process, closing the loop over Fast DDS.
 #include <CLI/CLI.hpp>
-#include <spdlog/spdlog.h>
 
 #include "adcs/common/cli_parse.h"
-#include "adcs/rt/stop_signal.h"
+#include "adcs/dds/exit_codes.h"
 #include "controller_node.h"
 
 int main(int argc, char** argv) {
@@ -22,17 +21,9 @@ int main(int argc, char** argv) {
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   if (const int rc = adcs::cli::Parse(app, argc, argv); rc >= 0) return rc;
 
-  adcs::rt::InstallStopHandlers();
-  try {
+  return adcs::dds::RunMain("controller", [&] {
     adcs::dds::SetUpRig(options.rig);
     adcs::controller::ControllerNode node(options);
-    node.Run();
-    return 0;
-  } catch (const adcs::controller::DiscoveryTimeout& e) {
-    spdlog::error("controller: discovery timeout: {}", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    spdlog::error("controller: {}", e.what());
-    return 1;
-  }
+    return node.Run();
+  });
 }

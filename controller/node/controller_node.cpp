@@ -3,7 +3,6 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <fstream>
 #include <stdexcept>
 #include <thread>
 
@@ -70,8 +69,7 @@ ControllerNode::ControllerNode(const ControllerOptions& options) : options_(opti
 }
 
 ControllerNode::~ControllerNode() {
-  if (loop_) loop_->RequestStop();
-  loop_.reset();
+  harness_.reset();  // the loop stopped and joined: no cycle may read the inputs past this point
   lockstep_input_.reset();  // no listener may call LockstepStep past this point
   inputs_.reset();
 }
@@ -148,7 +146,7 @@ void ControllerNode::WaitForPlant() {
   while (!matched() || command_writer_->matched() == 0) {
     if (rt::StopRequested().load()) return;
     if (std::chrono::steady_clock::now() > end) {
-      throw DiscoveryTimeout(fmt::format(
+      throw dds::DiscoveryTimeout(fmt::format(
           "no plant_sim appeared on DDS domain {} within {:.1f} s (matched writers: {}; "
           "command readers: {})", options_.rig.participant.domain_id,
           options_.rig.discovery_timeout_s, summary(), command_writer_->matched()));
@@ -158,71 +156,45 @@ void ControllerNode::WaitForPlant() {
   spdlog::info("controller: plant matched ({})", summary());
 }
 
-void ControllerNode::Supervise() {
-  const auto start = std::chrono::steady_clock::now();
-  auto next_report = start + std::chrono::seconds(1);
-  std::uint64_t episodes_logged = 0;
-  std::uint64_t exits_logged = 0;
-  const auto expired = [&] {
-    return options_.duration_s > 0.0 &&
-           std::chrono::steady_clock::now() - start > std::chrono::duration<double>(options_.duration_s);
-  };
-  while (!rt::StopRequested().load() && !expired() && !(loop_ && loop_->finished())) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    if (loop_) timing_->Drain(loop_->records());
-    // Safe-mode transitions: one line per episode, from the counters (never from the loop).
-    if (const auto e = safe_episodes_.load(); e != episodes_logged) {
-      spdlog::warn("controller: SAFE MODE (zero wheel torque): inputs missing, late or invalid "
-                   "(episode {}; deadline misses {}, rejected samples {})", e,
-                   DeadlineMisses(), Rejected());
-      episodes_logged = e;
-    }
-    if (const auto x = safe_exits_.load(); x != exits_logged) {
-      spdlog::info("controller: fresh valid data again, control resumed (after episode {})", x);
-      exits_logged = x;
-    }
-    if (std::chrono::steady_clock::now() >= next_report) {
-      next_report += std::chrono::seconds(1);
-      if (loop_) timing_->Report(DeadlineMisses());
-      WithInputs([](auto& in) {
-        for (auto [key, counters] : in.fault_counters()) counters->ReportChanges();
-      });
-    }
-  }
-}
-
-void ControllerNode::Run() {
+dds::Outcome ControllerNode::Run() {
   WaitForPlant();
+  harness_ = std::make_unique<dds::NodeHarness>(*participant_, "controller",
+                                                options_.rig.satellite_id, options_.rig.rt);
+  // Safe-mode transitions: one line per episode, from the counters (never from the loop).
+  harness_->OnChange(safe_episodes_, [this](std::uint64_t e) {
+    spdlog::warn("controller: SAFE MODE (zero wheel torque): inputs missing, late or invalid "
+                 "(episode {}; deadline misses {}, rejected samples {})", e,
+                 DeadlineMisses(), Rejected());
+  });
+  harness_->OnChange(safe_exits_, [](std::uint64_t x) {
+    spdlog::info("controller: fresh valid data again, control resumed (after episode {})", x);
+  });
   if (!Lockstep(options_)) {
     const std::int64_t period_ns = ControlPeriodNs(options_.rig.rate_hz);
-    timing_ = std::make_unique<dds::TimingReporter>(*participant_, "controller",
-                                                    options_.rig.satellite_id, period_ns, 1 << 20);
     // The plant samples at multiples of the period (same host, same CLOCK_MONOTONIC): waking
     // phase_us after each, the loop reads a sample of known age and never races its write.
     const rt::LoopPhase after_sensors{period_ns, options_.phase_us * 1000};
-    loop_ = std::make_unique<rt::CyclicLoop>(period_ns, options_.rig.rt, after_sensors);
-    rt_report_ = loop_->Start([this](std::int64_t now_ns) { return Cycle(now_ns); });
-    timing_->SetRtReport(rt_report_);
-    spdlog::info("controller: loop thread {} ({}), memory {}", rt_report_.Describe(),
-                 options_.rig.rt.cpu >= 0 ? "pinned" : "not pinned",
-                 rt_report_.memory_locked ? "locked" : "not locked");
+    harness_->StartLoop({period_ns, after_sensors, std::size_t{1} << 20,
+                         [this](std::int64_t now_ns) { return Cycle(now_ns); }});
   } else {
-    rt_report_.memory_locked = options_.rig.rt.lock_memory && rt::LockMemory(options_.rig.rt.require_rt);
+    harness_->LockMemory();
   }
-  Supervise();
-  if (loop_) {
-    loop_->RequestStop();
-    loop_->Join();
-    timing_->Drain(loop_->records());
-  }
+  dds::NodeHarness::Supervision supervision;
+  supervision.duration_s = options_.duration_s;
+  supervision.tick = std::chrono::milliseconds(50);
+  supervision.report = [this] {
+    WithInputs([](auto& in) {
+      for (auto [key, counters] : in.fault_counters()) counters->ReportChanges();
+    });
+  };
+  supervision.deadline_misses = [this] { return DeadlineMisses(); };
+  harness_->Supervise(supervision);
+  harness_->Stop();
   spdlog::info("controller: stopped after {} commands ({} in safe mode, {} safe episodes, "
                "{} rejected samples, {} deadline misses)", commands_.load(), safe_commands_.load(),
                safe_episodes_.load(), Rejected(), DeadlineMisses());
-  if (!options_.stats_file.empty()) {
-    std::ofstream out(options_.stats_file);
-    out << Stats().dump(2) << "\n";
-    if (!out) throw std::runtime_error("cannot write stats to '" + options_.stats_file + "'");
-  }
+  if (!options_.stats_file.empty()) dds::WriteJsonFile(options_.stats_file, Stats());
+  return dds::Outcome::kDone;
 }
 
 std::uint64_t ControllerNode::DeadlineMisses() const {
@@ -251,9 +223,9 @@ nlohmann::json ControllerNode::Stats() const {
     for (auto [key, counters] : in.fault_counters()) rejected[key] = FaultJson(*counters);
     return rejected;
   });
-  j["sched"] = rt_report_.Describe();
-  j["memory_locked"] = rt_report_.memory_locked;
-  if (timing_ && loop_) j["timing"] = timing_->RunJson(loop_->records().dropped());
+  j["sched"] = harness_->rt_report().Describe();
+  j["memory_locked"] = harness_->rt_report().memory_locked;
+  if (harness_->has_loop()) j["timing"] = harness_->TimingJson();
   return j;
 }
 

@@ -20,9 +20,9 @@
 
 #include "adcs/control/attitude_law.h"
 #include "adcs/dds/endpoints.h"
+#include "adcs/dds/exit_codes.h"
+#include "adcs/dds/node_harness.h"
 #include "adcs/dds/rig_options.h"
-#include "adcs/dds/timing_reporter.h"
-#include "adcs/rt/cyclic_loop.h"
 #include "lockstep_input.h"
 #include "sensor_inputs.h"
 
@@ -44,11 +44,6 @@ struct ControllerOptions {
   std::int64_t phase_us{500};
 };
 
-/// Thrown when the plant does not appear within the discovery timeout.
-struct DiscoveryTimeout : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
 class ControllerNode {
  public:
   /// Loads the preset and the scenario's reference, builds the law and the DDS entities.
@@ -56,8 +51,9 @@ class ControllerNode {
   explicit ControllerNode(const ControllerOptions& options);
   ~ControllerNode();
 
-  /// Waits for the plant, runs until stopped, writes the stats file. Throws DiscoveryTimeout.
-  void Run();
+  /// Waits for the plant, runs until stopped, writes the stats file. Returns kDone (a run
+  /// until stopped is done when stopped). Throws dds::DiscoveryTimeout.
+  dds::Outcome Run();
 
  private:
   bool Cycle(std::int64_t intended_ns) noexcept;  // one realtime period, on the RT thread
@@ -66,7 +62,6 @@ class ControllerNode {
   void Publish(const control::ControlOutput& out, const MeasuredAttitude& answered,
                std::uint64_t rate_seq, bool safe) noexcept;
   void WaitForPlant();
-  void Supervise();  // non-RT: drain timing, log at most once a second
   nlohmann::json Stats() const;
   std::uint64_t DeadlineMisses() const;  // over the inputs of the clock mode
   std::uint64_t Rejected() const;        // samples rejected, over the inputs of the clock mode
@@ -83,8 +78,7 @@ class ControllerNode {
   std::unique_ptr<dds::Writer<adcs::msg::WheelTorqueCommandPubSubType>> command_writer_;
   std::unique_ptr<SensorInputs> inputs_;             // realtime
   std::unique_ptr<LockstepInput> lockstep_input_;    // lockstep
-  std::unique_ptr<dds::TimingReporter> timing_;
-  std::unique_ptr<rt::CyclicLoop> loop_;
+  std::unique_ptr<dds::NodeHarness> harness_;  // the loop, the supervisor; from Run()
   adcs::msg::WheelTorqueCommand command_;  // preallocated, written by one thread only
   std::mutex lockstep_mutex_;              // listener threads only, never the RT loop
   // RT-loop state.
@@ -98,7 +92,6 @@ class ControllerNode {
   std::atomic<std::uint64_t> safe_episodes_{0};
   std::atomic<std::uint64_t> safe_exits_{0};
   std::atomic<bool> in_safe_mode_{true};
-  rt::RtReport rt_report_;
 };
 
 }  // namespace adcs::controller
