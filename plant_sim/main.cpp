@@ -1,12 +1,11 @@
 // plant_sim: the satellite and its wheels as a separate process over Fast DDS.
 #include <CLI/CLI.hpp>
-#include <spdlog/spdlog.h>
 
 #include <map>
 #include <string>
 
 #include "adcs/common/cli_parse.h"
-#include "adcs/rt/stop_signal.h"
+#include "adcs/dds/exit_codes.h"
 #include "plant_node.h"
 
 int main(int argc, char** argv) {
@@ -38,19 +37,9 @@ int main(int argc, char** argv) {
                  "bus mode: topic of the bridge's measured wheel telemetry")->capture_default_str();
   if (const int rc = adcs::cli::Parse(app, argc, argv); rc >= 0) return rc;
 
-  adcs::rt::InstallStopHandlers();
-  try {
+  return adcs::dds::RunMain("plant_sim", [&] {
     adcs::dds::SetUpRig(options.rig);
     adcs::plant_node::PlantNode node(options);
-    return node.Run() ? 0 : 130;
-  } catch (const adcs::plant_node::DiscoveryTimeout& e) {
-    spdlog::error("plant_sim: discovery timeout: {}", e.what());
-    return 2;
-  } catch (const adcs::plant_node::PeerLost& e) {
-    spdlog::error("plant_sim: controller lost: {}", e.what());
-    return 3;
-  } catch (const std::exception& e) {
-    spdlog::error("plant_sim: {}", e.what());
-    return 1;
-  }
+    return node.Run();
+  });
 }

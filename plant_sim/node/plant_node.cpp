@@ -5,7 +5,6 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <thread>
 
@@ -24,12 +23,6 @@ const char* WheelSourceName(const PlantOptions& o) {
 }
 
 Eigen::Vector3d ToVector(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
-
-void WriteJson(const std::string& path, const nlohmann::json& j) {
-  std::ofstream out(path);
-  out << j.dump(2) << "\n";
-  if (!out) throw std::runtime_error("cannot write '" + path + "'");
-}
 
 }  // namespace
 
@@ -74,8 +67,7 @@ PlantNode::PlantNode(const PlantOptions& options) : options_(options) {
 }
 
 PlantNode::~PlantNode() {
-  if (loop_) loop_->RequestStop();
-  loop_.reset();
+  harness_.reset();  // the loop stopped and joined before the state its cycle uses goes
 }
 
 void PlantNode::WaitForController() {
@@ -86,7 +78,7 @@ void PlantNode::WaitForController() {
          (wheels_ && wheels_->matched() == 0) || !sensors_->ReadersMatched(observers, !wheels_)) {
     if (rt::StopRequested().load()) return;
     if (std::chrono::steady_clock::now() > end) {
-      throw DiscoveryTimeout(fmt::format(
+      throw dds::DiscoveryTimeout(fmt::format(
           "no controller appeared on DDS domain {} within {:.1f} s (sensor readers matched: {}, "
           "command writers matched: {}{}{})", options_.rig.participant.domain_id,
           options_.rig.discovery_timeout_s, sensors_->ControllerMatched() ? "all" : "not all",
@@ -109,18 +101,20 @@ void PlantNode::Record(const plant::TrajectorySample& s) {
   ++recorded_;
 }
 
-bool PlantNode::Run() {
+dds::Outcome PlantNode::Run() {
   WaitForController();
-  if (rt::StopRequested().load()) return false;
+  if (rt::StopRequested().load()) return dds::Outcome::kStopped;
+  harness_ = std::make_unique<dds::NodeHarness>(*participant_, "plant_sim",
+                                                options_.rig.satellite_id, options_.rig.rt);
   const auto start = std::chrono::steady_clock::now();
   const bool completed = Lockstep(options_) ? RunLockstep() : RunRealtime();
   const std::chrono::duration<double> wall = std::chrono::steady_clock::now() - start;
   Finish(completed, wall.count());
-  return completed;
+  return completed ? dds::Outcome::kDone : dds::Outcome::kStopped;
 }
 
 bool PlantNode::RunLockstep() {
-  rt_report_.memory_locked = options_.rig.rt.lock_memory && rt::LockMemory(options_.rig.rt.require_rt);
+  harness_->LockMemory();
   const auto timeout = std::chrono::milliseconds(
       static_cast<long>(std::llround(options_.answer_timeout_s * 1000.0)));
   const long periods = scenario_.ControlPeriods();
@@ -130,8 +124,10 @@ bool PlantNode::RunLockstep() {
     const auto answer = commands_->WaitForAnswer(seq, timeout, rt::StopRequested());
     if (!answer) {
       if (rt::StopRequested().load()) return false;
-      throw PeerLost(fmt::format("the controller did not answer step {} (t = {:.3f} s) within "
-                                 "{:.1f} s", k, plant_->time_s(), options_.answer_timeout_s));
+      throw dds::PeerLost("controller",
+                          fmt::format("the controller did not answer step {} (t = {:.3f} s) "
+                                      "within {:.1f} s", k, plant_->time_s(),
+                                      options_.answer_timeout_s));
     }
     round_trips_ns_.push_back(answer->rx_mono_ns - answer->answers_mono_ns);
     commands_used_.fetch_add(1, std::memory_order_relaxed);
@@ -144,9 +140,11 @@ bool PlantNode::RunLockstep() {
       measured = wheels_->WaitForAnswer(answer->seq, timeout, rt::StopRequested());
       if (!measured) {
         if (rt::StopRequested().load()) return false;
-        throw PeerLost(fmt::format("the wheels did not answer command {} (step {}, t = {:.3f} s) "
-                                   "on '{}' within {:.1f} s", answer->seq, k, plant_->time_s(),
-                                   options_.measured_wheel_topic, options_.answer_timeout_s));
+        throw dds::PeerLost("wheels",
+                            fmt::format("the wheels did not answer command {} (step {}, "
+                                        "t = {:.3f} s) on '{}' within {:.1f} s", answer->seq, k,
+                                        plant_->time_s(), options_.measured_wheel_topic,
+                                        options_.answer_timeout_s));
       }
       wheel_samples_used_.fetch_add(1, std::memory_order_relaxed);
     }
@@ -255,54 +253,37 @@ void PlantNode::AdvanceWithBusWheels(std::int64_t now_ns) noexcept {
 bool PlantNode::RunRealtime() {
   const auto plant_step_ns = static_cast<std::int64_t>(std::llround(scenario_.plant_step_s * 1e9));
   plant_step_ns_ = plant_step_ns;
-  timing_ = std::make_unique<dds::TimingReporter>(*participant_, "plant_sim",
-                                                  options_.rig.satellite_id, plant_step_ns,
-                                                  static_cast<std::size_t>(total_steps_));
+  harness_->OnChange(safe_episodes_, [this](std::uint64_t e) {
+    spdlog::warn("plant_sim: ZERO WHEEL TORQUE: torque commands missed their deadline "
+                 "(episode {}, t = {:.2f} s)", e, sim_time_s_.load(std::memory_order_relaxed));
+  });
+  harness_->OnChange(wheel_stale_episodes_, [this](std::uint64_t e) {
+    spdlog::warn("plant_sim: ZERO BODY TORQUE: measured wheel telemetry on '{}' missing, "
+                 "stale or timed out (episode {}, t = {:.2f} s)",
+                 options_.measured_wheel_topic, e, sim_time_s_.load(std::memory_order_relaxed));
+  });
+  harness_->OnChangeEverySecond(caught_up_steps_, [](std::uint64_t c, std::uint64_t before) {
+    spdlog::warn("plant_sim: {} late plant step(s) integrated at once to keep the wall "
+                 "clock's pace ({} in all)", c - before, c);
+  });
   // Step 0, and so every sensor instant, on a multiple of the control period: a controller on
   // this host with the same period wakes at a fixed phase after each sample.
   const rt::LoopPhase sensor_instants{plant_step_ns * steps_per_period_, 0};
-  loop_ = std::make_unique<rt::CyclicLoop>(plant_step_ns, options_.rig.rt, sensor_instants);
-  rt_report_ = loop_->Start([this](std::int64_t now_ns) { return Cycle(now_ns); });
-  timing_->SetRtReport(rt_report_);
-  spdlog::info("plant_sim: loop thread {}, memory {}", rt_report_.Describe(),
-               rt_report_.memory_locked ? "locked" : "not locked");
-  auto next_report = std::chrono::steady_clock::now() + std::chrono::seconds(1);
-  std::uint64_t episodes_logged = 0;
-  std::uint64_t wheel_episodes_logged = 0;
-  std::uint64_t caught_up_logged = 0;
-  const auto drain = [this] {
+  harness_->StartLoop({plant_step_ns, sensor_instants, static_cast<std::size_t>(total_steps_),
+                       [this](std::int64_t now_ns) { return Cycle(now_ns); }});
+  dds::NodeHarness::Supervision supervision;  // the scenario's end is the loop's: no duration
+  supervision.tick = std::chrono::milliseconds(20);
+  supervision.drain = [this] {
     while (const auto s = trajectory_ring_->TryPop()) Record(*s);
     while (const auto rtt = round_trip_ring_->TryPop()) round_trips_ns_.push_back(*rtt);
-    timing_->Drain(loop_->records());
   };
-  while (!loop_->finished()) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    drain();
-    if (const auto e = safe_episodes_.load(); e != episodes_logged) {
-      spdlog::warn("plant_sim: ZERO WHEEL TORQUE: torque commands missed their deadline "
-                   "(episode {}, t = {:.2f} s)", e, sim_time_s_.load(std::memory_order_relaxed));
-      episodes_logged = e;
-    }
-    if (const auto e = wheel_stale_episodes_.load(); e != wheel_episodes_logged) {
-      spdlog::warn("plant_sim: ZERO BODY TORQUE: measured wheel telemetry on '{}' missing, "
-                   "stale or timed out (episode {}, t = {:.2f} s)",
-                   options_.measured_wheel_topic, e, sim_time_s_.load(std::memory_order_relaxed));
-      wheel_episodes_logged = e;
-    }
-    if (std::chrono::steady_clock::now() >= next_report) {
-      next_report += std::chrono::seconds(1);
-      if (const auto c = caught_up_steps_.load(); c != caught_up_logged) {
-        spdlog::warn("plant_sim: {} late plant step(s) integrated at once to keep the wall "
-                     "clock's pace ({} in all)", c - caught_up_logged, c);
-        caught_up_logged = c;
-      }
-      timing_->Report(commands_->deadline_misses());
-      commands_->faults().ReportChanges();
-      if (wheels_) wheels_->faults().ReportChanges();
-    }
-  }
-  loop_->Join();
-  drain();
+  supervision.report = [this] {
+    commands_->faults().ReportChanges();
+    if (wheels_) wheels_->faults().ReportChanges();
+  };
+  supervision.deadline_misses = [this] { return commands_->deadline_misses(); };
+  harness_->Supervise(supervision);
+  harness_->Stop();
   if (trajectory_ring_->dropped() != 0) {
     spdlog::error("plant_sim: {} trajectory samples were dropped (writer thread behind); the "
                   "metrics miss them", trajectory_ring_->dropped());
@@ -340,12 +321,10 @@ void PlantNode::Finish(bool completed, double wall_s) {
                                 {"deadline_misses", wheels_->deadline_misses()},
                                 {"rejected_samples", wheels_->faults().total()}};
   }
-  const std::uint64_t ring_dropped = loop_ ? loop_->records().dropped() : 0;
   // Leave the controller's topics before the slow work (percentiles over every cycle of the
   // run: 3.6 million in 1 h at 1 kHz, about a second; the output files), so the controller
   // sees its plant's writers go away at once instead of a silent, still-matched plant whose
-  // deadline it would count as missed.
-  loop_.reset();
+  // deadline it would count as missed. The loop was joined (NodeHarness::Stop).
   commands_.reset();
   wheels_.reset();
   sensors_.reset();
@@ -354,10 +333,10 @@ void PlantNode::Finish(bool completed, double wall_s) {
   const rt::Percentiles p = rt::Summarize(rtt);
   stats["loop_round_trip_ns"] = {{"p50", p.p50_ns}, {"p99", p.p99_ns}, {"p999", p.p999_ns},
                                  {"max", p.max_ns}, {"count", p.count}};
-  stats["sched"] = rt_report_.Describe();
-  stats["memory_locked"] = rt_report_.memory_locked;
-  if (timing_) stats["timing"] = timing_->RunJson(ring_dropped);
-  timing_.reset();
+  stats["sched"] = harness_->rt_report().Describe();
+  stats["memory_locked"] = harness_->rt_report().memory_locked;
+  if (harness_->has_loop()) stats["timing"] = harness_->TimingJson();
+  harness_.reset();
   participant_.reset();
 
   const plant::Metrics metrics = metrics_->Finish(plant_->state(), wall_s);
@@ -368,8 +347,8 @@ void PlantNode::Finish(bool completed, double wall_s) {
                    {"transport", options_.rig.participant.profile},
                    {"wheel_source", WheelSourceName(options_)},
                    {"completed", completed}};
-  WriteJson(options_.out_dir + "/metrics.json", report);
-  WriteJson(options_.out_dir + "/plant_stats.json", stats);
+  dds::WriteJsonFile(options_.out_dir + "/metrics.json", report);
+  dds::WriteJsonFile(options_.out_dir + "/plant_stats.json", stats);
   spdlog::info("plant_sim: {} at t = {:.3f} s after {:.2f} s wall; final attitude error {:.3g} "
                "deg; {} zero-torque episode(s); round trip p50 {:.1f} us",
                completed ? "finished" : "stopped", plant_->time_s(), wall_s,

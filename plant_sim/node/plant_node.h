@@ -25,13 +25,13 @@
 #include <string>
 #include <vector>
 
+#include "adcs/dds/exit_codes.h"
+#include "adcs/dds/node_harness.h"
 #include "adcs/dds/rig_options.h"
-#include "adcs/dds/timing_reporter.h"
 #include "adcs/plant/metrics.h"
 #include "adcs/plant/scenario.h"
 #include "adcs/plant/scenario_plant.h"
 #include "adcs/plant/trajectory_csv.h"
-#include "adcs/rt/cyclic_loop.h"
 #include "command_input.h"
 #include "sensor_output.h"
 #include "wheel_input.h"
@@ -61,14 +61,6 @@ struct PlantOptions {
   std::string measured_wheel_topic{idl::kMeasuredWheelTelemetryTopic};
 };
 
-/// The peer never appeared (exit code 2) or stopped answering in lockstep (exit code 3).
-struct DiscoveryTimeout : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-struct PeerLost : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
 class PlantNode {
  public:
   /// Loads the scenario (the control period becomes 1 / rate_hz; it must be a whole number of
@@ -76,9 +68,10 @@ class PlantNode {
   explicit PlantNode(const PlantOptions& options);
   ~PlantNode();
 
-  /// Waits for the controller, runs the scenario, writes the outputs. Returns true when the
-  /// scenario ran to its end (false: stopped by a signal). Throws DiscoveryTimeout, PeerLost.
-  bool Run();
+  /// Waits for the controller, runs the scenario, writes the outputs. Returns kDone when the
+  /// scenario ran to its end, kStopped when a signal stopped it first. Throws
+  /// dds::DiscoveryTimeout (the peer never appeared), dds::PeerLost (it stopped answering).
+  dds::Outcome Run();
 
  private:
   struct StepRecord {  // one plant step, RT loop → writer thread
@@ -106,12 +99,10 @@ class PlantNode {
   std::unique_ptr<SensorOutput> sensors_;
   std::unique_ptr<CommandInput> commands_;
   std::unique_ptr<WheelInput> wheels_;  // bus mode only
-  std::unique_ptr<dds::TimingReporter> timing_;
-  std::unique_ptr<rt::CyclicLoop> loop_;
+  std::unique_ptr<dds::NodeHarness> harness_;  // the loop, the supervisor; from Run()
   std::unique_ptr<rt::SpscRing<plant::TrajectorySample, 16384>> trajectory_ring_;
   std::unique_ptr<rt::SpscRing<std::int64_t, 4096>> round_trip_ring_;
   std::vector<std::int64_t> round_trips_ns_;
-  rt::RtReport rt_report_;
   // RT-loop state.
   Eigen::Vector3d held_cmd_nm_{Eigen::Vector3d::Zero()};
   Eigen::Vector3d held_s_{Eigen::Vector3d::Zero()};

@@ -127,7 +127,7 @@ LoopRun RunPlantAndController(const std::string& profile, int domain) {
   plant_node::PlantNode plant(p);
   std::thread controller_runner([&] { controller_node.Run(); });
   LoopRun run;
-  std::thread plant_runner([&] { run.completed = plant.Run(); });
+  std::thread plant_runner([&] { run.completed = plant.Run() == dds::Outcome::kDone; });
   // Each loop starts once discovery matched the other: waited for, since that takes longer on
   // a loaded machine. The window is well inside the plant's 4 s.
   run.both_running = Eventually(
