@@ -1,10 +1,9 @@
 // wheel_bridge: torque commands (Fast DDS) to reaction-wheel CAN frames (SocketCAN) and wheel
 // telemetry frames back to the WheelTelemetry topic.
 #include <CLI/CLI.hpp>
-#include <spdlog/spdlog.h>
 
 #include "adcs/common/cli_parse.h"
-#include "adcs/rt/stop_signal.h"
+#include "adcs/dds/exit_codes.h"
 #include "bridge_node.h"
 
 int main(int argc, char** argv) {
@@ -32,14 +31,9 @@ int main(int argc, char** argv) {
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   if (const int rc = adcs::cli::Parse(app, argc, argv); rc >= 0) return rc;
 
-  adcs::rt::InstallStopHandlers();
-  try {
+  return adcs::dds::RunMain("wheel_bridge", [&] {
     adcs::dds::SetUpRig(options.rig);
     adcs::wheel::BridgeNode node(options);
-    node.Run();
-    return 0;
-  } catch (const std::exception& e) {
-    spdlog::error("wheel_bridge: {}", e.what());
-    return 1;
-  }
+    return node.Run();
+  });
 }

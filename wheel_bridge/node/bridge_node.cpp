@@ -4,8 +4,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <fstream>
-#include <thread>
 
 #include "adcs/common/control_rate.h"
 #include "adcs/idl/topics.h"
@@ -69,8 +67,7 @@ BridgeNode::BridgeNode(const BridgeOptions& options)
 }
 
 BridgeNode::~BridgeNode() {
-  if (loop_) loop_->RequestStop();
-  loop_.reset();
+  harness_.reset();  // the loop stopped and joined before the state its cycle uses goes
 }
 
 void BridgeNode::TakeNewCommand(std::int64_t now_ns) noexcept {
@@ -162,49 +159,25 @@ bool BridgeNode::AwaitAnswer(std::uint64_t seq, std::int64_t deadline_ns) noexce
   return true;
 }
 
-void BridgeNode::RunLockstep() {
-  spdlog::info("wheel_bridge: lockstep: one telemetry sample per command, once the wheels "
-               "answered it (answer timeout {:.1f} s)", options_.answer_timeout_s);
-  const auto start = std::chrono::steady_clock::now();
-  auto next_report = start + std::chrono::seconds(1);
+void BridgeNode::LockstepTick() {
   const std::int64_t answer_timeout_ns = Ms(options_.answer_timeout_s * 1e3);
-  std::uint64_t unanswered_logged = 0;
-  std::uint32_t seen = command_wakeup_.count();
-  while (!rt::StopRequested().load() &&
-         !(options_.duration_s > 0.0 && std::chrono::steady_clock::now() - start >
-                                            std::chrono::duration<double>(options_.duration_s))) {
-    command_wakeup_.WaitUntil(seen, rt::NowNs() + 20'000'000);
-    seen = command_wakeup_.count();  // before the slot is read: a later command ends the next wait
-    const std::int64_t now_ns = rt::NowNs();
-    DrainReceived(now_ns);
-    TakeNewCommand(now_ns);
-    if (unwritten_command_rx_ns_ >= 0) {
-      LatencyRecord latency{};
-      RecordCommandWritten(core_->RunCycle(*socket_, now_ns), latency);
-      if (AwaitAnswer(accepted_seq_, now_ns + answer_timeout_ns)) {
-        ++lockstep_answered_;
-        PublishTelemetry(latency);
-      } else {
-        ++lockstep_unanswered_;
-      }
-    }
-    PublishMirror();
-    if (std::chrono::steady_clock::now() >= next_report) {
-      next_report += std::chrono::seconds(1);
-      commands_->faults().ReportChanges();
-      LogChanges();
-      if (lockstep_unanswered_ != unanswered_logged) {
-        spdlog::warn("wheel_bridge: the wheels did not answer {} command(s) within {:.1f} s "
-                     "({} in total)", lockstep_unanswered_ - unanswered_logged,
-                     options_.answer_timeout_s, lockstep_unanswered_);
-        unanswered_logged = lockstep_unanswered_;
-      }
+  command_wakeup_.WaitUntil(lockstep_seen_, rt::NowNs() + 20'000'000);
+  // Before the slot is read: a later command ends the next wait.
+  lockstep_seen_ = command_wakeup_.count();
+  const std::int64_t now_ns = rt::NowNs();
+  DrainReceived(now_ns);
+  TakeNewCommand(now_ns);
+  if (unwritten_command_rx_ns_ >= 0) {
+    LatencyRecord latency{};
+    RecordCommandWritten(core_->RunCycle(*socket_, now_ns), latency);
+    if (AwaitAnswer(accepted_seq_, now_ns + answer_timeout_ns)) {
+      ++lockstep_answered_;
+      PublishTelemetry(latency);
+    } else {
+      lockstep_unanswered_.fetch_add(1, std::memory_order_relaxed);
     }
   }
-  while (const auto r = latency_ring_.TryPop()) {
-    if (r->command_to_frame_ns >= 0) command_to_frame_ns_.push_back(r->command_to_frame_ns);
-    if (r->frame_to_sample_ns >= 0) frame_to_sample_ns_.push_back(r->frame_to_sample_ns);
-  }
+  PublishMirror();
 }
 
 void BridgeNode::PublishMirror() noexcept {
@@ -222,104 +195,83 @@ void BridgeNode::PublishMirror() noexcept {
   failsafe_.store(s.failsafe, std::memory_order_relaxed);
 }
 
-void BridgeNode::LogChanges() {
+void BridgeNode::WatchChanges() {
   for (int k = 1; k < kFrameStatusCount; ++k) {
-    const std::uint64_t n = mirror_.rejected[static_cast<std::size_t>(k)].load();
-    if (n != logged_rejected_[static_cast<std::size_t>(k)]) {
-      spdlog::warn("wheel_bridge: {} CAN frames rejected ({}), {} in total",
-                   n - logged_rejected_[static_cast<std::size_t>(k)],
-                   ToString(static_cast<FrameStatus>(k)), n);
-      logged_rejected_[static_cast<std::size_t>(k)] = n;
-    }
+    harness_->OnChangeEverySecond(
+        mirror_.rejected[static_cast<std::size_t>(k)], [k](std::uint64_t n, std::uint64_t before) {
+          spdlog::warn("wheel_bridge: {} CAN frames rejected ({}), {} in total", n - before,
+                       ToString(static_cast<FrameStatus>(k)), n);
+        });
   }
-  if (const int b = mirror_.bus_state.load(); b != logged_bus_state_) {
-    spdlog::warn("wheel_bridge: CAN bus {} -> {}", ToString(static_cast<BusState>(logged_bus_state_)),
+  harness_->OnChangeEverySecond(mirror_.bus_state, [](int b, int before) {
+    spdlog::warn("wheel_bridge: CAN bus {} -> {}", ToString(static_cast<BusState>(before)),
                  ToString(static_cast<BusState>(b)));
-    logged_bus_state_ = b;
-  }
-  if (const auto e = mirror_.error_frames.load(); e != logged_error_frames_) {
-    spdlog::warn("wheel_bridge: {} CAN error frames ({} in total)", e - logged_error_frames_, e);
-    logged_error_frames_ = e;
-  }
-  if (const auto d = mirror_.tx_dropped.load(); d != logged_tx_dropped_) {
+  });
+  harness_->OnChangeEverySecond(mirror_.error_frames, [](std::uint64_t e, std::uint64_t before) {
+    spdlog::warn("wheel_bridge: {} CAN error frames ({} in total)", e - before, e);
+  });
+  harness_->OnChangeEverySecond(mirror_.tx_dropped, [](std::uint64_t d, std::uint64_t before) {
     spdlog::warn("wheel_bridge: {} frames could not be queued and were dropped ({} in total)",
-                 d - logged_tx_dropped_, d);
-    logged_tx_dropped_ = d;
-  }
-  if (const auto w = mirror_.wheel_timeouts.load(); w != logged_wheel_timeouts_) {
-    spdlog::warn("wheel_bridge: wheel telemetry timed out {} time(s) ({} in total)",
-                 w - logged_wheel_timeouts_, w);
-    logged_wheel_timeouts_ = w;
+                 d - before, d);
+  });
+  harness_->OnChangeEverySecond(mirror_.wheel_timeouts, [](std::uint64_t w, std::uint64_t before) {
+    spdlog::warn("wheel_bridge: wheel telemetry timed out {} time(s) ({} in total)", w - before, w);
+  });
+}
+
+void BridgeNode::DrainLatencies() {
+  while (const auto r = latency_ring_.TryPop()) {
+    if (r->command_to_frame_ns >= 0) command_to_frame_ns_.push_back(r->command_to_frame_ns);
+    if (r->frame_to_sample_ns >= 0) frame_to_sample_ns_.push_back(r->frame_to_sample_ns);
   }
 }
 
-void BridgeNode::Supervise() {
-  const auto start = std::chrono::steady_clock::now();
-  auto next_report = start + std::chrono::seconds(1);
-  bool failsafe_logged = true;
-  const auto expired = [&] {
-    return options_.duration_s > 0.0 && std::chrono::steady_clock::now() - start >
-                                            std::chrono::duration<double>(options_.duration_s);
-  };
-  while (!rt::StopRequested().load() && !expired() && !loop_->finished()) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    timing_->Drain(loop_->records());
-    while (const auto r = latency_ring_.TryPop()) {
-      if (r->command_to_frame_ns >= 0) command_to_frame_ns_.push_back(r->command_to_frame_ns);
-      if (r->frame_to_sample_ns >= 0) frame_to_sample_ns_.push_back(r->frame_to_sample_ns);
-    }
-    if (const bool f = failsafe_.load(); f != failsafe_logged) {
+dds::Outcome BridgeNode::Run() {
+  harness_ = std::make_unique<dds::NodeHarness>(*participant_, "wheel_bridge",
+                                                options_.rig.satellite_id, options_.rig.rt);
+  WatchChanges();
+  dds::NodeHarness::Supervision supervision;
+  supervision.duration_s = options_.duration_s;
+  supervision.tick = std::chrono::milliseconds(50);
+  supervision.drain = [this] { DrainLatencies(); };
+  supervision.report = [this] { commands_->faults().ReportChanges(); };
+  if (Lockstep(options_)) {
+    spdlog::info("wheel_bridge: lockstep: one telemetry sample per command, once the wheels "
+                 "answered it (answer timeout {:.1f} s)", options_.answer_timeout_s);
+    lockstep_seen_ = command_wakeup_.count();
+    supervision.wait = [this] { LockstepTick(); };
+    harness_->OnChangeEverySecond(lockstep_unanswered_, [this](std::uint64_t n,
+                                                               std::uint64_t before) {
+      spdlog::warn("wheel_bridge: the wheels did not answer {} command(s) within {:.1f} s "
+                   "({} in total)", n - before, options_.answer_timeout_s, n);
+    });
+    harness_->Supervise(supervision);
+    harness_->Stop();
+  } else {
+    harness_->OnChange(failsafe_, [this](bool f) {
       if (f) {
         spdlog::warn("wheel_bridge: WATCHDOG: no valid torque command for {} ms, zero torque sent",
                      options_.watchdog_ms);
       } else {
         spdlog::info("wheel_bridge: torque commands valid, wheels commanded");
       }
-      failsafe_logged = f;
-    }
-    if (std::chrono::steady_clock::now() >= next_report) {
-      next_report += std::chrono::seconds(1);
-      timing_->Report(commands_->deadline_misses());
-      commands_->faults().ReportChanges();
-      LogChanges();
-    }
+    }, true);
+    harness_->StartLoop({ControlPeriodNs(options_.rig.rate_hz), {}, std::size_t{1} << 20,
+                         [this](std::int64_t now_ns) { return Cycle(now_ns); },
+                         [this](std::int64_t now_ns) { OnCommandEvent(now_ns); },
+                         &command_wakeup_});
+    supervision.deadline_misses = [this] { return commands_->deadline_misses(); };
+    harness_->Supervise(supervision);
+    harness_->Stop();
+    const BridgeStatus s = core_->status();
+    spdlog::info("wheel_bridge: stopped: {} cycles, {} commands accepted, {} watchdog trips, "
+                 "{} rejected frames, bus {} ({} error frames, {} bus-off, {} recoveries, "
+                 "{} tx dropped)", s.cycles, s.commands_accepted, s.watchdog_trips,
+                 core_->telemetry().rejected_total(), ToString(s.bus_state), s.bus.error_frames,
+                 s.bus.bus_off, s.bus.recoveries, s.bus.dropped_on_write());
   }
-}
-
-void BridgeNode::Run() {
-  if (Lockstep(options_)) {
-    RunLockstep();
-    WriteStats();
-    return;
-  }
-  const std::int64_t period_ns = ControlPeriodNs(options_.rig.rate_hz);
-  timing_ = std::make_unique<dds::TimingReporter>(*participant_, "wheel_bridge",
-                                                  options_.rig.satellite_id, period_ns, 1 << 20);
-  loop_ = std::make_unique<rt::CyclicLoop>(period_ns, options_.rig.rt);
-  rt_report_ = loop_->Start([this](std::int64_t now_ns) { return Cycle(now_ns); },
-                            [this](std::int64_t now_ns) { OnCommandEvent(now_ns); },
-                            command_wakeup_);
-  timing_->SetRtReport(rt_report_);
-  spdlog::info("wheel_bridge: loop thread {}", rt_report_.Describe());
-  Supervise();
-  loop_->RequestStop();
-  loop_->Join();
-  timing_->Drain(loop_->records());
-  const BridgeStatus s = core_->status();
-  spdlog::info("wheel_bridge: stopped: {} cycles, {} commands accepted, {} watchdog trips, "
-               "{} rejected frames, bus {} ({} error frames, {} bus-off, {} recoveries, "
-               "{} tx dropped)", s.cycles, s.commands_accepted, s.watchdog_trips,
-               core_->telemetry().rejected_total(), ToString(s.bus_state), s.bus.error_frames,
-               s.bus.bus_off, s.bus.recoveries, s.bus.dropped_on_write());
-  WriteStats();
-}
-
-void BridgeNode::WriteStats() const {
-  if (!options_.stats_file.empty()) {
-    std::ofstream out(options_.stats_file);
-    out << Stats().dump(2) << "\n";
-    if (!out) throw std::runtime_error("cannot write stats to '" + options_.stats_file + "'");
-  }
+  if (!options_.stats_file.empty()) dds::WriteJsonFile(options_.stats_file, Stats());
+  return dds::Outcome::kDone;
 }
 
 nlohmann::json BridgeNode::Stats() const {
@@ -335,7 +287,7 @@ nlohmann::json BridgeNode::Stats() const {
   j["early_sends"] = s.early_sends;
   j["clock"] = Lockstep(options_) ? "lockstep" : "realtime";
   if (Lockstep(options_)) {
-    j["lockstep"] = {{"answered", lockstep_answered_}, {"unanswered", lockstep_unanswered_}};
+    j["lockstep"] = {{"answered", lockstep_answered_}, {"unanswered", lockstep_unanswered_.load()}};
   }
   j["commands_accepted"] = s.commands_accepted;
   j["failsafe_at_exit"] = s.failsafe;
@@ -377,8 +329,8 @@ nlohmann::json BridgeNode::Stats() const {
   j["latency_ns"] = {{"command_to_frame", PercentileJson(a)},
                      {"frame_to_sample", PercentileJson(b)},
                      {"ring_dropped", latency_ring_.dropped()}};
-  j["sched"] = rt_report_.Describe();
-  if (timing_ && loop_) j["timing"] = timing_->RunJson(loop_->records().dropped());
+  j["sched"] = harness_->rt_report().Describe();
+  if (harness_->has_loop()) j["timing"] = harness_->TimingJson();
   return j;
 }
 

@@ -31,9 +31,9 @@
 #include <vector>
 
 #include "adcs/dds/endpoints.h"
+#include "adcs/dds/exit_codes.h"
+#include "adcs/dds/node_harness.h"
 #include "adcs/dds/rig_options.h"
-#include "adcs/dds/timing_reporter.h"
-#include "adcs/rt/cyclic_loop.h"
 #include "adcs/rt/loop_wakeup.h"
 #include "adcs/rt/spsc_ring.h"
 #include "adcs/wheel/can/can_socket.h"
@@ -67,12 +67,13 @@ class BridgeNode {
   explicit BridgeNode(const BridgeOptions& options);
   ~BridgeNode();
 
-  /// Runs the loop until stopped or the duration passed, then writes the stats file.
-  void Run();
+  /// Runs the loop until stopped or the duration passed, then writes the stats file. Returns
+  /// kDone.
+  dds::Outcome Run();
 
  private:
   bool Cycle(std::int64_t now_ns) noexcept;  // RT thread, once per period
-  void RunLockstep();                         // lockstep instead of the loop
+  void LockstepTick();                        // lockstep instead of the loop: one wait and step
   // Lockstep: reads frames until the wheels answer command `seq` or deadline_ns passes.
   bool AwaitAnswer(std::uint64_t seq, std::int64_t deadline_ns) noexcept;
   // Lockstep: handles the frames already received, sending nothing.
@@ -84,9 +85,8 @@ class BridgeNode {
   void TakeNewCommand(std::int64_t now_ns) noexcept;
   // After a send: records command → frame for the command waiting to be written.
   void RecordCommandWritten(bool wheel_frames_written, LatencyRecord& latency) noexcept;
-  void Supervise();                          // non-RT: drain rings, log once a second
+  void DrainLatencies();                     // non-RT: the latency ring into the vectors
   nlohmann::json Stats() const;
-  void WriteStats() const;  // the stats file, when asked for
 
   BridgeOptions options_;
   WheelProfile profile_;
@@ -96,8 +96,7 @@ class BridgeNode {
   rt::LoopWakeup command_wakeup_;
   std::unique_ptr<CommandInput> commands_;
   std::unique_ptr<dds::Writer<adcs::msg::WheelTelemetryPubSubType>> telemetry_writer_;
-  std::unique_ptr<dds::TimingReporter> timing_;
-  std::unique_ptr<rt::CyclicLoop> loop_;
+  std::unique_ptr<dds::NodeHarness> harness_;  // the loop, the supervisor; from Run()
   rt::SpscRing<LatencyRecord, 8192> latency_ring_;
   std::vector<std::int64_t> command_to_frame_ns_;
   std::vector<std::int64_t> frame_to_sample_ns_;
@@ -106,7 +105,8 @@ class BridgeNode {
   std::uint64_t command_stores_seen_{0};
   std::uint64_t accepted_seq_{0};             // controller seq of the last accepted command
   std::uint64_t lockstep_answered_{0};
-  std::uint64_t lockstep_unanswered_{0};
+  std::atomic<std::uint64_t> lockstep_unanswered_{0};  // lockstep: the supervisor's own thread
+  std::uint32_t lockstep_seen_{0};                      // lockstep: the wakeup count handled
   std::int64_t unwritten_command_rx_ns_{-1};  // receive time of a command not yet on the bus
   std::uint64_t rejected_seen_{0};
   std::uint64_t motion_frames_seen_{0};
@@ -119,15 +119,9 @@ class BridgeNode {
     std::atomic<std::uint64_t> wheel_timeouts{0};
   };
   void PublishMirror() noexcept;
-  void LogChanges();  // supervisor, once a second: the rate limit of every fault log line
+  void WatchChanges();  // the mirror's log lines, checked once a second: their rate limit
   Mirror mirror_;
-  std::array<std::uint64_t, kFrameStatusCount> logged_rejected_{};
-  int logged_bus_state_{0};
-  std::uint64_t logged_error_frames_{0};
-  std::uint64_t logged_tx_dropped_{0};
-  std::uint64_t logged_wheel_timeouts_{0};
   std::atomic<bool> failsafe_{true};
-  rt::RtReport rt_report_;
 };
 
 }  // namespace adcs::wheel
