@@ -35,6 +35,8 @@ Options (defaults in brackets):
   --out DIR            report folder [reports/latency/<UTC stamp>]
   --domain-base N      DDS domain of the first row; +1 per row [80]
   --report-only DIR    only rebuild report.md and the plots of an earlier campaign folder
+  --publish DIR        also copy report.md and the plots (not the raw rows) into DIR,
+                       replacing the ones there: deploy/latency/results is the committed copy
   -h, --help           this text
 USAGE
 }
@@ -42,7 +44,7 @@ USAGE
 seconds=10 rates="100 1000" transports="adcs_shm adcs_udp_loopback" loads="idle stress"
 scheds="fifo other" priority=80 subject=controller build_dir="" out="" domain_base=80
 phase_us=500
-report_only=""
+report_only="" publish=""
 while [[ $# -gt 0 ]]; do
   case "$1" in
     -h|--help) usage; exit 0 ;;
@@ -61,6 +63,7 @@ while [[ $# -gt 0 ]]; do
     --out) out="$2" ;;
     --domain-base) domain_base="$2" ;;
     --report-only) report_only="$2" ;;
+    --publish) publish="$2" ;;
     *) echo "campaign: unknown option '$1'" >&2; usage >&2; exit 1 ;;
   esac
   shift 2
@@ -80,6 +83,10 @@ make_report() {  # campaign folder
       echo "campaign: gnuplot $plot.gp failed (see $1/gnuplot.log)" >&2
   done
   echo "campaign: report $1/report.md"
+  if [[ -n "$publish" ]]; then
+    mkdir -p "$publish" && rm -f "$publish"/report.md "$publish"/*.png &&
+      cp "$1/report.md" "$1"/*.png "$publish"/ && echo "campaign: published to $publish"
+  fi
 }
 if [[ -n "$report_only" ]]; then
   [[ -f "$report_only/rows.tsv" ]] || { echo "campaign: '$report_only' is not a campaign folder (no rows.tsv)" >&2; exit 1; }
