@@ -26,6 +26,17 @@ work="$(mktemp -d /tmp/suite-stability.XXXXXX)"
 stress_pid=""
 trap '[[ -n "$stress_pid" ]] && kill "$stress_pid" 2>/dev/null; rm -rf "$work"' EXIT
 rows=()
+table() {
+  echo "# Suite stability — $(date -u +%F), commit $commit"
+  echo
+  echo "Host: $(uname -sr), $(nproc) CPUs, $(free -g | awk '/Mem:/{print $2}') GiB."
+  echo
+  echo "| run | # | result | ctest summary | minutes | steps [min] | failed tests |"
+  echo "|---|---|---|---|---|---|---|"
+  printf '%s\n' "${rows[@]}"
+}
+# --out is rewritten after every run, so a run stopped by hand keeps the rows it finished.
+save() { [[ -n "$out" ]] && table >"$out"; return 0; }
 # ctest's summary line: "100% tests passed, 0 tests failed out of 288"
 summarize() {  # log kind index rc seconds
   local log="$1" kind="$2" i="$3" rc="$4" s="$5" line failed
@@ -36,6 +47,7 @@ summarize() {  # log kind index rc seconds
            awk '{t=$NF; $NF=""; printf "%s%s%.1f", (NR>1?"; ":""), $0, t/60}')"
   rows+=("| $kind | $i | $([[ $rc -eq 0 ]] && echo pass || echo "FAIL ($rc)") | ${line:-none} | $(awk "BEGIN{printf \"%.1f\", $s/60}") | ${steps:-—} | ${failed:-} |")
   echo "suite-stability: $kind $i: rc $rc, ${line:-no ctest summary}, $((s / 60)) min" >&2
+  save
 }
 for ((i = 1; i <= fresh; i++)); do
   clone="$work/clone-$i"
@@ -60,13 +72,4 @@ if ((stressed > 0)); then
   done
   kill "$stress_pid" 2>/dev/null; stress_pid=""
 fi
-table() {
-  echo "# Suite stability — $(date -u +%F), commit $commit"
-  echo
-  echo "Host: $(uname -sr), $(nproc) CPUs, $(free -g | awk '/Mem:/{print $2}') GiB."
-  echo
-  echo "| run | # | result | ctest summary | minutes | steps [min] | failed tests |"
-  echo "|---|---|---|---|---|---|---|"
-  printf '%s\n' "${rows[@]}"
-}
 if [[ -n "$out" ]]; then table >"$out"; cat "$out"; else table; fi
