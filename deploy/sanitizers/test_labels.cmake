@@ -16,6 +16,7 @@
 # (p50 in [0.5, 1.5) ms) in a 100 Hz loop; instrumented processes miss both.
 set_tests_properties(RealtimeTest.ShortNominalCaseConvergesWithoutDeadlineMisses
                      PROPERTIES LABELS "rig;sanitizer_timing")
+set_tests_properties(netns.realtime_three_hosts PROPERTIES LABELS "netns;sanitizer_timing")
 # The 2-minute soak: RSS may grow < 2 MB over the last ~85 s, which ASan's quarantine and
 # TSan's history/shadow do by design; and 2.5 min becomes far more under TSan.
 set_tests_properties(soak.rig_2min PROPERTIES LABELS "rig;sanitizer_timing")

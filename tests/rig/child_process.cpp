@@ -86,4 +86,16 @@ std::string ReadFile(const std::string& path) {
   return ss.str();
 }
 
+std::string RunFolderOf(const std::string& hil_log) {
+  const auto at = hil_log.rfind("run folder: ");
+  if (at == std::string::npos) return "";
+  return hil_log.substr(at + 12, hil_log.find('\n', at) - at - 12);
+}
+
+nlohmann::json ComparableMetrics(const std::string& path) {
+  nlohmann::json m = nlohmann::json::parse(ReadFile(path));
+  m["values"].erase("wall_time_s");
+  return {{"values", m["values"]}, {"not_happened", m["not_happened"]}};
+}
+
 }  // namespace adcs::rigtest

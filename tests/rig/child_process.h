@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 namespace adcs::rigtest {
 
 class ChildProcess {
@@ -41,7 +43,13 @@ std::string SourcePath(const std::string& relative);
 /// A fresh empty folder under the test temp dir.
 std::string FreshDir(const std::string& name);
 
-/// Reads a JSON file; throws with the path when it cannot.
+/// Reads a file; throws with the path when it cannot.
 std::string ReadFile(const std::string& path);
+
+/// The run folder deploy/hil names last in its output ("run folder: DIR"); empty if none.
+std::string RunFolderOf(const std::string& hil_log);
+
+/// A metrics JSON without what may differ between two runs of the same arithmetic (wall time).
+nlohmann::json ComparableMetrics(const std::string& path);
 
 }  // namespace adcs::rigtest

@@ -28,19 +28,6 @@ struct Case {
 constexpr const char* kCsvEvery_s = "0.01";
 constexpr int kRows = 20001;
 
-std::string RunFolder(const std::string& log) {
-  const auto at = log.rfind("run folder: ");
-  if (at == std::string::npos) return "";
-  return log.substr(at + 12, log.find('\n', at) - at - 12);
-}
-
-// The metrics JSON without what may differ between two runs of the same arithmetic.
-nlohmann::json Comparable(const std::string& path) {
-  nlohmann::json m = nlohmann::json::parse(ReadFile(path));
-  m["values"].erase("wall_time_s");
-  return {{"values", m["values"]}, {"not_happened", m["not_happened"]}};
-}
-
 // For gtest's and ctest's test names: "pd_smc at 100 Hz", not the bytes of the struct.
 void PrintTo(const Case& c, std::ostream* os) { *os << c.preset << " at " << c.rate_hz << " Hz"; }
 
@@ -68,7 +55,7 @@ TEST_P(LockstepPresetTest, RigInLockstepEqualsAdcsSimByteForByte) {
                     ADCS_BIN_DIR},
                    dir + "/hil.log");
   ASSERT_EQ(hil.Wait(std::chrono::seconds(280)), 0) << hil.Log();
-  const std::string run = RunFolder(hil.Log());
+  const std::string run = RunFolderOf(hil.Log());
   ASSERT_FALSE(run.empty()) << hil.Log();
 
   // THEN the trajectories are the same bytes
@@ -78,7 +65,8 @@ TEST_P(LockstepPresetTest, RigInLockstepEqualsAdcsSimByteForByte) {
   EXPECT_TRUE(rig_csv == offline_csv) << "the rig's trajectory differs from adcs_sim's: diff "
                                       << run << "/trajectory.csv " << dir << "/offline.csv";
   // and every metric is the same number (or did not happen, for the same reason)
-  EXPECT_EQ(Comparable(run + "/metrics.json"), Comparable(dir + "/offline_metrics.json"));
+  EXPECT_EQ(ComparableMetrics(run + "/metrics.json"),
+            ComparableMetrics(dir + "/offline_metrics.json"));
 }
 
 std::string Name(const ::testing::TestParamInfo<Case>& info) {

@@ -23,10 +23,7 @@ std::string Hil(const std::vector<std::string>& args, const std::string& log) {
   ChildProcess hil(argv, log);
   const auto rc = hil.Wait(std::chrono::seconds(200));
   EXPECT_EQ(rc, 0) << hil.Log();
-  const std::string out = hil.Log();
-  const auto at = out.rfind("run folder: ");
-  if (at == std::string::npos) return "";
-  return out.substr(at + 12, out.find('\n', at) - at - 12);
+  return RunFolderOf(hil.Log());
 }
 
 TEST(LockstepTest, DistributedRunEqualsOfflineSimulator) {

@@ -1,9 +1,13 @@
 // A shortened nominal case in realtime: converges, with no deadline misses on an idle machine.
+// With ADCS_TEST_RIG=FILE (ctest's netns.realtime_three_hosts, tests/netns/CMakeLists.txt) the
+// same run and checks go through `deploy/hil run --rig FILE`: each process on its own
+// namespaced host, found through the rig's discovery servers.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cstdlib>
 #include <iostream>
 #include <string>
 
@@ -26,6 +30,13 @@ constexpr int kMaxMissesWithStalls = 120;
 // 40 s run has not settled; and |S(0)| of the first command is of order 1, which the
 // power-rate law takes tens of seconds (33 s offline) to bring below 1e-3.
 constexpr double kMinReachingTime_s = 1.0;
+// When the plant leaves at the end, each of the controller's three input readers may miss its
+// deadline once before the controller learns that it left: through a discovery server (--rig)
+// the news goes by way of the server, seen here to take longer than the 50 ms deadline. Those
+// misses fall in the one safe-mode episode of the run's end; a miss during the run would add
+// an episode of its own.
+constexpr int kEndOfRunMisses = 3;
+constexpr int kEndOfRunEpisodes = 1;
 
 // This test needs a quiet machine and can't be restated: its point is the realtime figures
 // (no zero-torque episode, no deadline miss, the controller's answer phase), which other load
@@ -38,19 +49,19 @@ constexpr double kMinReachingTime_s = 1.0;
 // within the deadline slack.
 TEST(RealtimeTest, ShortNominalCaseConvergesWithoutDeadlineMisses) {
   // GIVEN the nominal scenario cut to 40 s, 100 Hz, SCHED_FIFO where allowed
-  const std::string dir = FreshDir("realtime");
-  ChildProcess hil({SourcePath("deploy/hil"), "run", "--scenario",
-                    SourcePath("deploy/scenarios/nominal.yaml"), "--controller",
-                    SourcePath("deploy/controllers/pd_smc.yaml"), "--clock", "realtime",
-                    "--rate-hz", "100", "--duration", "40", "--domain", "107", "--out", dir,
-                    "--build-dir", ADCS_BIN_DIR},
-                   dir + "/hil.log");
+  const char* rig = std::getenv("ADCS_TEST_RIG");
+  const std::string dir = FreshDir(rig != nullptr ? "realtime_rig" : "realtime");
+  std::vector<std::string> argv{SourcePath("deploy/hil"), "run", "--scenario",
+                                SourcePath("deploy/scenarios/nominal.yaml"), "--controller",
+                                SourcePath("deploy/controllers/pd_smc.yaml"), "--clock",
+                                "realtime", "--rate-hz", "100", "--duration", "40", "--domain",
+                                "107", "--out", dir, "--build-dir", ADCS_BIN_DIR};
+  if (rig != nullptr) argv.insert(argv.end(), {"--rig", rig});
+  ChildProcess hil(argv, dir + "/hil.log");
   // WHEN it runs to the end
   ASSERT_EQ(hil.Wait(std::chrono::seconds(120)), 0) << hil.Log();
-  const std::string out = hil.Log();
-  const auto at = out.rfind("run folder: ");
-  ASSERT_NE(at, std::string::npos);
-  const std::string run = out.substr(at + 12, out.find('\n', at) - at - 12);
+  const std::string run = RunFolderOf(hil.Log());
+  ASSERT_FALSE(run.empty()) << hil.Log();
 
   // THEN the attitude converged
   const auto metrics = nlohmann::json::parse(ReadFile(run + "/metrics.json"))["values"];
@@ -82,7 +93,10 @@ TEST(RealtimeTest, ShortNominalCaseConvergesWithoutDeadlineMisses) {
   EXPECT_LE(plant["zero_torque_episodes"].get<int>(), allowed) << plant.dump(2);
   EXPECT_LE(plant["command_deadline_misses"].get<int>(), allowed) << plant.dump(2);
   EXPECT_LE(plant["sensor_offered_deadline_misses"].get<int>(), allowed) << plant.dump(2);
-  EXPECT_LE(controller["deadline_misses"].get<int>(), allowed) << controller.dump(2);
+  EXPECT_LE(controller["deadline_misses"].get<int>(), allowed + kEndOfRunMisses)
+      << controller.dump(2);
+  EXPECT_LE(controller["safe_mode_episodes"].get<int>(), allowed + kEndOfRunEpisodes)
+      << controller.dump(2);
   // The controller answered each sample about --phase-us (500 µs) after the plant took it: its
   // loop wakes at that phase after the plant's sensor instants. A loop at no particular phase
   // answers anywhere in the 10 ms period, 5 ms at the median.
@@ -90,6 +104,13 @@ TEST(RealtimeTest, ShortNominalCaseConvergesWithoutDeadlineMisses) {
   EXPECT_GE(answer_ns["p50"].get<double>(), 500e3) << answer_ns.dump();
   EXPECT_LT(answer_ns["p50"].get<double>(), 1500e3) << answer_ns.dump();
   EXPECT_GE(controller["commands"].get<int>(), 3900);
+  // Across hosts: every command crossed the controller host's link (a datagram each at least;
+  // shared memory would have bypassed it).
+  if (rig != nullptr) {
+    const auto network = nlohmann::json::parse(ReadFile(run + "/network.json"));
+    EXPECT_GE(network["flight"]["tx_packets"].get<long>(), controller["commands"].get<long>())
+        << network.dump(2);
+  }
 }
 
 }  // namespace

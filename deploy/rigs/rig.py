@@ -1,0 +1,472 @@
+#!/usr/bin/env python3
+"""deploy/rigs/rig.py — the rig file: which host each process runs on (deploy/rigs/README.md).
+
+  rig.py check FILE                      validate; print the placement
+  rig.py shell FILE                      bash assignments for deploy/hil (namespaces, profiles)
+  rig.py qos FILE BASE_QOS OUT           BASE_QOS plus one participant profile per rig process
+  rig.py up FILE --owner PID             create the test network (namespaces, veth, bridge)
+  rig.py counters FILE OUT               each host interface's packet counters, as JSON
+  rig.py down FILE                       kill what runs in it and remove it
+  rig.py clean [--all]                   remove what killed runs left (--all: every rig's)
+
+A namespaced rig's network exists only inside its namespaces: one "switch" namespace holds a
+Linux bridge, and each host namespace has one veth into it with the host's address. Nothing is
+routed to the root namespace, so nothing leaves those namespaces. Every `up` records its owner
+in /run/adcs-hil/rigs/<name>.json; a later `up` or `clean` removes a rig whose owner is dead.
+Errors name the file and the key, and exit 1 (a usage error of deploy/hil).
+"""
+import ipaddress
+import json
+import os
+import re
+import signal
+import subprocess
+import sys
+import time
+
+import yaml
+
+STATE_DIR = "/run/adcs-hil/rigs"
+PROCESSES = ("plant_sim", "controller", "monitor", "wheel_bridge", "wheel_emulator")
+# The GUID prefix `fastdds discovery -i N` gives its server (Fast DDS 2.9: "DS" 0x00+N "_EPROSIMA").
+SERVER_PREFIX = "44.53.{:02x}.5f.45.50.52.4f.53.49.4d.41"
+# Static peers: process i of the rig listens for discovery on this port + i.
+STATIC_PORT_BASE = 7800
+
+
+class RigError(Exception):
+    pass
+
+
+def fail(path, key, why):
+    raise RigError(f"rig file '{path}': {key}: {why}")
+
+
+def load(path):
+    """The validated rig: dict with name, subnet, hosts, discovery, place, clocks."""
+    try:
+        with open(path) as f:
+            doc = yaml.safe_load(f)
+    except OSError as e:
+        raise RigError(f"rig file '{path}': cannot read it: {e.strerror}")
+    except yaml.YAMLError as e:
+        raise RigError(f"rig file '{path}': not YAML: {e}")
+    if not isinstance(doc, dict):
+        fail(path, "(top level)", "expected a mapping")
+    known = {"name", "network", "hosts", "discovery", "place", "clocks"}
+    for key in doc:
+        if key not in known:
+            fail(path, key, f"unknown key (known: {', '.join(sorted(known))})")
+    name = doc.get("name")
+    if not isinstance(name, str) or not re.fullmatch(r"[a-z][a-z0-9_]{0,15}", name):
+        fail(path, "name", "1..16 of [a-z0-9_], starting with a letter")
+
+    network = doc.get("network") or {}
+    subnet = None
+    if "subnet" in network:
+        try:
+            subnet = ipaddress.ip_network(str(network["subnet"]))
+        except ValueError as e:
+            fail(path, "network.subnet", str(e))
+        if not subnet.is_private:
+            fail(path, "network.subnet", f"{subnet} is not a private range")
+    switch_ns = network.get("switch_namespace")
+
+    hosts_doc = doc.get("hosts")
+    if not isinstance(hosts_doc, dict) or not hosts_doc:
+        fail(path, "hosts", "expected a mapping of host names")
+    hosts = {}
+    namespaced = set()
+    for hname, h in hosts_doc.items():
+        key = f"hosts.{hname}"
+        if not re.fullmatch(r"[a-z][a-z0-9_]{0,11}", str(hname)):
+            fail(path, key, "a host name is 1..12 of [a-z0-9_], starting with a letter")
+        if not isinstance(h, dict):
+            fail(path, key, "expected address, interface and (for tests) namespace")
+        for k in h:
+            if k not in ("address", "interface", "namespace"):
+                fail(path, f"{key}.{k}", "unknown key (address, interface, namespace)")
+        try:
+            addr = ipaddress.ip_address(str(h.get("address")))
+        except ValueError:
+            fail(path, f"{key}.address", f"not an IPv4 address: {h.get('address')!r}")
+        if addr.version != 4:
+            fail(path, f"{key}.address", "the rig uses UDPv4")
+        iface = str(h.get("interface", "eth0"))
+        if not re.fullmatch(r"[A-Za-z0-9_.-]{1,15}", iface):
+            fail(path, f"{key}.interface", f"not an interface name: {iface!r}")
+        ns = h.get("namespace")
+        if ns is not None:
+            ns = str(ns)
+            if not re.fullmatch(r"adcs-[a-z0-9_-]{1,40}", ns):
+                fail(path, f"{key}.namespace", "must start with 'adcs-' (so `deploy/hil clean` "
+                     "can tell the rig's namespaces apart), then [a-z0-9_-]")
+            namespaced.add(hname)
+            if subnet is None:
+                fail(path, "network.subnet", "a rig with namespaces needs its test subnet")
+            if addr not in subnet or addr in (subnet.network_address, subnet.broadcast_address):
+                fail(path, f"{key}.address", f"{addr} is not a host address of {subnet}")
+        hosts[hname] = {"address": str(addr), "interface": iface, "namespace": ns}
+    if namespaced and namespaced != set(hosts):
+        fail(path, "hosts", "either every host has a namespace (a test rig) or none (real hosts)")
+    addrs = [h["address"] for h in hosts.values()]
+    if len(set(addrs)) != len(addrs):
+        fail(path, "hosts", "two hosts share an address")
+    nss = [h["namespace"] for h in hosts.values() if h["namespace"]]
+    if len(set(nss)) != len(nss):
+        fail(path, "hosts", "two hosts share a namespace")
+    if namespaced:
+        switch_ns = str(switch_ns or f"adcs-{name.replace('_', '-')}-switch")
+        if switch_ns in nss:
+            fail(path, "network.switch_namespace", "is also a host's namespace")
+
+    disc = doc.get("discovery") or {"mode": "server"}
+    mode = disc.get("mode", "server")
+    if mode not in ("server", "static"):
+        fail(path, "discovery.mode", f"'{mode}': server (Fast DDS Discovery Server) or static "
+             "(unicast peers, no server)")
+    servers = []
+    if mode == "server":
+        sdoc = disc.get("servers")
+        if not isinstance(sdoc, list) or not sdoc:
+            fail(path, "discovery.servers", "a list of {host, port}: the first is the primary, "
+                 "the others backups")
+        for i, s in enumerate(sdoc):
+            key = f"discovery.servers[{i}]"
+            if not isinstance(s, dict) or s.get("host") not in hosts:
+                fail(path, f"{key}.host", f"names no host of the rig ({', '.join(hosts)})")
+            port = s.get("port", 11811)
+            if not isinstance(port, int) or not 1024 <= port <= 65535:
+                fail(path, f"{key}.port", f"{port!r}: 1024..65535")
+            servers.append({"id": i, "host": s["host"], "port": port,
+                            "prefix": SERVER_PREFIX.format(i)})
+        if len({(s["host"], s["port"]) for s in servers}) != len(servers):
+            fail(path, "discovery.servers", "two servers on one host and port")
+
+    place_doc = doc.get("place")
+    if not isinstance(place_doc, dict):
+        fail(path, "place", "expected a mapping: process → host")
+    place = {}
+    for proc, hname in place_doc.items():
+        if proc not in PROCESSES:
+            fail(path, f"place.{proc}", f"unknown process (known: {', '.join(PROCESSES)})")
+        if hname not in hosts:
+            fail(path, f"place.{proc}", f"'{hname}' is no host of the rig ({', '.join(hosts)})")
+        place[proc] = hname
+    for proc in ("plant_sim", "controller"):
+        if proc not in place:
+            fail(path, f"place.{proc}", "missing: every rig places plant_sim and controller")
+
+    clocks = doc.get("clocks") or {}
+    for k in clocks:
+        if k != "synchronised":
+            fail(path, f"clocks.{k}", "unknown key (synchronised)")
+    sync = clocks.get("synchronised", False)
+    if not isinstance(sync, bool):
+        fail(path, "clocks.synchronised", "true (chrony or linuxptp keep CLOCK_REALTIME "
+             "in step on every host) or false")
+
+    return {"file": path, "name": name, "subnet": str(subnet) if subnet else None,
+            "switch_namespace": switch_ns if namespaced else None, "hosts": hosts,
+            "discovery": {"mode": mode, "servers": servers}, "place": place,
+            "clocks": {"synchronised": sync}}
+
+
+def profile_name(proc):
+    return f"adcs_rig_{proc}"
+
+
+def participant_profiles(rig):
+    """(transport descriptors, participant profiles) XML text: one profile per placed process."""
+    descriptors, participants = [], []
+    procs = sorted(rig["place"])
+    for hname, h in rig["hosts"].items():
+        descriptors.append(f"""      <transport_descriptor>
+        <transport_id>adcs_rig_udp_{hname}</transport_id>
+        <type>UDPv4</type>
+        <interfaceWhiteList><address>{h['address']}</address></interfaceWhiteList>
+        <non_blocking_send>true</non_blocking_send>
+      </transport_descriptor>""")
+    for i, proc in enumerate(procs):
+        h = rig["hosts"][rig["place"][proc]]
+        if rig["discovery"]["mode"] == "server":
+            remotes = "\n".join(f"""              <RemoteServer prefix="{s['prefix']}">
+                <metatrafficUnicastLocatorList>
+                  <locator><udpv4><address>{rig['hosts'][s['host']]['address']}</address><port>{s['port']}</port></udpv4></locator>
+                </metatrafficUnicastLocatorList>
+              </RemoteServer>""" for s in rig["discovery"]["servers"])
+            builtin = f"""          <discovery_config>
+            <discoveryProtocol>CLIENT</discoveryProtocol>
+            <discoveryServersList>
+{remotes}
+            </discoveryServersList>
+          </discovery_config>"""
+        else:  # static: a fixed discovery port per process, every other one as initial peer
+            peers = "\n".join(
+                f"            <locator><udpv4><address>{rig['hosts'][rig['place'][p]]['address']}"
+                f"</address><port>{STATIC_PORT_BASE + j}</port></udpv4></locator>"
+                for j, p in enumerate(procs) if p != proc)
+            builtin = f"""          <metatrafficUnicastLocatorList>
+            <locator><udpv4><address>{h['address']}</address><port>{STATIC_PORT_BASE + i}</port></udpv4></locator>
+          </metatrafficUnicastLocatorList>
+          <initialPeersList>
+{peers}
+          </initialPeersList>"""
+        # Shared memory as well: Fast DDS uses it only towards participants of the same host
+        # (its host id hashes the host's IPv4 addresses, which differ per namespace).
+        participants.append(f"""    <participant profile_name="{profile_name(proc)}">
+      <rtps>
+        <userTransports>
+          <transport_id>adcs_rig_udp_{rig['place'][proc]}</transport_id>
+          <transport_id>adcs_shm_t</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+{builtin}
+        </builtin>
+      </rtps>
+    </participant>""")
+    return "\n".join(descriptors), "\n".join(participants)
+
+
+def write_qos(rig, base, out):
+    """BASE's profiles plus the rig's: every process loads one file, as on one host."""
+    with open(base) as f:
+        text = f.read()
+    descriptors, participants = participant_profiles(rig)
+    for tag in ("</transport_descriptors>", "</profiles>"):
+        if text.count(tag) != 1:
+            raise RigError(f"QoS file '{base}': expected one {tag}")
+    note = (f"\n<!-- {out}: written by deploy/rigs/rig.py from {base} and the rig file "
+            f"{rig['file']} (its participant profiles adcs_rig_*). -->\n")
+    text = text.replace("</transport_descriptors>", descriptors + "\n    </transport_descriptors>")
+    text = text.replace("  </profiles>", participants + "\n  </profiles>")
+    text = text.replace("<dds ", note + "<dds ", 1)
+    with open(out, "w") as f:
+        f.write(text)
+
+
+def shell(rig):
+    """bash assignments for deploy/hil: rig_ns[proc], rig_profile[proc], rig_server_* arrays."""
+    q = lambda s: "'" + str(s).replace("'", "'\\''") + "'"
+    lines = [f"rig_name={q(rig['name'])}",
+             f"rig_namespaced={1 if rig['switch_namespace'] else 0}",
+             f"rig_clock_sync={1 if rig['clocks']['synchronised'] else 0}",
+             "declare -gA rig_ns=() rig_profile=() rig_host=()"]
+    for proc, hname in rig["place"].items():
+        lines.append(f"rig_ns[{proc}]={q(rig['hosts'][hname]['namespace'] or '')}")
+        lines.append(f"rig_profile[{proc}]={q(profile_name(proc))}")
+        lines.append(f"rig_host[{proc}]={q(hname)}")
+    lines.append("rig_servers=()")
+    for s in rig["discovery"]["servers"]:
+        h = rig["hosts"][s["host"]]
+        lines.append(f"rig_servers+=({q(s['id'])})")
+        lines.append(f"rig_ns[discovery_{s['id']}]={q(h['namespace'] or '')}")
+        lines.append(f"rig_host[discovery_{s['id']}]={q(s['host'])}")
+        lines.append(f"rig_server_addr[{s['id']}]={q(h['address'])}; "
+                     f"rig_server_port[{s['id']}]={q(s['port'])}")
+    return "\n".join(["declare -gA rig_server_addr=() rig_server_port=()"] + lines)
+
+
+# --- the test network --------------------------------------------------------------------
+
+def ip(*args, check=True):
+    r = subprocess.run(["ip", *args], capture_output=True, text=True)
+    if check and r.returncode != 0:
+        raise RigError(f"ip {' '.join(args)}: {r.stderr.strip()}")
+    return r
+
+
+def existing_namespaces():
+    r = ip("netns", "list", check=False)
+    return {line.split()[0] for line in r.stdout.splitlines() if line.strip()}
+
+
+def rig_namespaces(rig):
+    return [h["namespace"] for h in rig["hosts"].values()] + [rig["switch_namespace"]]
+
+
+def kill_inside(namespaces):
+    """SIGTERM, then SIGKILL after 3 s, every process in these namespaces."""
+    for sig, wait_s in ((signal.SIGTERM, 3.0), (signal.SIGKILL, 1.0)):
+        pids = set()
+        for ns in namespaces:
+            r = ip("netns", "pids", ns, check=False)
+            pids |= {int(p) for p in r.stdout.split() if p.isdigit()}
+        if not pids:
+            return
+        for pid in pids:
+            try:
+                os.kill(pid, sig)
+            except ProcessLookupError:
+                pass
+        deadline = time.monotonic() + wait_s
+        while time.monotonic() < deadline:
+            if not any(os.path.exists(f"/proc/{p}") for p in pids):
+                return
+            time.sleep(0.05)
+
+
+def remove(namespaces):
+    present = existing_namespaces()
+    gone = [ns for ns in namespaces if ns in present]
+    kill_inside(gone)
+    for ns in gone:
+        ip("netns", "del", ns, check=False)
+    return gone
+
+
+def state_path(name):
+    return os.path.join(STATE_DIR, f"{name}.json")
+
+
+def alive(pid):
+    try:
+        os.kill(pid, 0)
+        return True
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+
+
+def clean_state(path, force=False):
+    """Removes the rig a state file records when its owner is dead (or force). Returns a note."""
+    try:
+        with open(path) as f:
+            st = json.load(f)
+    except (OSError, ValueError):
+        os.unlink(path)
+        return None
+    if alive(st.get("owner", -1)) and not force:
+        return None
+    gone = remove(st.get("namespaces", []))
+    os.unlink(path)
+    return f"rig '{st.get('name')}' of dead run {st.get('owner')}: removed {', '.join(gone) or 'nothing'}"
+
+
+def up(rig, owner):
+    if not rig["switch_namespace"]:
+        raise RigError(f"rig file '{rig['file']}': its hosts have no namespace: it describes real "
+                       "machines (deploy/hil units --rig FILE --host NAME)")
+    os.makedirs(STATE_DIR, exist_ok=True)
+    sp = state_path(rig["name"])
+    if os.path.exists(sp):
+        note = clean_state(sp)
+        if note:
+            print(f"hil: cleaned a leftover: {note}", file=sys.stderr)
+        elif os.path.exists(sp):
+            with open(sp) as f:
+                st = json.load(f)
+            raise RigError(f"rig '{rig['name']}' is in use by the run of pid {st['owner']} "
+                           "(stop it, or use another rig name)")
+    # Namespaces of this rig with no live owner (a run killed before it wrote its state).
+    left = remove(rig_namespaces(rig))
+    if left:
+        print(f"hil: cleaned a leftover: rig '{rig['name']}' namespaces {', '.join(left)}",
+              file=sys.stderr)
+    with open(sp, "w") as f:  # first, so that a failure below is cleaned too
+        json.dump({"name": rig["name"], "owner": owner, "namespaces": rig_namespaces(rig),
+                   "file": os.path.abspath(rig["file"])}, f)
+    sw = rig["switch_namespace"]
+    prefix = ipaddress.ip_network(rig["subnet"]).prefixlen
+    ip("netns", "add", sw)
+    ip("-n", sw, "link", "set", "lo", "up")
+    ip("-n", sw, "link", "add", "br0", "type", "bridge")
+    ip("-n", sw, "link", "set", "br0", "up")
+    for i, (hname, h) in enumerate(rig["hosts"].items()):
+        ns = h["namespace"]
+        ip("netns", "add", ns)
+        ip("-n", ns, "link", "set", "lo", "up")
+        port = f"p{i}-{hname}"[:15]
+        ip("-n", sw, "link", "add", port, "type", "veth", "peer", "name", h["interface"],
+           "netns", ns)
+        ip("-n", sw, "link", "set", port, "master", "br0")
+        ip("-n", sw, "link", "set", port, "up")
+        ip("-n", ns, "addr", "add", f"{h['address']}/{prefix}", "dev", h["interface"])
+        ip("-n", ns, "link", "set", h["interface"], "up")
+
+
+def counters(rig):
+    """{host: {interface, rx/tx packets, bytes, dropped}} of each host's link, from the kernel."""
+    out = {}
+    for hname, h in rig["hosts"].items():
+        r = ip("-n", h["namespace"], "-s", "-j", "link", "show", h["interface"], check=False)
+        try:
+            stats = json.loads(r.stdout)[0]["stats64"]
+        except (ValueError, IndexError, KeyError):
+            continue
+        out[hname] = {"interface": h["interface"], "address": h["address"],
+                      "rx_packets": stats["rx"]["packets"], "tx_packets": stats["tx"]["packets"],
+                      "rx_bytes": stats["rx"]["bytes"], "tx_bytes": stats["tx"]["bytes"],
+                      "rx_dropped": stats["rx"]["dropped"], "tx_dropped": stats["tx"]["dropped"]}
+    return out
+
+
+def down(rig):
+    gone = remove(rig_namespaces(rig))
+    sp = state_path(rig["name"])
+    if os.path.exists(sp):
+        os.unlink(sp)
+    return gone
+
+
+def clean(force):
+    notes = []
+    if os.path.isdir(STATE_DIR):
+        for fn in sorted(os.listdir(STATE_DIR)):
+            if fn.endswith(".json"):
+                note = clean_state(os.path.join(STATE_DIR, fn), force)
+                if note:
+                    notes.append(note)
+    return notes
+
+
+def main(argv):
+    if len(argv) < 2 or argv[1] in ("-h", "--help"):
+        print(__doc__.strip())
+        return 0 if len(argv) >= 2 else 1
+    cmd, args = argv[1], argv[2:]
+    try:
+        if cmd == "clean":
+            notes = clean("--all" in args)
+            for n in notes:
+                print(f"hil: cleaned {n}")
+            if not notes:
+                print("hil: nothing to clean")
+            return 0
+        if not args:
+            raise RigError(f"rig.py {cmd}: needs the rig file")
+        rig = load(args[0])
+        if cmd == "check":
+            for proc, hname in rig["place"].items():
+                h = rig["hosts"][hname]
+                print(f"{proc:14s} on {hname} ({h['address']}"
+                      f"{', namespace ' + h['namespace'] if h['namespace'] else ''})")
+            return 0
+        if cmd == "shell":
+            print(shell(rig))
+            return 0
+        if cmd == "qos":
+            write_qos(rig, args[1], args[2])
+            return 0
+        if cmd == "up":
+            owner = int(args[args.index("--owner") + 1]) if "--owner" in args else os.getppid()
+            up(rig, owner)
+            return 0
+        if cmd == "counters":
+            with open(args[1], "w") as f:
+                json.dump(counters(rig), f, indent=2)
+                f.write("\n")
+            return 0
+        if cmd == "down":
+            down(rig)
+            return 0
+        raise RigError(f"rig.py: unknown command '{cmd}'")
+    except RigError as e:
+        print(f"hil: {e}", file=sys.stderr)
+        return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

@@ -1,0 +1,344 @@
+// The rig across hosts (issue #13), with network namespaces standing in for the hosts:
+// `deploy/hil run --rig FILE` creates them, runs each process in its host's namespace, and
+// removes them. Every process of these tests runs inside namespaces the test's launcher made;
+// their addresses (10.77.x.y) exist only there. Needs root (CI runs as root): never skipped.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <signal.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "child_process.h"
+
+namespace adcs::rigtest {
+namespace {
+
+using std::chrono::seconds;
+
+constexpr int kServerToControllerKill_s = 5;
+
+// The output of a shell command (ip netns list, ip netns pids).
+std::string Output(const std::string& command) {
+  std::string out;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return out;
+  char buf[4096];
+  while (const size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
+  pclose(pipe);
+  return out;
+}
+
+std::set<std::string> Namespaces() {
+  std::set<std::string> names;
+  const std::string out = Output("ip netns list");
+  size_t at = 0;
+  while (at < out.size()) {
+    const size_t end = out.find('\n', at);
+    const std::string line = out.substr(at, end - at);
+    if (!line.empty()) names.insert(line.substr(0, line.find(' ')));
+    if (end == std::string::npos) break;
+    at = end + 1;
+  }
+  return names;
+}
+
+// A three-host test rig (one discovery server) whose namespaces start with `adcs-<tag>-`.
+std::string WriteRig(const std::string& dir, const std::string& name, const std::string& tag,
+                     int subnet) {
+  const std::string net = "10.77." + std::to_string(subnet) + ".";
+  const std::string path = dir + "/" + name + ".yaml";
+  std::ofstream(path) << "name: " << name << "\n"
+                      << "network: {subnet: " << net << "0/24}\n"
+                      << "hosts:\n"
+                      << "  sim:    {address: " << net << "11, namespace: adcs-" << tag << "-sim}\n"
+                      << "  flight: {address: " << net << "12, namespace: adcs-" << tag << "-flight}\n"
+                      << "  ground: {address: " << net << "13, namespace: adcs-" << tag << "-ground}\n"
+                      << "discovery: {servers: [{host: ground, port: 11811}]}\n"
+                      << "place: {plant_sim: sim, controller: flight, monitor: ground}\n";
+  return path;
+}
+
+std::vector<std::string> Hil(std::vector<std::string> args, const std::string& out) {
+  std::vector<std::string> argv{SourcePath("deploy/hil"), "run", "--out", out, "--build-dir",
+                                ADCS_BIN_DIR};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return argv;
+}
+
+nlohmann::json Json(const std::string& path) { return nlohmann::json::parse(ReadFile(path)); }
+
+// Waits until `path` holds `text` (a log line); false after `timeout`.
+bool WaitFor(const std::string& path, const std::string& text, seconds timeout) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < until) {
+    try {
+      if (ReadFile(path).find(text) != std::string::npos) return true;
+    } catch (const std::runtime_error&) {
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return false;
+}
+
+// The pid the launcher recorded for `name` in <run>/pids, or -1.
+int PidOf(const std::string& run, const std::string& name) {
+  std::ifstream in(run + "/pids");
+  std::string n;
+  int pid = -1;
+  while (in >> n >> pid) {
+    if (n == name) return pid;
+  }
+  return -1;
+}
+
+// The run folder the launcher created under `out` (before it prints it at the end).
+std::string OnlyRunIn(const std::string& out) {
+  for (int i = 0; i < 300; ++i) {
+    std::error_code missing;  // until the launcher has made `out`
+    for (const auto& e : std::filesystem::directory_iterator(out, missing)) {
+      if (e.is_directory()) return e.path().string();
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return "";
+}
+
+struct RigCase {
+  const char* file;
+  const char* label;
+  const char* namespace_prefix;
+};
+void PrintTo(const RigCase& c, std::ostream* os) { *os << c.label; }
+
+class LockstepAcrossHostsTest : public ::testing::TestWithParam<RigCase> {};
+
+// plant_sim, controller and monitor on three namespaced hosts, in lockstep for the paper's
+// 200 s (deploy/run.sh's default job): the same bytes as adcs_sim, through a discovery server
+// or static peers alike.
+TEST_P(LockstepAcrossHostsTest, EqualsAdcsSimByteForByte) {
+  const RigCase& c = GetParam();
+  const std::string dir = FreshDir(std::string("netns_lockstep_") + c.label);
+  const std::string scenario = SourcePath("deploy/scenarios/nominal.yaml");
+  const std::string preset = SourcePath("deploy/controllers/pd_beta_smc_modified.yaml");
+  const std::string rig = SourcePath(std::string("deploy/rigs/") + c.file);
+
+  // GIVEN adcs_sim's run of the default job
+  ChildProcess sim({BinPath("adcs_sim"), "--scenario", scenario, "--controller", preset,
+                    "--rate-hz", "100", "--csv", dir + "/offline.csv", "--csv-every", "0.01",
+                    "--metrics", dir + "/offline_metrics.json"},
+                   dir + "/adcs_sim.log");
+  ASSERT_EQ(sim.Wait(seconds(120)), 0) << sim.Log();
+
+  // WHEN the rig runs it in lockstep across the three hosts, watched by the monitor
+  ChildProcess hil(Hil({"--rig", rig, "--scenario", scenario, "--controller", preset, "--clock",
+                        "lockstep", "--rate-hz", "100", "--csv-every", "0.01", "--monitor"},
+                       dir),
+                   dir + "/hil.log");
+  ASSERT_EQ(hil.Wait(seconds(240)), 0) << hil.Log();
+  const std::string run = RunFolderOf(hil.Log());
+  ASSERT_FALSE(run.empty()) << hil.Log();
+
+  // THEN the trajectory and every metric are adcs_sim's
+  EXPECT_TRUE(ReadFile(run + "/trajectory.csv") == ReadFile(dir + "/offline.csv"))
+      << "diff " << run << "/trajectory.csv " << dir << "/offline.csv";
+  EXPECT_EQ(ComparableMetrics(run + "/metrics.json"),
+            ComparableMetrics(dir + "/offline_metrics.json"));
+  // and each process ran in its host's namespace
+  const auto manifest = Json(run + "/manifest.json");
+  for (const auto& [process, ns] :
+       {std::pair{"plant_sim", "-sim "}, {"controller", "-flight "}, {"monitor", "-ground "}}) {
+    const std::string command = manifest["commands"][process];
+    EXPECT_EQ(command.rfind("ip netns exec adcs-", 0), 0u) << process << ": " << command;
+    EXPECT_NE(command.find(ns), std::string::npos) << process << ": " << command;
+  }
+  // and every step's command crossed the flight computer's link, and every sample the ground
+  // station's: a datagram each at least (shared memory would have bypassed the links)
+  const auto network = Json(run + "/network.json");
+  const auto controller = Json(run + "/controller_stats.json");
+  EXPECT_GE(network["flight"]["tx_packets"].get<long>(), controller["commands"].get<long>())
+      << network.dump(2);
+  EXPECT_GE(controller["commands"].get<long>(), 20000);
+  EXPECT_GE(network["ground"]["rx_packets"].get<long>(), 20000) << network.dump(2);
+  // and the monitor, on the ground station, accounted for every command the controller sent:
+  // received or counted lost (its readers are best effort, so as never to hold the loop back,
+  // and a busy machine drops some); and it did follow the run, most of it at least
+  const auto torque = Json(run + "/monitor/monitor_summary.json")["topics"]["torque_cmd"];
+  EXPECT_EQ(torque["received"].get<long>() + torque["lost"].get<long>(),
+            controller["commands"].get<long>())
+      << torque.dump(2);
+  EXPECT_GE(torque["received"].get<long>(), controller["commands"].get<long>() / 2)
+      << torque.dump(2);
+  // and nothing of the rig's network is left
+  for (const auto& n : Namespaces()) EXPECT_NE(n.rfind(c.namespace_prefix, 0), 0u) << n;
+}
+
+INSTANTIATE_TEST_SUITE_P(Discovery, LockstepAcrossHostsTest,
+                         ::testing::Values(
+                             RigCase{"three_hosts.yaml", "discovery_server", "adcs-3h-"},
+                             RigCase{"three_hosts_static.yaml", "static_peers", "adcs-3s-"}),
+                         [](const auto& info) { return std::string(info.param.label); });
+
+// A bad rig file: exit 1 (usage) with the file and the key named, and no namespace created.
+TEST(RigFileTest, BadRigFilesAreRefusedNamingTheFileAndKey) {
+  const std::string dir = FreshDir("netns_bad_rig");
+  const std::string good = WriteRig(dir, "t_bad", "tb", 61);
+  const std::string text = ReadFile(good);
+  struct Bad {
+    std::string from, to, key;
+  };
+  const std::vector<Bad> bad{
+      {"namespace: adcs-tb-sim", "namespace: tb-sim", "hosts.sim.namespace"},
+      {"10.77.61.12,", "10.78.0.12,", "hosts.flight.address"},
+      {"controller: flight", "controller: moon", "place.controller"},
+      {"plant_sim: sim, ", "", "place.plant_sim"},
+      {"name: t_bad", "name: t_bad\nclock: {}", "clock"},
+      {"port: 11811", "port: 80", "discovery.servers[0].port"},
+  };
+  for (size_t i = 0; i < bad.size(); ++i) {
+    std::string t = text;
+    const auto at = t.find(bad[i].from);
+    ASSERT_NE(at, std::string::npos) << bad[i].from;
+    t.replace(at, bad[i].from.size(), bad[i].to);
+    const std::string path = dir + "/bad" + std::to_string(i) + ".yaml";
+    std::ofstream(path) << t;
+    ChildProcess hil(Hil({"--rig", path, "--clock", "lockstep", "--duration", "1"}, dir),
+                     dir + "/bad" + std::to_string(i) + ".log");
+    EXPECT_EQ(hil.Wait(seconds(30)), 1) << hil.Log();
+    EXPECT_NE(hil.Log().find("rig file '" + path + "': " + bad[i].key + ":"), std::string::npos)
+        << hil.Log();
+  }
+  for (const auto& n : Namespaces()) EXPECT_NE(n.rfind("adcs-tb-", 0), 0u) << n;
+}
+
+// A run that fails, and one stopped by SIGINT, remove the rig's network and everything in it.
+TEST(LeftoverTest, FailedAndInterruptedRunsRemoveTheNetwork) {
+  const std::string dir = FreshDir("netns_ends");
+  const std::string rig = WriteRig(dir, "t_end", "te", 64);
+  {
+    // a plant_sim that refuses its options (a negative duration): the run fails, exit 2
+    ChildProcess hil(Hil({"--rig", rig, "--clock", "lockstep", "--duration", "-5"}, dir + "/f"),
+                     dir + "/f.log");
+    EXPECT_EQ(hil.Wait(seconds(60)), 2) << hil.Log();
+    EXPECT_NE(hil.Log().find("plant_sim exited with code 1"), std::string::npos) << hil.Log();
+  }
+  {
+    // SIGINT mid-run: stopped, exit 130
+    const std::string out = dir + "/i";
+    ChildProcess hil(Hil({"--rig", rig, "--clock", "realtime", "--duration", "60", "--priority",
+                          "0", "--plant-priority", "0"},
+                         out),
+                     out + ".log");
+    const std::string run = OnlyRunIn(out);
+    ASSERT_FALSE(run.empty());
+    ASSERT_TRUE(WaitFor(run + "/plant_sim.log", "plant_sim: loop thread", seconds(60)))
+        << hil.Log();
+    hil.Signal(SIGINT);
+    EXPECT_EQ(hil.Wait(seconds(30)), 130) << hil.Log();
+  }
+  for (const auto& n : Namespaces()) EXPECT_NE(n.rfind("adcs-te-", 0), 0u) << n;
+}
+
+// A launcher killed by SIGKILL leaves its namespaces and the processes in them: `deploy/hil
+// clean` removes both, and so does the next run of the same rig.
+TEST(LeftoverTest, KilledLauncherIsCleanedByCleanAndByTheNextRun) {
+  const std::string dir = FreshDir("netns_leftover");
+  const std::string rig = WriteRig(dir, "t_left", "tl", 62);
+  for (const std::string how : {"clean", "next run"}) {
+    SCOPED_TRACE(how);
+    const std::string out = dir + "/" + (how == "clean" ? "a" : "b");
+    ChildProcess hil(Hil({"--rig", rig, "--clock", "realtime", "--duration", "60",
+                          "--priority", "0", "--plant-priority", "0"},
+                         out),
+                     out + ".log");
+    const std::string run = OnlyRunIn(out);
+    ASSERT_FALSE(run.empty());
+    ASSERT_TRUE(WaitFor(run + "/plant_sim.log", "plant_sim: loop thread", seconds(60)))
+        << hil.Log();
+    hil.Signal(SIGKILL);
+    ASSERT_EQ(hil.Wait(seconds(10)), 128 + SIGKILL);
+    // GIVEN the leftover: the namespaces, with the rig's processes still running in them
+    EXPECT_EQ(Namespaces().count("adcs-tl-sim"), 1u);
+    const std::string pids = Output("ip netns pids adcs-tl-sim");
+    EXPECT_FALSE(pids.empty()) << "plant_sim should still run in adcs-tl-sim";
+    if (how == "clean") {
+      // WHEN deploy/hil clean runs
+      ChildProcess clean({SourcePath("deploy/hil"), "clean"}, dir + "/clean.log");
+      EXPECT_EQ(clean.Wait(seconds(30)), 0) << clean.Log();
+      EXPECT_NE(clean.Log().find("rig 't_left'"), std::string::npos) << clean.Log();
+    } else {
+      // WHEN the same rig runs again
+      const std::string again = dir + "/c";
+      ChildProcess next(Hil({"--rig", rig, "--clock", "lockstep", "--duration", "2"}, again),
+                        again + ".log");
+      EXPECT_EQ(next.Wait(seconds(60)), 0) << next.Log();
+      EXPECT_NE(next.Log().find("cleaned a leftover"), std::string::npos) << next.Log();
+    }
+    // THEN no namespace of the rig is left, nor any process that ran in them
+    for (const auto& n : Namespaces()) EXPECT_NE(n.rfind("adcs-tl-", 0), 0u) << n;
+    for (size_t at = 0; at < pids.size();) {
+      const size_t end = pids.find('\n', at);
+      const std::string pid = pids.substr(at, end - at);
+      if (!pid.empty()) EXPECT_FALSE(std::filesystem::exists("/proc/" + pid)) << "pid " << pid;
+      if (end == std::string::npos) break;
+      at = end + 1;
+    }
+  }
+}
+
+// The discovery server killed mid-run and started again (--restart discovery): the loop
+// already established runs on, and a controller started after the restart (--restart
+// controller) finds the plant through the restarted server and brings the satellite home.
+// Server: kill at loop start + 3 s; controller: kill 5 s after the server's restart.
+TEST(DiscoveryServerTest, KilledAndRestartedMidRunTheLoopRunsOnAndNewcomersFindPeers) {
+  const std::string dir = FreshDir("netns_discovery_restart");
+  const std::string rig = WriteRig(dir, "t_dsr", "td", 63);
+  ChildProcess hil(Hil({"--rig", rig, "--clock", "realtime", "--duration", "40", "--controller",
+                        SourcePath("deploy/controllers/pd_smc_modified.yaml"), "--restart",
+                        "controller,discovery"},
+                       dir),
+                   dir + "/hil.log");
+  const std::string run = OnlyRunIn(dir);
+  ASSERT_FALSE(run.empty());
+  ASSERT_TRUE(WaitFor(run + "/plant_sim.log", "plant_sim: loop thread", seconds(60)))
+      << hil.Log();
+  std::this_thread::sleep_for(seconds(3));
+  // GIVEN the server killed while the loop runs, and started again by the launcher
+  const int server = PidOf(run, "discovery_0");
+  ASSERT_GT(server, 0);
+  kill(server, SIGKILL);
+  ASSERT_TRUE(WaitFor(run + "/events.log", "discovery_0 restarted", seconds(10)));
+  std::this_thread::sleep_for(seconds(kServerToControllerKill_s));
+  // WHEN the controller is killed, and a new one started, after the server's restart
+  const int controller = PidOf(run, "controller");
+  ASSERT_GT(controller, 0);
+  kill(controller, SIGKILL);
+  ASSERT_EQ(hil.Wait(seconds(120)), 0) << hil.Log();
+
+  // THEN the new controller closed the loop through the restarted server: the clean 40 s run
+  // ends at ~0.01 deg; 2 deg is the 2 % band of the 120 deg manoeuvre
+  const auto metrics = Json(run + "/metrics.json")["values"];
+  EXPECT_LT(metrics["final_attitude_error_deg"].get<double>(), 2.0);
+  const std::string events = ReadFile(run + "/events.log");
+  EXPECT_NE(events.find("controller restarted"), std::string::npos) << events;
+  // and the server's death did not break the running loop: had it, the plant would have had
+  // zero torque from then on until the new controller, at least the 5 s between the kills
+  // (5000 steps at 1 kHz). The controller's kill costs zero torque until its successor
+  // matches and answers, ~1 s here.
+  const auto plant = Json(run + "/plant_stats.json");
+  EXPECT_GE(plant["zero_torque_episodes"].get<int>(), 1) << plant.dump(2);
+  EXPECT_LT(plant["zero_torque_steps"].get<int>(), kServerToControllerKill_s * 1000 * 4 / 5)
+      << plant.dump(2);
+}
+
+}  // namespace
+}  // namespace adcs::rigtest
