@@ -143,7 +143,9 @@
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
-    <!-- every lockstep topic: reliable; the deadline is a watchdog -->
+    <!-- every lockstep topic: reliable; the deadline is a watchdog. The loop waits for each
+         step, so a lost datagram costs a heartbeat period before it is sent again: 5 ms
+         (Fast DDS's default is 3 s), and a NACK is answered at once -->
     <data_writer profile_name="lockstep_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
@@ -159,9 +161,13 @@
           </liveliness>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
       </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>5000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+      </times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
-    <!-- every lockstep topic: reliable; requests 2 s -->
+    <!-- every lockstep topic: reliable; requests 2 s; answers a heartbeat at once -->
     <data_reader profile_name="lockstep_reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
@@ -175,6 +181,9 @@
             <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
           </liveliness>
       </qos>
+      <times>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
     <!-- loop timing, about 1 Hz: offers 2 s -->

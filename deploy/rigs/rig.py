@@ -6,6 +6,8 @@
   rig.py qos FILE BASE_QOS OUT           BASE_QOS plus one participant profile per rig process
   rig.py up FILE --owner PID             create the test network (namespaces, veth, bridge)
   rig.py counters FILE OUT               each host interface's packet counters, as JSON
+  rig.py impair FILE HOST loss=N%|clear  drop N % of the packets each way on HOST's link
+  rig.py link FILE HOST up|down          HOST's link up or down (a partition)
   rig.py down FILE                       kill what runs in it and remove it
   rig.py clean [--all]                   remove what killed runs left (--all: every rig's)
 
@@ -400,7 +402,85 @@ def counters(rig):
                       "rx_packets": stats["rx"]["packets"], "tx_packets": stats["tx"]["packets"],
                       "rx_bytes": stats["rx"]["bytes"], "tx_bytes": stats["tx"]["bytes"],
                       "rx_dropped": stats["rx"]["dropped"], "tx_dropped": stats["tx"]["dropped"]}
+    for hname, drops in impaired_drops(rig).items():
+        if hname in out:
+            out[hname]["impairment_dropped"] = drops
     return out
+
+
+def host(rig, hname):
+    if hname not in rig["hosts"]:
+        raise RigError(f"rig '{rig['name']}' has no host '{hname}' ({', '.join(rig['hosts'])})")
+    return rig["hosts"][hname]
+
+
+def parse_impairment(spec):
+    """'loss=5%' → {"loss_pct": 5.0}. This kernel has no sch_netem (CONFIG_NET_SCH_NETEM is
+    not set), so delay, duplication and reordering are not offered; loss is nftables'."""
+    out = {}
+    for item in [s for s in spec.split(",") if s]:
+        key, _, value = item.partition("=")
+        if key == "loss":
+            try:
+                pct = float(value.rstrip("%"))
+            except ValueError:
+                pct = -1.0
+            if not 0.0 < pct <= 100.0 or pct != int(pct):
+                raise RigError(f"impairment '{item}': loss=N% with a whole N in 1..100")
+            out["loss_pct"] = int(pct)
+        else:
+            raise RigError(f"impairment '{item}': unknown (loss=N%; this kernel has no netem "
+                           "for delay, duplication or reordering)")
+    if not out:
+        raise RigError(f"impairment '{spec}': empty")
+    return out
+
+
+def impair(rig, hname, spec):
+    """Both directions of HOST's link: each packet out of and into its interface is dropped
+    with the given probability (nftables' numgen random, in the host's namespace)."""
+    h = host(rig, hname)
+    table = "adcs_link"
+    r = subprocess.run(["ip", "netns", "exec", h["namespace"], "nft", "delete", "table", "inet",
+                        table], capture_output=True, text=True)
+    if spec == "clear":
+        return
+    imp = parse_impairment(spec)
+    dev, pct = h["interface"], imp["loss_pct"]
+    rules = f"""table inet {table} {{
+  chain egress {{ type filter hook output priority 0; oifname "{dev}" numgen random mod 100 < {pct} counter drop; }}
+  chain ingress {{ type filter hook input priority 0; iifname "{dev}" numgen random mod 100 < {pct} counter drop; }}
+}}
+"""
+    r = subprocess.run(["ip", "netns", "exec", h["namespace"], "nft", "-f", "-"], input=rules,
+                       capture_output=True, text=True)
+    if r.returncode != 0:
+        raise RigError(f"impairment '{spec}' on {hname}'s link: nft: {r.stderr.strip()}")
+
+
+def impaired_drops(rig):
+    """{host: packets dropped by its impairment} (nftables' counters)."""
+    out = {}
+    for hname, h in rig["hosts"].items():
+        r = subprocess.run(["ip", "netns", "exec", h["namespace"], "nft", "-j", "list", "table",
+                            "inet", "adcs_link"], capture_output=True, text=True)
+        if r.returncode != 0:
+            continue
+        drops = 0
+        for item in json.loads(r.stdout).get("nftables", []):
+            for e in item.get("rule", {}).get("expr", []):
+                if "counter" in e:
+                    drops += e["counter"]["packets"]
+        out[hname] = drops
+    return out
+
+
+def link(rig, hname, state):
+    """HOST's link down (a partition: nothing in or out) or up again."""
+    if state not in ("up", "down"):
+        raise RigError(f"link: 'up' or 'down', not '{state}'")
+    h = host(rig, hname)
+    ip("-n", h["namespace"], "link", "set", h["interface"], state)
 
 
 def down(rig):
@@ -458,6 +538,12 @@ def main(argv):
             with open(args[1], "w") as f:
                 json.dump(counters(rig), f, indent=2)
                 f.write("\n")
+            return 0
+        if cmd == "impair":
+            impair(rig, args[1], args[2])
+            return 0
+        if cmd == "link":
+            link(rig, args[1], args[2])
             return 0
         if cmd == "down":
             down(rig)

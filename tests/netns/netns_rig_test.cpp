@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -338,6 +339,97 @@ TEST(DiscoveryServerTest, KilledAndRestartedMidRunTheLoopRunsOnAndNewcomersFindP
   EXPECT_GE(plant["zero_torque_episodes"].get<int>(), 1) << plant.dump(2);
   EXPECT_LT(plant["zero_torque_steps"].get<int>(), kServerToControllerKill_s * 1000 * 4 / 5)
       << plant.dump(2);
+}
+
+// 5 % of the packets lost each way on the flight computer's link: reliable lockstep QoS sends
+// each lost one again, and the run is still adcs_sim's, byte for byte.
+TEST(NetworkFaultTest, LockstepWithFivePercentLossEqualsAdcsSim) {
+  const std::string dir = FreshDir("netns_lockstep_loss");
+  const std::string rig = WriteRig(dir, "t_loss", "tx", 65);
+  const std::string scenario = SourcePath("deploy/scenarios/nominal.yaml");
+  const std::string preset = SourcePath("deploy/controllers/pd_beta_smc_modified.yaml");
+  ChildProcess sim({BinPath("adcs_sim"), "--scenario", scenario, "--controller", preset,
+                    "--rate-hz", "100", "--csv", dir + "/offline.csv", "--csv-every", "0.01",
+                    "--metrics", dir + "/offline_metrics.json"},
+                   dir + "/adcs_sim.log");
+  ASSERT_EQ(sim.Wait(seconds(120)), 0) << sim.Log();
+  ChildProcess hil(Hil({"--rig", rig, "--scenario", scenario, "--controller", preset, "--clock",
+                        "lockstep", "--rate-hz", "100", "--csv-every", "0.01", "--impair",
+                        "flight:loss=5%"},
+                       dir),
+                   dir + "/hil.log");
+  ASSERT_EQ(hil.Wait(seconds(280)), 0) << hil.Log();
+  const std::string run = RunFolderOf(hil.Log());
+  ASSERT_FALSE(run.empty()) << hil.Log();
+  EXPECT_TRUE(ReadFile(run + "/trajectory.csv") == ReadFile(dir + "/offline.csv"))
+      << "diff " << run << "/trajectory.csv " << dir << "/offline.csv";
+  EXPECT_EQ(ComparableMetrics(run + "/metrics.json"),
+            ComparableMetrics(dir + "/offline_metrics.json"));
+  // The loss was real: 20 000 commands and 20 000 sensor sets at least crossed the link, so
+  // about 2 000 drops are expected; fewer than 500 has a probability below 1e-300.
+  const auto network = Json(run + "/network.json");
+  EXPECT_GE(network["flight"]["impairment_dropped"].get<long>(), 500) << network.dump(2);
+}
+
+// A 200 ms partition of the flight computer (its link down) in realtime: both ends fall back
+// to their fail-safe (the plant to zero torque, the controller to safe mode), each counts the
+// deadline misses, and control comes back once the link is up.
+TEST(NetworkFaultTest, RealtimePartitionGivesSafeModeAtBothEndsAndRecovers) {
+  const std::string dir = FreshDir("netns_partition");
+  const std::string rig = WriteRig(dir, "t_part", "tp", 66);
+  ChildProcess hil(Hil({"--rig", rig, "--clock", "realtime", "--duration", "40", "--controller",
+                        SourcePath("deploy/controllers/pd_smc_modified.yaml")},
+                       dir),
+                   dir + "/hil.log");
+  const std::string run = OnlyRunIn(dir);
+  ASSERT_FALSE(run.empty());
+  ASSERT_TRUE(WaitFor(run + "/plant_sim.log", "plant_sim: loop thread", seconds(60)))
+      << hil.Log();
+  std::this_thread::sleep_for(seconds(8));
+  const std::string link = "python3 " + SourcePath("deploy/rigs/rig.py") + " link " + rig +
+                           " flight ";
+  ASSERT_EQ(std::system((link + "down").c_str()), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ASSERT_EQ(std::system((link + "up").c_str()), 0);
+  ASSERT_EQ(hil.Wait(seconds(120)), 0) << hil.Log();
+
+  // The partition (200 ms at least) outlasts the 50 ms deadlines at both ends.
+  const auto plant = Json(run + "/plant_stats.json");
+  const auto controller = Json(run + "/controller_stats.json");
+  EXPECT_GE(plant["command_deadline_misses"].get<int>(), 1) << plant.dump(2);
+  EXPECT_GE(plant["zero_torque_episodes"].get<int>(), 1) << plant.dump(2);
+  EXPECT_GE(controller["deadline_misses"].get<int>(), 1) << controller.dump(2);
+  // the partition's safe-mode episode, and the one of the run's end
+  EXPECT_GE(controller["safe_mode_episodes"].get<int>(), 2) << controller.dump(2);
+  // and control came back: the clean 40 s run ends at ~0.01 deg; 2 deg is the 2 % band
+  const auto metrics = Json(run + "/metrics.json")["values"];
+  EXPECT_LT(metrics["final_attitude_error_deg"].get<double>(), 2.0);
+  EXPECT_GE(plant["commands_used"].get<int>(), 3500) << plant.dump(2);
+}
+
+// 5 % loss each way on the flight computer's link in realtime, watched by the monitor on the
+// ground station: the lost commands are counted (received + lost = sent), and the loop rides
+// through (best effort: the next sample replaces a lost one 10 ms later).
+TEST(NetworkFaultTest, RealtimeLossIsCountedAndRiddenThrough) {
+  const std::string dir = FreshDir("netns_realtime_loss");
+  const std::string rig = WriteRig(dir, "t_rloss", "tr", 67);
+  ChildProcess hil(Hil({"--rig", rig, "--clock", "realtime", "--duration", "40", "--controller",
+                        SourcePath("deploy/controllers/pd_smc_modified.yaml"), "--monitor",
+                        "--impair", "flight:loss=5%"},
+                       dir),
+                   dir + "/hil.log");
+  ASSERT_EQ(hil.Wait(seconds(120)), 0) << hil.Log();
+  const std::string run = RunFolderOf(hil.Log());
+  ASSERT_FALSE(run.empty()) << hil.Log();
+  const auto controller = Json(run + "/controller_stats.json");
+  const auto torque = Json(run + "/monitor/monitor_summary.json")["topics"]["torque_cmd"];
+  EXPECT_EQ(torque["received"].get<long>() + torque["lost"].get<long>(),
+            controller["commands"].get<long>())
+      << torque.dump(2);
+  // about 200 of 4 000 lost; fewer than 50 has a probability below 1e-40
+  EXPECT_GE(torque["lost"].get<long>(), 50) << torque.dump(2);
+  const auto metrics = Json(run + "/metrics.json")["values"];
+  EXPECT_LT(metrics["final_attitude_error_deg"].get<double>(), 2.0);
 }
 
 }  // namespace
