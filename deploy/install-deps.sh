@@ -21,8 +21,9 @@ readonly PACKAGES=(
   strace
   # an outside DBC parser for the DBC interop test (tests/wheel_bridge/dbc_interop_vcan_test.sh)
   python3-canmatrix
-  # rig files (deploy/rigs/rig.py) and their namespaced hosts (ip netns, veth, bridge, tc)
-  python3-yaml
+  # rig files (deploy/rigs/rig.py), their namespaced hosts (iproute2: ip netns, veth, bridge)
+  # and lossy links (nftables)
+  python3-yaml nftables
 )
 
 missing=()

@@ -218,6 +218,13 @@ TEST(RigFileTest, BadRigFilesAreRefusedNamingTheFileAndKey) {
     EXPECT_NE(hil.Log().find("rig file '" + path + "': " + bad[i].key + ":"), std::string::npos)
         << hil.Log();
   }
+  // and an impairment this machine cannot make is refused by name (no netem in its kernel)
+  ChildProcess delay(Hil({"--rig", good, "--clock", "lockstep", "--duration", "1", "--impair",
+                          "flight:delay=2ms"},
+                         dir),
+                     dir + "/delay.log");
+  EXPECT_EQ(delay.Wait(seconds(60)), 1) << delay.Log();
+  EXPECT_NE(delay.Log().find("impairment 'delay=2ms': unknown"), std::string::npos) << delay.Log();
   for (const auto& n : Namespaces()) EXPECT_NE(n.rfind("adcs-tb-", 0), 0u) << n;
 }
 
