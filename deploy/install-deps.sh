@@ -24,6 +24,8 @@ readonly PACKAGES=(
   # rig files (deploy/rigs/rig.py), their namespaced hosts (iproute2: ip netns, veth, bridge)
   # and lossy links (nftables)
   python3-yaml nftables
+  # systemd-analyze verify, over the units deploy/hil units writes (tests/netns)
+  systemd
 )
 
 missing=()

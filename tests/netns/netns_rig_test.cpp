@@ -114,6 +114,44 @@ std::string OnlyRunIn(const std::string& out) {
   return "";
 }
 
+// deploy/run.sh's default job (the paper's 200 s, 100 Hz, PD^β-SMC modified) through adcs_sim
+// and through the rig in lockstep with `rig_args` (--rig FILE, ...): expects the same trajectory
+// bytes and the same metrics. Returns the rig's run folder, "" when a run failed.
+std::string ExpectLockstepEqualsAdcsSim(const std::string& dir,
+                                        const std::vector<std::string>& rig_args) {
+  const std::string scenario = SourcePath("deploy/scenarios/nominal.yaml");
+  const std::string preset = SourcePath("deploy/controllers/pd_beta_smc_modified.yaml");
+  ChildProcess sim({BinPath("adcs_sim"), "--scenario", scenario, "--controller", preset,
+                    "--rate-hz", "100", "--csv", dir + "/offline.csv", "--csv-every", "0.01",
+                    "--metrics", dir + "/offline_metrics.json"},
+                   dir + "/adcs_sim.log");
+  const auto sim_rc = sim.Wait(seconds(120));
+  EXPECT_EQ(sim_rc, 0) << sim.Log();
+  std::vector<std::string> args{"--scenario", scenario, "--controller", preset, "--clock",
+                                "lockstep", "--rate-hz", "100", "--csv-every", "0.01"};
+  args.insert(args.end(), rig_args.begin(), rig_args.end());
+  ChildProcess hil(Hil(args, dir), dir + "/hil.log");
+  const auto hil_rc = hil.Wait(seconds(280));
+  EXPECT_EQ(hil_rc, 0) << hil.Log();
+  const std::string run = RunFolderOf(hil.Log());
+  if (sim_rc != 0 || hil_rc != 0 || run.empty()) return "";
+  EXPECT_TRUE(ReadFile(run + "/trajectory.csv") == ReadFile(dir + "/offline.csv"))
+      << "diff " << run << "/trajectory.csv " << dir << "/offline.csv";
+  EXPECT_EQ(ComparableMetrics(run + "/metrics.json"),
+            ComparableMetrics(dir + "/offline_metrics.json"));
+  return run;
+}
+
+// The run folder of a launcher started with --out `out`, once plant_sim's loop runs; "" if it
+// does not within a minute (start-up and discovery).
+std::string RunOnceLoopRuns(const std::string& out) {
+  const std::string run = OnlyRunIn(out);
+  if (run.empty() || !WaitFor(run + "/plant_sim.log", "plant_sim: loop thread", seconds(60))) {
+    return "";
+  }
+  return run;
+}
+
 struct RigCase {
   const char* file;
   const char* label;
@@ -129,31 +167,11 @@ class LockstepAcrossHostsTest : public ::testing::TestWithParam<RigCase> {};
 TEST_P(LockstepAcrossHostsTest, EqualsAdcsSimByteForByte) {
   const RigCase& c = GetParam();
   const std::string dir = FreshDir(std::string("netns_lockstep_") + c.label);
-  const std::string scenario = SourcePath("deploy/scenarios/nominal.yaml");
-  const std::string preset = SourcePath("deploy/controllers/pd_beta_smc_modified.yaml");
-  const std::string rig = SourcePath(std::string("deploy/rigs/") + c.file);
-
-  // GIVEN adcs_sim's run of the default job
-  ChildProcess sim({BinPath("adcs_sim"), "--scenario", scenario, "--controller", preset,
-                    "--rate-hz", "100", "--csv", dir + "/offline.csv", "--csv-every", "0.01",
-                    "--metrics", dir + "/offline_metrics.json"},
-                   dir + "/adcs_sim.log");
-  ASSERT_EQ(sim.Wait(seconds(120)), 0) << sim.Log();
-
-  // WHEN the rig runs it in lockstep across the three hosts, watched by the monitor
-  ChildProcess hil(Hil({"--rig", rig, "--scenario", scenario, "--controller", preset, "--clock",
-                        "lockstep", "--rate-hz", "100", "--csv-every", "0.01", "--monitor"},
-                       dir),
-                   dir + "/hil.log");
-  ASSERT_EQ(hil.Wait(seconds(240)), 0) << hil.Log();
-  const std::string run = RunFolderOf(hil.Log());
-  ASSERT_FALSE(run.empty()) << hil.Log();
-
-  // THEN the trajectory and every metric are adcs_sim's
-  EXPECT_TRUE(ReadFile(run + "/trajectory.csv") == ReadFile(dir + "/offline.csv"))
-      << "diff " << run << "/trajectory.csv " << dir << "/offline.csv";
-  EXPECT_EQ(ComparableMetrics(run + "/metrics.json"),
-            ComparableMetrics(dir + "/offline_metrics.json"));
+  // WHEN the rig runs it in lockstep across the three hosts, watched by the monitor, THEN the
+  // trajectory and every metric are adcs_sim's
+  const std::string run = ExpectLockstepEqualsAdcsSim(
+      dir, {"--rig", SourcePath(std::string("deploy/rigs/") + c.file), "--monitor"});
+  ASSERT_FALSE(run.empty());
   // and each process ran in its host's namespace
   const auto manifest = Json(run + "/manifest.json");
   for (const auto& [process, ns] :
@@ -246,10 +264,8 @@ TEST(LeftoverTest, FailedAndInterruptedRunsRemoveTheNetwork) {
                           "0", "--plant-priority", "0"},
                          out),
                      out + ".log");
-    const std::string run = OnlyRunIn(out);
-    ASSERT_FALSE(run.empty());
-    ASSERT_TRUE(WaitFor(run + "/plant_sim.log", "plant_sim: loop thread", seconds(60)))
-        << hil.Log();
+    const std::string run = RunOnceLoopRuns(out);
+    ASSERT_FALSE(run.empty()) << hil.Log();
     hil.Signal(SIGINT);
     EXPECT_EQ(hil.Wait(seconds(30)), 130) << hil.Log();
   }
@@ -268,10 +284,8 @@ TEST(LeftoverTest, KilledLauncherIsCleanedByCleanAndByTheNextRun) {
                           "--priority", "0", "--plant-priority", "0"},
                          out),
                      out + ".log");
-    const std::string run = OnlyRunIn(out);
-    ASSERT_FALSE(run.empty());
-    ASSERT_TRUE(WaitFor(run + "/plant_sim.log", "plant_sim: loop thread", seconds(60)))
-        << hil.Log();
+    const std::string run = RunOnceLoopRuns(out);
+    ASSERT_FALSE(run.empty()) << hil.Log();
     hil.Signal(SIGKILL);
     ASSERT_EQ(hil.Wait(seconds(10)), 128 + SIGKILL);
     // GIVEN the leftover: the namespaces, with the rig's processes still running in them
@@ -315,10 +329,8 @@ TEST(DiscoveryServerTest, KilledAndRestartedMidRunTheLoopRunsOnAndNewcomersFindP
                         "controller,discovery"},
                        dir),
                    dir + "/hil.log");
-  const std::string run = OnlyRunIn(dir);
-  ASSERT_FALSE(run.empty());
-  ASSERT_TRUE(WaitFor(run + "/plant_sim.log", "plant_sim: loop thread", seconds(60)))
-      << hil.Log();
+  const std::string run = RunOnceLoopRuns(dir);
+  ASSERT_FALSE(run.empty()) << hil.Log();
   std::this_thread::sleep_for(seconds(3));
   // GIVEN the server killed while the loop runs, and started again by the launcher
   const int server = PidOf(run, "discovery_0");
@@ -353,25 +365,9 @@ TEST(DiscoveryServerTest, KilledAndRestartedMidRunTheLoopRunsOnAndNewcomersFindP
 TEST(NetworkFaultTest, LockstepWithFivePercentLossEqualsAdcsSim) {
   const std::string dir = FreshDir("netns_lockstep_loss");
   const std::string rig = WriteRig(dir, "t_loss", "tx", 65);
-  const std::string scenario = SourcePath("deploy/scenarios/nominal.yaml");
-  const std::string preset = SourcePath("deploy/controllers/pd_beta_smc_modified.yaml");
-  ChildProcess sim({BinPath("adcs_sim"), "--scenario", scenario, "--controller", preset,
-                    "--rate-hz", "100", "--csv", dir + "/offline.csv", "--csv-every", "0.01",
-                    "--metrics", dir + "/offline_metrics.json"},
-                   dir + "/adcs_sim.log");
-  ASSERT_EQ(sim.Wait(seconds(120)), 0) << sim.Log();
-  ChildProcess hil(Hil({"--rig", rig, "--scenario", scenario, "--controller", preset, "--clock",
-                        "lockstep", "--rate-hz", "100", "--csv-every", "0.01", "--impair",
-                        "flight:loss=5%"},
-                       dir),
-                   dir + "/hil.log");
-  ASSERT_EQ(hil.Wait(seconds(280)), 0) << hil.Log();
-  const std::string run = RunFolderOf(hil.Log());
-  ASSERT_FALSE(run.empty()) << hil.Log();
-  EXPECT_TRUE(ReadFile(run + "/trajectory.csv") == ReadFile(dir + "/offline.csv"))
-      << "diff " << run << "/trajectory.csv " << dir << "/offline.csv";
-  EXPECT_EQ(ComparableMetrics(run + "/metrics.json"),
-            ComparableMetrics(dir + "/offline_metrics.json"));
+  const std::string run =
+      ExpectLockstepEqualsAdcsSim(dir, {"--rig", rig, "--impair", "flight:loss=5%"});
+  ASSERT_FALSE(run.empty());
   // The loss was real: 20 000 commands and 20 000 sensor sets at least crossed the link, so
   // about 2 000 drops are expected; fewer than 500 has a probability below 1e-300.
   const auto network = Json(run + "/network.json");
@@ -388,10 +384,8 @@ TEST(NetworkFaultTest, RealtimePartitionGivesSafeModeAtBothEndsAndRecovers) {
                         SourcePath("deploy/controllers/pd_smc_modified.yaml")},
                        dir),
                    dir + "/hil.log");
-  const std::string run = OnlyRunIn(dir);
-  ASSERT_FALSE(run.empty());
-  ASSERT_TRUE(WaitFor(run + "/plant_sim.log", "plant_sim: loop thread", seconds(60)))
-      << hil.Log();
+  const std::string run = RunOnceLoopRuns(dir);
+  ASSERT_FALSE(run.empty()) << hil.Log();
   std::this_thread::sleep_for(seconds(8));
   const std::string link = "python3 " + SourcePath("deploy/rigs/rig.py") + " link " + rig +
                            " flight ";
@@ -437,6 +431,68 @@ TEST(NetworkFaultTest, RealtimeLossIsCountedAndRiddenThrough) {
   EXPECT_GE(torque["lost"].get<long>(), 50) << torque.dump(2);
   const auto metrics = Json(run + "/metrics.json")["values"];
   EXPECT_LT(metrics["final_attitude_error_deg"].get<double>(), 2.0);
+}
+
+// `deploy/hil units` for the real machines of deploy/rigs/lab.yaml: each host gets the units of
+// the processes placed on it, which systemd-analyze verify accepts without a warning, with
+// the scheduling, limits, restart policy and profile files the rig needs; nothing is started.
+TEST(UnitsTest, EachHostGetsVerifiedUnitsOfItsOwnProcesses) {
+  const std::string dir = FreshDir("netns_units");
+  const std::string rig = SourcePath("deploy/rigs/lab.yaml");
+  const std::vector<std::pair<std::string, std::vector<std::string>>> hosts{
+      {"sim", {"plant-sim", "discovery-1"}},
+      {"flight", {"controller"}},
+      {"ground", {"discovery-0", "monitor"}}};
+  for (const auto& [host, processes] : hosts) {
+    SCOPED_TRACE(host);
+    const std::string out = dir + "/" + host;
+    ChildProcess units({SourcePath("deploy/hil"), "units", "--rig", rig, "--host", host, "--out",
+                        out, "--build-dir", ADCS_BIN_DIR, "--cpu-affinity", "1"},
+                       out + ".log");
+    ASSERT_EQ(units.Wait(seconds(60)), 0) << units.Log();
+    std::vector<std::string> files;
+    for (const auto& e : std::filesystem::directory_iterator(out)) {
+      if (e.path().extension() == ".service") files.push_back(e.path().filename().string());
+    }
+    std::sort(files.begin(), files.end());
+    std::vector<std::string> expected;
+    for (const auto& p : processes) expected.push_back("adcs-lab-" + p + ".service");
+    std::sort(expected.begin(), expected.end());
+    EXPECT_EQ(files, expected);
+    // nothing ran: no process log, no pids
+    EXPECT_FALSE(std::filesystem::exists(out + "/pids"));
+    // systemd's own check, offline: every key known, every ExecStart executable
+    const std::string verify = Output("systemd-analyze verify " + out + "/*.service 2>&1; echo rc=$?");
+    EXPECT_EQ(verify, "rc=0\n");
+    for (const auto& f : files) {
+      const std::string unit = ReadFile(out + "/" + f);
+      EXPECT_EQ(unit.find("ip netns"), std::string::npos) << unit;
+      EXPECT_NE(unit.find("LimitMEMLOCK=infinity"), std::string::npos) << unit;
+      EXPECT_NE(unit.find("CPUAffinity=1"), std::string::npos) << unit;
+      EXPECT_NE(unit.find("WantedBy=multi-user.target"), std::string::npos) << unit;
+    }
+  }
+  const std::string controller = ReadFile(dir + "/flight/adcs-lab-controller.service");
+  EXPECT_NE(controller.find("CPUSchedulingPolicy=fifo"), std::string::npos) << controller;
+  EXPECT_NE(controller.find("LimitRTPRIO=80"), std::string::npos) << controller;
+  EXPECT_NE(controller.find("Restart=on-failure"), std::string::npos) << controller;
+  EXPECT_NE(controller.find("--transport adcs_rig_controller"), std::string::npos) << controller;
+  EXPECT_NE(controller.find("--qos " + dir + "/flight/config/qos.xml"), std::string::npos)
+      << controller;
+  const std::string plant = ReadFile(dir + "/sim/adcs-lab-plant-sim.service");
+  EXPECT_NE(plant.find("Restart=no"), std::string::npos) << plant;  // plant_sim is the run
+  EXPECT_NE(plant.find("LimitRTPRIO=70"), std::string::npos) << plant;
+  const std::string server = ReadFile(dir + "/ground/adcs-lab-discovery-0.service");
+  EXPECT_NE(server.find("-l 192.168.50.13 -p 11811 -b"), std::string::npos) << server;
+  // the profile file names the controller's host address and both servers
+  const std::string qos = ReadFile(dir + "/flight/config/qos.xml");
+  EXPECT_NE(qos.find("<address>192.168.50.12</address>"), std::string::npos);
+  EXPECT_NE(qos.find("44.53.01.5f.45.50.52.4f.53.49.4d.41"), std::string::npos);
+  // a host with no process of the rig is refused
+  ChildProcess none({SourcePath("deploy/hil"), "units", "--rig", rig, "--host", "moon", "--out",
+                     dir + "/moon", "--build-dir", ADCS_BIN_DIR},
+                    dir + "/moon.log");
+  EXPECT_EQ(none.Wait(seconds(30)), 1) << none.Log();
 }
 
 }  // namespace
