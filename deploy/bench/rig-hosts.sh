@@ -104,7 +104,9 @@ PY
 | $([[ $rig == three_hosts ]] && echo "discovery server (three_hosts.yaml)" || echo "static peers (three_hosts_static.yaml)") | $summary | ≤ 2 s |"
 done
 
-report="Machine: $(nproc) CPUs ($(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //')), $(uname -sr), $(date -u +%F).
+report="Printed by \`deploy/bench/rig-hosts.sh --repeat $repeat\` at commit $(git -C "$REPO" rev-parse --short HEAD)$(git -C "$REPO" status --porcelain | grep -q . && echo ' (with uncommitted changes)').
+
+Machine: $(nproc) CPUs ($(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //')), $(uname -sr), $(date -u +%F).
 
 ### Round trip between two namespaced hosts (UDPv4 over veth and a bridge)
 $rt_table

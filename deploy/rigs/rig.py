@@ -174,6 +174,13 @@ def load(path):
             "clocks": {"synchronised": sync}}
 
 
+def placement(rig, proc):
+    """'sim (10.77.3.11, namespace adcs-3h-sim)'"""
+    hname = rig["place"][proc]
+    h = rig["hosts"][hname]
+    return f"{hname} ({h['address']}{', namespace ' + h['namespace'] if h['namespace'] else ''})"
+
+
 def profile_name(proc):
     return f"adcs_rig_{proc}"
 
@@ -197,11 +204,14 @@ def participant_profiles(rig):
                   <locator><udpv4><address>{rig['hosts'][s['host']]['address']}</address><port>{s['port']}</port></udpv4></locator>
                 </metatrafficUnicastLocatorList>
               </RemoteServer>""" for s in rig["discovery"]["servers"])
+            # A client pings its servers until they answer: every 100 ms, not Fast DDS's 450 ms,
+            # as the servers start with the rig (deploy/bench/rig-hosts.sh: launch to loop).
             builtin = f"""          <discovery_config>
             <discoveryProtocol>CLIENT</discoveryProtocol>
             <discoveryServersList>
 {remotes}
             </discoveryServersList>
+            <clientAnnouncementPeriod><sec>0</sec><nanosec>100000000</nanosec></clientAnnouncementPeriod>
           </discovery_config>"""
         else:  # static: a fixed discovery port per process, every other one as initial peer
             peers = "\n".join(
@@ -225,6 +235,19 @@ def participant_profiles(rig):
         <useBuiltinTransports>false</useBuiltinTransports>
         <builtin>
 {builtin}
+        </builtin>
+      </rtps>
+    </participant>""")
+    if rig["discovery"]["mode"] == "server":
+        # The servers' own profile (fast-discovery-server -x adcs_rig_discovery@FILE, with -i, -l,
+        # -p and -b on its command line): its routine runs every 100 ms, as its clients ping.
+        participants.append("""    <participant profile_name="adcs_rig_discovery">
+      <rtps>
+        <builtin>
+          <discovery_config>
+            <discoveryProtocol>BACKUP</discoveryProtocol>
+            <clientAnnouncementPeriod><sec>0</sec><nanosec>100000000</nanosec></clientAnnouncementPeriod>
+          </discovery_config>
         </builtin>
       </rtps>
     </participant>""")
@@ -520,9 +543,7 @@ def main(argv):
         rig = load(args[0])
         if cmd == "check":
             for proc, hname in rig["place"].items():
-                h = rig["hosts"][hname]
-                print(f"{proc:14s} on {hname} ({h['address']}"
-                      f"{', namespace ' + h['namespace'] if h['namespace'] else ''})")
+                print(f"{proc:14s} on {placement(rig, proc)}")
             return 0
         if cmd == "shell":
             print(shell(rig))
@@ -533,6 +554,8 @@ def main(argv):
         if cmd == "up":
             owner = int(args[args.index("--owner") + 1]) if "--owner" in args else os.getppid()
             up(rig, owner)
+            print(f"hil: rig {rig['name']}: " +
+                  "; ".join(f"{p} on {placement(rig, p)}" for p in rig["place"]))
             return 0
         if cmd == "counters":
             with open(args[1], "w") as f:
