@@ -49,7 +49,7 @@ ratio() { python3 -c "import sys; a,b=float(sys.argv[1]),float(sys.argv[2]); pri
 
 # ---- 1. Bare ping-pong between the two hosts, then the rig's lockstep loop between them.
 echo "rig-hosts: bare Fast DDS ping-pong across two namespaced hosts" >&2
-python3 "$rigpy" up "$work/two.yaml" --owner $$ || exit 1
+python3 "$rigpy" up "$work/two.yaml" --owner $$ >&2 || exit 1
 python3 "$rigpy" qos "$work/two.yaml" "$REPO/deploy/qos/adcs_qos.xml" "$work/qos.xml" || exit 1
 ip netns exec adcs-b2-sim fast-discovery-server -i 0 -l 10.77.70.11 -p 11811 >/dev/null 2>&1 &
 server=$!
