@@ -3,7 +3,8 @@
 # same run, as Markdown tables (deploy/rigs/README.md, "Benchmarks"):
 #   1. round trip and rate: a bare Fast DDS ping-pong between two namespaced hosts (the rig's
 #      payload, the rig's participant profiles) against the rig's lockstep loop between the
-#      same two hosts (plant → controller → plant); targets p50 ≤ 1.3×, rate ≥ 0.75×;
+#      same two hosts (plant → controller → plant), 20 000 round trips each (the rig: the
+#      paper's 200 s at 100 Hz); targets p50 ≤ 1.3×, rate ≥ 0.75×;
 #   2. time from launch to a closed loop across three hosts, through the discovery server and
 #      with static peers: `deploy/hil run` started → plant_sim logs "controller matched" (its
 #      first step follows at once in lockstep); target ≤ 2 s. Median of --repeat runs.
@@ -57,12 +58,12 @@ ip netns exec adcs-b2-flight "$build_dir/adcs_dds_pingpong" --role pong --qos "$
   --transport adcs_rig_controller >/dev/null 2>&1 &
 pong=$!
 ip netns exec adcs-b2-sim "$build_dir/adcs_dds_pingpong" --role ping --qos "$work/qos.xml" \
-  --transport adcs_rig_plant_sim --count 2000 >"$work/pp.json" 2>"$work/pp.err" ||
+  --transport adcs_rig_plant_sim --count 20000 >"$work/pp.json" 2>"$work/pp.err" ||
   { echo "rig-hosts: ping failed:" >&2; cat "$work/pp.err" >&2; exit 1; }
 kill "$pong" "$server" 2>/dev/null; wait "$pong" "$server" 2>/dev/null
 python3 "$rigpy" down "$work/two.yaml"
 echo "rig-hosts: the rig in lockstep across the same two hosts" >&2
-"$REPO/deploy/hil" run --rig "$work/two.yaml" --clock lockstep --duration 20 --csv-every 1 \
+"$REPO/deploy/hil" run --rig "$work/two.yaml" --clock lockstep --duration 200 --csv-every 1 \
   --build-dir "$build_dir" --out "$work/runs" >"$work/hil.out" 2>&1 ||
   { echo "rig-hosts: hil failed:" >&2; cat "$work/hil.out" >&2; exit 1; }
 run="$(sed -n 's/^hil: run folder: //p' "$work/hil.out" | tail -1)"
