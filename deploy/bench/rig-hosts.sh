@@ -105,7 +105,7 @@ PY
 | $([[ $rig == three_hosts ]] && echo "discovery server (three_hosts.yaml)" || echo "static peers (three_hosts_static.yaml)") | $summary | ≤ 2 s |"
 done
 
-report="Printed by \`deploy/bench/rig-hosts.sh --repeat $repeat\` at commit $(git -C "$REPO" rev-parse --short HEAD)$(git -C "$REPO" status --porcelain | grep -q . && echo ' (with uncommitted changes)').
+report="Printed by \`deploy/bench/rig-hosts.sh --repeat $repeat\` at commit $(git -C "$REPO" rev-parse --short HEAD)$(git -C "$REPO" status --porcelain --untracked-files=no | grep -q . && echo ' (with uncommitted changes)').
 
 Machine: $(nproc) CPUs ($(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //')), $(uname -sr), $(date -u +%F).
 
