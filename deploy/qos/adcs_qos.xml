@@ -22,7 +22,8 @@
   reports spurious misses when the deadline is close to the period: another reason for margin.
   Supported control rates: 50 Hz to 1 kHz (a writer below 25 Hz would miss 40 ms).
   Real-time streams: KEEP_LAST 1, best effort (the newest sample is the only one that
-  matters). Lockstep: reliable (every step must arrive). Liveliness: AUTOMATIC with a lease.
+  matters). Lockstep: reliable and TRANSIENT_LOCAL (every step must arrive, to a late reader
+  too). Liveliness: AUTOMATIC with a lease.
   The UDP transports send non-blocking: a loop thread writes its sample itself (synchronous
   publish), and Fast DDS 2.9's per-send socket timeout for best-effort writers is out of range
   (setsockopt SO_SNDTIMEO fails with EDOM), which left the send blocking with no timeout. A
@@ -145,14 +146,16 @@
     </data_reader>
     <!-- every lockstep topic: reliable; the deadline is a watchdog. The loop waits for each
          step, so a lost datagram costs a heartbeat period before it is sent again: 5 ms
-         (Fast DDS's default is 3 s), and a NACK is answered at once -->
+         (Fast DDS's default is 3 s), and a NACK is answered at once. TRANSIENT_LOCAL with
+         KEEP_LAST 1: a reader that matches late still gets the step it waits for (VOLATILE
+         lost the first command of 3 in 8 runs with loss during discovery, deploy/rigs) -->
     <data_writer profile_name="lockstep_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <deadline><period><sec>1</sec><nanosec>0</nanosec></period></deadline>
           <liveliness>
             <kind>AUTOMATIC</kind>
@@ -174,7 +177,7 @@
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <deadline><period><sec>2</sec><nanosec>0</nanosec></period></deadline>
           <liveliness>
             <kind>AUTOMATIC</kind>

@@ -152,6 +152,17 @@ std::string RunOnceLoopRuns(const std::string& out) {
   return run;
 }
 
+// The monitor's count of the controller's commands against the controller's own: each one
+// received or counted lost (a gap in seq), but for losses before its first or after its last
+// received command, which no gap shows: at most kUnseenEdgeLosses of them (5 % loss: 5 in a
+// row at one edge has a probability of 3e-7).
+constexpr long kUnseenEdgeLosses = 10;
+void ExpectMonitorAccountsForEveryCommand(const nlohmann::json& torque, long commands) {
+  const long seen = torque["received"].get<long>() + torque["lost"].get<long>();
+  EXPECT_LE(seen, commands) << torque.dump(2);
+  EXPECT_GE(seen, commands - kUnseenEdgeLosses) << torque.dump(2);
+}
+
 struct RigCase {
   const char* file;
   const char* label;
@@ -192,9 +203,7 @@ TEST_P(LockstepAcrossHostsTest, EqualsAdcsSimByteForByte) {
   // received or counted lost (its readers are best effort, so as never to hold the loop back,
   // and a busy machine drops some); and it did follow the run, most of it at least
   const auto torque = Json(run + "/monitor/monitor_summary.json")["topics"]["torque_cmd"];
-  EXPECT_EQ(torque["received"].get<long>() + torque["lost"].get<long>(),
-            controller["commands"].get<long>())
-      << torque.dump(2);
+  ExpectMonitorAccountsForEveryCommand(torque, controller["commands"].get<long>());
   EXPECT_GE(torque["received"].get<long>(), controller["commands"].get<long>() / 2)
       << torque.dump(2);
   // and nothing of the rig's network is left
@@ -360,8 +369,9 @@ TEST(DiscoveryServerTest, KilledAndRestartedMidRunTheLoopRunsOnAndNewcomersFindP
       << plant.dump(2);
 }
 
-// 5 % of the packets lost each way on the flight computer's link: reliable lockstep QoS sends
-// each lost one again, and the run is still adcs_sim's, byte for byte.
+// 5 % of the packets lost each way on the flight computer's link, discovery included:
+// reliable lockstep QoS sends each lost one again (the first sample too: TRANSIENT_LOCAL), and
+// the run is still adcs_sim's, byte for byte.
 TEST(NetworkFaultTest, LockstepWithFivePercentLossEqualsAdcsSim) {
   const std::string dir = FreshDir("netns_lockstep_loss");
   const std::string rig = WriteRig(dir, "t_loss", "tx", 65);
@@ -424,9 +434,7 @@ TEST(NetworkFaultTest, RealtimeLossIsCountedAndRiddenThrough) {
   ASSERT_FALSE(run.empty()) << hil.Log();
   const auto controller = Json(run + "/controller_stats.json");
   const auto torque = Json(run + "/monitor/monitor_summary.json")["topics"]["torque_cmd"];
-  EXPECT_EQ(torque["received"].get<long>() + torque["lost"].get<long>(),
-            controller["commands"].get<long>())
-      << torque.dump(2);
+  ExpectMonitorAccountsForEveryCommand(torque, controller["commands"].get<long>());
   // about 200 of 4 000 lost; fewer than 50 has a probability below 1e-40
   EXPECT_GE(torque["lost"].get<long>(), 50) << torque.dump(2);
   const auto metrics = Json(run + "/metrics.json")["values"];
