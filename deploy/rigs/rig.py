@@ -34,6 +34,8 @@ PROCESSES = ("plant_sim", "controller", "monitor", "wheel_bridge", "wheel_emulat
 SERVER_PREFIX = "44.53.{:02x}.5f.45.50.52.4f.53.49.4d.41"
 # Static peers: process i of the rig listens for discovery on this port + i.
 STATIC_PORT_BASE = 7800
+# The nftables table of a host's link impairment (rig.py impair), in the host's namespace.
+IMPAIR_TABLE = "adcs_link"
 
 
 class RigError(Exception):
@@ -295,8 +297,8 @@ def shell(rig):
 
 # --- the test network --------------------------------------------------------------------
 
-def ip(*args, check=True):
-    r = subprocess.run(["ip", *args], capture_output=True, text=True)
+def ip(*args, check=True, stdin=None):
+    r = subprocess.run(["ip", *args], capture_output=True, text=True, input=stdin)
     if check and r.returncode != 0:
         raise RigError(f"ip {' '.join(args)}: {r.stderr.strip()}")
     return r
@@ -438,7 +440,7 @@ def host(rig, hname):
 
 
 def parse_impairment(spec):
-    """'loss=5%' → {"loss_pct": 5.0}. This kernel has no sch_netem (CONFIG_NET_SCH_NETEM is
+    """'loss=5%' → {"loss_pct": 5}. This kernel has no sch_netem (CONFIG_NET_SCH_NETEM is
     not set), so delay, duplication and reordering are not offered; loss is nftables'."""
     out = {}
     for item in [s for s in spec.split(",") if s]:
@@ -463,20 +465,18 @@ def impair(rig, hname, spec):
     """Both directions of HOST's link: each packet out of and into its interface is dropped
     with the given probability (nftables' numgen random, in the host's namespace)."""
     h = host(rig, hname)
-    table = "adcs_link"
-    r = subprocess.run(["ip", "netns", "exec", h["namespace"], "nft", "delete", "table", "inet",
-                        table], capture_output=True, text=True)
+    ip("netns", "exec", h["namespace"], "nft", "delete", "table", "inet", IMPAIR_TABLE,
+       check=False)
     if spec == "clear":
         return
     imp = parse_impairment(spec)
     dev, pct = h["interface"], imp["loss_pct"]
-    rules = f"""table inet {table} {{
+    rules = f"""table inet {IMPAIR_TABLE} {{
   chain egress {{ type filter hook output priority 0; oifname "{dev}" numgen random mod 100 < {pct} counter drop; }}
   chain ingress {{ type filter hook input priority 0; iifname "{dev}" numgen random mod 100 < {pct} counter drop; }}
 }}
 """
-    r = subprocess.run(["ip", "netns", "exec", h["namespace"], "nft", "-f", "-"], input=rules,
-                       capture_output=True, text=True)
+    r = ip("netns", "exec", h["namespace"], "nft", "-f", "-", check=False, stdin=rules)
     if r.returncode != 0:
         raise RigError(f"impairment '{spec}' on {hname}'s link: nft: {r.stderr.strip()}")
 
@@ -485,8 +485,8 @@ def impaired_drops(rig):
     """{host: packets dropped by its impairment} (nftables' counters)."""
     out = {}
     for hname, h in rig["hosts"].items():
-        r = subprocess.run(["ip", "netns", "exec", h["namespace"], "nft", "-j", "list", "table",
-                            "inet", "adcs_link"], capture_output=True, text=True)
+        r = ip("netns", "exec", h["namespace"], "nft", "-j", "list", "table", "inet",
+               IMPAIR_TABLE, check=False)
         if r.returncode != 0:
             continue
         drops = 0
