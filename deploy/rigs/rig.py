@@ -5,8 +5,13 @@
   rig.py shell FILE                      bash assignments for deploy/hil (namespaces, profiles)
   rig.py qos FILE BASE_QOS OUT           BASE_QOS plus one participant profile per rig process
   rig.py up FILE --owner PID             create the test network (namespaces, veth, bridge)
-  rig.py counters FILE OUT               each host interface's packet counters, as JSON
-  rig.py impair FILE HOST loss=N%|clear  drop N % of the packets each way on HOST's link
+  rig.py counters FILE OUT [HOST=EMU ...] each host link's packet counters (and the link
+                                         emulator's, from the file EMU it wrote), as JSON
+  rig.py impair FILE HOST SPEC|clear     impair HOST's link each way: SPEC is loss=N%,
+                                         delay=T, jitter=T, dup=P%, reorder=P%, seed=N;
+                                         delay .. reorder print the link emulator's
+                                         arguments, one a line (deploy/hil runs it);
+                                         --check: validate HOST and SPEC only
   rig.py link FILE HOST up|down          HOST's link up or down (a partition)
   rig.py down FILE                       kill what runs in it and remove it
   rig.py clean [--all]                   remove what killed runs left (--all: every rig's)
@@ -17,6 +22,7 @@ routed to the root namespace, so nothing leaves those namespaces. Every `up` rec
 in /run/adcs-hil/rigs/<name>.json; a later `up` or `clean` removes a rig whose owner is dead.
 Errors name the file and the key, and exit 1 (a usage error of deploy/hil).
 """
+import decimal
 import ipaddress
 import json
 import os
@@ -277,6 +283,7 @@ def shell(rig):
     """bash assignments for deploy/hil: rig_ns[proc], rig_profile[proc], rig_server_* arrays."""
     q = lambda s: "'" + str(s).replace("'", "'\\''") + "'"
     lines = [f"rig_name={q(rig['name'])}",
+             f"rig_switch_ns={q(rig['switch_namespace'] or '')}",
              f"rig_namespaced={1 if rig['switch_namespace'] else 0}",
              f"rig_clock_sync={1 if rig['clocks']['synchronised'] else 0}",
              "declare -gA rig_ns=() rig_profile=() rig_host=()"]
@@ -414,8 +421,10 @@ def up(rig, owner):
         ip("-n", ns, "link", "set", h["interface"], "up")
 
 
-def counters(rig):
-    """{host: {interface, rx/tx packets, bytes, dropped}} of each host's link, from the kernel."""
+def counters(rig, emulators=()):
+    """{host: {interface, rx/tx packets, bytes, dropped}} of each host's link, from the kernel;
+    emulators: (HOST, FILE) pairs, the counters adcs_link_emulator wrote for HOST's link,
+    added as "emulator" with its directions named from_host and to_host."""
     out = {}
     for hname, h in rig["hosts"].items():
         r = ip("-n", h["namespace"], "-s", "-j", "link", "show", h["interface"], check=False)
@@ -430,6 +439,15 @@ def counters(rig):
     for hname, drops in impaired_drops(rig).items():
         if hname in out:
             out[hname]["impairment_dropped"] = drops
+    for hname, path in emulators:
+        try:
+            with open(path) as f:
+                emu = json.load(f)
+        except (OSError, ValueError) as e:
+            emu = {"missing": f"{path}: {e}"}
+        else:  # --port-a is the host's port
+            emu["from_host"], emu["to_host"] = emu.pop("a_to_b"), emu.pop("b_to_a")
+        out.setdefault(hname, {})["emulator"] = emu
     return out
 
 
@@ -439,46 +457,107 @@ def host(rig, hname):
     return rig["hosts"][hname]
 
 
+# An impairment SPEC: comma-separated items, each at most once (deploy/rigs/README.md).
+IMPAIRMENT_ITEMS = "loss=N%, delay=T, jitter=T, dup=P%, reorder=P%, seed=N (T: 500us, 2ms)"
+# What the link emulator does (delay, jitter, duplication, reordering): this kernel has no
+# sch_netem, so adcs_link_emulator does it in user space; loss stays nftables'.
+EMULATED = ("delay_us", "jitter_us", "dup_pct", "reorder_pct")
+
+
 def parse_impairment(spec):
-    """'loss=5%' → {"loss_pct": 5}. This kernel has no sch_netem (CONFIG_NET_SCH_NETEM is
-    not set), so delay, duplication and reordering are not offered; loss is nftables'."""
+    """'loss=5%,delay=2ms,jitter=1ms' → {"loss_pct": 5, "delay_us": 2000, "jitter_us": 1000}."""
     out = {}
     for item in [s for s in spec.split(",") if s]:
         key, _, value = item.partition("=")
+        field = {"loss": "loss_pct", "delay": "delay_us", "jitter": "jitter_us",
+                 "dup": "dup_pct", "reorder": "reorder_pct", "seed": "seed"}.get(key)
+        if field is None:
+            raise RigError(f"impairment '{item}': unknown (known: {IMPAIRMENT_ITEMS})")
+        if field in out:
+            raise RigError(f"impairment '{spec}': {key} given twice")
         if key == "loss":
-            try:
-                pct = float(value.rstrip("%"))
-            except ValueError:
-                pct = -1.0
-            if not 0.0 < pct <= 100.0 or pct != int(pct):
+            m = re.fullmatch(r"(\d+)%", value)
+            if not m or not 1 <= int(m.group(1)) <= 100:
                 raise RigError(f"impairment '{item}': loss=N% with a whole N in 1..100")
-            out["loss_pct"] = int(pct)
+            out[field] = int(m.group(1))
+        elif key in ("delay", "jitter"):
+            m = re.fullmatch(r"(\d+(?:\.\d+)?)(us|ms)", value)
+            us = decimal.Decimal(m.group(1)) * (1000 if m.group(2) == "ms" else 1) if m else -1
+            if not m or us != int(us) or not 0 <= us <= 10_000_000:
+                raise RigError(f"impairment '{item}': {key}=T with T a whole number of µs "
+                               "up to 10 s, in us or ms (500us, 2ms, 1.5ms)")
+            out[field] = int(us)
+        elif key in ("dup", "reorder"):
+            m = re.fullmatch(r"(\d+(?:\.\d+)?)%", value)
+            if not m or not 0 < float(m.group(1)) <= 100:
+                raise RigError(f"impairment '{item}': {key}=P% with P in (0, 100]")
+            out[field] = float(m.group(1))
         else:
-            raise RigError(f"impairment '{item}': unknown (loss=N%; this kernel has no netem "
-                           "for delay, duplication or reordering)")
+            if not re.fullmatch(r"\d{1,18}", value):
+                raise RigError(f"impairment '{item}': seed=N with N a whole number")
+            out[field] = int(value)
     if not out:
-        raise RigError(f"impairment '{spec}': empty")
+        raise RigError(f"impairment '{spec}': empty (known: {IMPAIRMENT_ITEMS})")
+    delay, jitter = out.get("delay_us", 0), out.get("jitter_us", 0)
+    if jitter > delay:
+        raise RigError(f"impairment '{spec}': jitter {jitter} µs is larger than delay {delay} µs "
+                       "(each frame is delayed delay ± jitter)")
+    if "reorder_pct" in out and delay == 0:
+        raise RigError(f"impairment '{spec}': reorder needs a delay (the frames not reordered "
+                       "get it)")
+    if "seed" in out and not any(k in out for k in EMULATED):
+        raise RigError(f"impairment '{spec}': seed is the link emulator's (delay, jitter, dup, "
+                       "reorder)")
     return out
 
 
+def emulator_ports(rig, hname):
+    """(host's switch port, the emulator's end, the bridge's end) of HOST's link."""
+    i = list(rig["hosts"]).index(hname)
+    return f"p{i}-{hname}"[:15], f"e{i}-{hname}"[:15], f"b{i}-{hname}"[:15]
+
+
 def impair(rig, hname, spec):
-    """Both directions of HOST's link: each packet out of and into its interface is dropped
-    with the given probability (nftables' numgen random, in the host's namespace)."""
+    """Both directions of HOST's link. Loss: each packet out of and into its interface is
+    dropped with the given probability (nftables' numgen random, in the host's namespace).
+    Delay, jitter, dup, reorder: the host's switch port leaves the bridge, and a veth pair in the
+    switch namespace (one end on the bridge, one free) is made for adcs_link_emulator to forward
+    between that port and the free end. Returns the emulator's arguments (none: no emulator),
+    which the caller runs in the switch namespace (deploy/hil does, supervised); until then
+    the host is cut off. 'clear' undoes both."""
     h = host(rig, hname)
+    if not h["namespace"]:
+        raise RigError(f"rig '{rig['name']}' describes real machines: their links cannot be "
+                       "impaired from here")
+    imp = parse_impairment(spec) if spec != "clear" else {}
+    sw = rig["switch_namespace"]
+    port, emu_end, bridge_end = emulator_ports(rig, hname)
     ip("netns", "exec", h["namespace"], "nft", "delete", "table", "inet", IMPAIR_TABLE,
        check=False)
-    if spec == "clear":
-        return
-    imp = parse_impairment(spec)
-    dev, pct = h["interface"], imp["loss_pct"]
-    rules = f"""table inet {IMPAIR_TABLE} {{
+    if ip("-n", sw, "link", "show", emu_end, check=False).returncode == 0:
+        ip("-n", sw, "link", "del", emu_end)  # its peer goes with it
+        ip("-n", sw, "link", "set", port, "master", "br0")
+    if "loss_pct" in imp:
+        dev, pct = h["interface"], imp["loss_pct"]
+        rules = f"""table inet {IMPAIR_TABLE} {{
   chain egress {{ type filter hook output priority 0; oifname "{dev}" numgen random mod 100 < {pct} counter drop; }}
   chain ingress {{ type filter hook input priority 0; iifname "{dev}" numgen random mod 100 < {pct} counter drop; }}
 }}
 """
-    r = ip("netns", "exec", h["namespace"], "nft", "-f", "-", check=False, stdin=rules)
-    if r.returncode != 0:
-        raise RigError(f"impairment '{spec}' on {hname}'s link: nft: {r.stderr.strip()}")
+        r = ip("netns", "exec", h["namespace"], "nft", "-f", "-", check=False, stdin=rules)
+        if r.returncode != 0:
+            raise RigError(f"impairment '{spec}' on {hname}'s link: nft: {r.stderr.strip()}")
+    if not any(k in imp for k in EMULATED):
+        return []
+    ip("-n", sw, "link", "set", port, "nomaster")
+    ip("-n", sw, "link", "add", emu_end, "type", "veth", "peer", "name", bridge_end)
+    ip("-n", sw, "link", "set", bridge_end, "master", "br0")
+    for dev in (bridge_end, emu_end):
+        ip("-n", sw, "link", "set", dev, "up")
+    return ["--port-a", port, "--port-b", emu_end,
+            "--delay-us", str(imp.get("delay_us", 0)), "--jitter-us", str(imp.get("jitter_us", 0)),
+            "--dup-pct", str(imp.get("dup_pct", 0)), "--reorder-pct", str(imp.get("reorder_pct", 0)),
+            "--seed", str(imp.get("seed", 1))]
 
 
 def impaired_drops(rig):
@@ -558,12 +637,21 @@ def main(argv):
                   "; ".join(f"{p} on {placement(rig, p)}" for p in rig["place"]))
             return 0
         if cmd == "counters":
+            emulators = [a.split("=", 1) for a in args[2:] if "=" in a]
             with open(args[1], "w") as f:
-                json.dump(counters(rig), f, indent=2)
+                json.dump(counters(rig, emulators), f, indent=2)
                 f.write("\n")
             return 0
+        if cmd == "impair" and "--check" in args:  # the host and SPEC only, nothing touched
+            if not host(rig, args[1])["namespace"]:
+                raise RigError(f"rig '{rig['name']}' describes real machines: their links "
+                               "cannot be impaired from here")
+            if args[2] != "clear":
+                parse_impairment(args[2])
+            return 0
         if cmd == "impair":
-            impair(rig, args[1], args[2])
+            for arg in impair(rig, args[1], args[2]):
+                print(arg)
             return 0
         if cmd == "link":
             link(rig, args[1], args[2])
