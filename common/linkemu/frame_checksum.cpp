@@ -45,7 +45,7 @@ bool Write(std::span<std::uint8_t> frame, std::size_t l4, std::size_t length, st
 }  // namespace
 
 bool FillTransportChecksum(std::span<std::uint8_t> frame) noexcept {
-  if (frame.size() < kEthHeaderBytes + 40) return false;
+  if (frame.size() < kEthHeaderBytes + 20) return false;
   const std::uint16_t type = Be16(frame, 12);
   const std::size_t ip = kEthHeaderBytes;
   if (type == kEtherTypeIpv4) {
@@ -61,7 +61,7 @@ bool FillTransportChecksum(std::span<std::uint8_t> frame) noexcept {
     const std::uint32_t pseudo = Sum(frame.subspan(ip + 12, 8), proto + static_cast<std::uint32_t>(length));
     return Write(frame, ip + header, length, proto, pseudo);
   }
-  if (type == kEtherTypeIpv6) {
+  if (type == kEtherTypeIpv6 && frame.size() >= ip + 40) {
     const std::size_t length = Be16(frame, ip + 4);
     const std::uint8_t proto = frame[ip + 6];
     if ((frame[ip] >> 4) != 6 || (proto != kProtoUdp && proto != kProtoTcp)) return false;

@@ -6,9 +6,9 @@ if(NOT ADCS_BUILD_RIG)
   return()
 endif()
 adcs_add_gtest(adcs_netns_tests LABEL netns TIMEOUT 300
-  SOURCES netns_rig_test.cpp
-  LIBS adcs_rig_test_support)
-add_dependencies(adcs_netns_tests plant_sim controller monitor adcs_sim)
+  SOURCES netns_rig_test.cpp link_emulator_test.cpp
+  LIBS adcs_rig_test_support adcs_linkemu)
+add_dependencies(adcs_netns_tests plant_sim controller monitor adcs_sim adcs_link_emulator)
 
 # tests/rig/realtime_test.cpp across the three hosts of deploy/rigs/three_hosts.yaml: the same
 # run and checks (converges; no deadline miss unless a loop stalled past the slack), each

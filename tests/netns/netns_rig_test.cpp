@@ -20,63 +20,12 @@
 #include <vector>
 
 #include "child_process.h"
+#include "netns_helpers.h"
 
 namespace adcs::rigtest {
 namespace {
 
-using std::chrono::seconds;
-
 constexpr int kServerToControllerKill_s = 5;
-
-// The output of a shell command (ip netns list, ip netns pids).
-std::string Output(const std::string& command) {
-  std::string out;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return out;
-  char buf[4096];
-  while (const size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
-  pclose(pipe);
-  return out;
-}
-
-std::set<std::string> Namespaces() {
-  std::set<std::string> names;
-  const std::string out = Output("ip netns list");
-  size_t at = 0;
-  while (at < out.size()) {
-    const size_t end = out.find('\n', at);
-    const std::string line = out.substr(at, end - at);
-    if (!line.empty()) names.insert(line.substr(0, line.find(' ')));
-    if (end == std::string::npos) break;
-    at = end + 1;
-  }
-  return names;
-}
-
-// A three-host test rig (one discovery server) whose namespaces start with `adcs-<tag>-`.
-std::string WriteRig(const std::string& dir, const std::string& name, const std::string& tag,
-                     int subnet) {
-  const std::string net = "10.77." + std::to_string(subnet) + ".";
-  const std::string path = dir + "/" + name + ".yaml";
-  std::ofstream(path) << "name: " << name << "\n"
-                      << "network: {subnet: " << net << "0/24}\n"
-                      << "hosts:\n"
-                      << "  sim:    {address: " << net << "11, namespace: adcs-" << tag << "-sim}\n"
-                      << "  flight: {address: " << net << "12, namespace: adcs-" << tag << "-flight}\n"
-                      << "  ground: {address: " << net << "13, namespace: adcs-" << tag << "-ground}\n"
-                      << "discovery: {servers: [{host: ground, port: 11811}]}\n"
-                      << "place: {plant_sim: sim, controller: flight, monitor: ground}\n";
-  return path;
-}
-
-std::vector<std::string> Hil(std::vector<std::string> args, const std::string& out) {
-  std::vector<std::string> argv{SourcePath("deploy/hil"), "run", "--out", out, "--build-dir",
-                                ADCS_BIN_DIR};
-  argv.insert(argv.end(), args.begin(), args.end());
-  return argv;
-}
-
-nlohmann::json Json(const std::string& path) { return nlohmann::json::parse(ReadFile(path)); }
 
 // Waits until `path` holds `text` (a log line); false after `timeout`.
 bool WaitFor(const std::string& path, const std::string& text, seconds timeout) {
@@ -112,34 +61,6 @@ std::string OnlyRunIn(const std::string& out) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   return "";
-}
-
-// deploy/run.sh's default job (the paper's 200 s, 100 Hz, PD^β-SMC modified) through adcs_sim
-// and through the rig in lockstep with `rig_args` (--rig FILE, ...): expects the same trajectory
-// bytes and the same metrics. Returns the rig's run folder, "" when a run failed.
-std::string ExpectLockstepEqualsAdcsSim(const std::string& dir,
-                                        const std::vector<std::string>& rig_args) {
-  const std::string scenario = SourcePath("deploy/scenarios/nominal.yaml");
-  const std::string preset = SourcePath("deploy/controllers/pd_beta_smc_modified.yaml");
-  ChildProcess sim({BinPath("adcs_sim"), "--scenario", scenario, "--controller", preset,
-                    "--rate-hz", "100", "--csv", dir + "/offline.csv", "--csv-every", "0.01",
-                    "--metrics", dir + "/offline_metrics.json"},
-                   dir + "/adcs_sim.log");
-  const auto sim_rc = sim.Wait(seconds(120));
-  EXPECT_EQ(sim_rc, 0) << sim.Log();
-  std::vector<std::string> args{"--scenario", scenario, "--controller", preset, "--clock",
-                                "lockstep", "--rate-hz", "100", "--csv-every", "0.01"};
-  args.insert(args.end(), rig_args.begin(), rig_args.end());
-  ChildProcess hil(Hil(args, dir), dir + "/hil.log");
-  const auto hil_rc = hil.Wait(seconds(280));
-  EXPECT_EQ(hil_rc, 0) << hil.Log();
-  const std::string run = RunFolderOf(hil.Log());
-  if (sim_rc != 0 || hil_rc != 0 || run.empty()) return "";
-  EXPECT_TRUE(ReadFile(run + "/trajectory.csv") == ReadFile(dir + "/offline.csv"))
-      << "diff " << run << "/trajectory.csv " << dir << "/offline.csv";
-  EXPECT_EQ(ComparableMetrics(run + "/metrics.json"),
-            ComparableMetrics(dir + "/offline_metrics.json"));
-  return run;
 }
 
 // The run folder of a launcher started with --out `out`, once plant_sim's loop runs; "" if it
@@ -245,13 +166,22 @@ TEST(RigFileTest, BadRigFilesAreRefusedNamingTheFileAndKey) {
     EXPECT_NE(hil.Log().find("rig file '" + path + "': " + bad[i].key + ":"), std::string::npos)
         << hil.Log();
   }
-  // and an impairment this machine cannot make is refused by name (no netem in its kernel)
-  ChildProcess delay(Hil({"--rig", good, "--clock", "lockstep", "--duration", "1", "--impair",
-                          "flight:delay=2ms"},
-                         dir),
-                     dir + "/delay.log");
-  EXPECT_EQ(delay.Wait(seconds(60)), 1) << delay.Log();
-  EXPECT_NE(delay.Log().find("impairment 'delay=2ms': unknown"), std::string::npos) << delay.Log();
+  // and a malformed impairment is refused by name, saying what is accepted
+  const std::vector<std::pair<std::string, std::string>> bad_impairments{
+      {"delay=abc", "impairment 'delay=abc': delay=T with T a whole number of µs"},
+      {"delay=1ms,jitter=2ms", "jitter 2000 µs is larger than delay 1000 µs"},
+      {"dup=150%", "impairment 'dup=150%': dup=P% with P in (0, 100]"},
+      {"rate=1mbit", "impairment 'rate=1mbit': unknown (known: loss=N%, delay=T"},
+  };
+  for (size_t i = 0; i < bad_impairments.size(); ++i) {
+    const auto& [spec, message] = bad_impairments[i];
+    ChildProcess impaired(Hil({"--rig", good, "--clock", "lockstep", "--duration", "1",
+                               "--impair", "flight:" + spec},
+                              dir),
+                          dir + "/impair" + std::to_string(i) + ".log");
+    EXPECT_EQ(impaired.Wait(seconds(60)), 1) << impaired.Log();
+    EXPECT_NE(impaired.Log().find(message), std::string::npos) << impaired.Log();
+  }
   for (const auto& n : Namespaces()) EXPECT_NE(n.rfind("adcs-tb-", 0), 0u) << n;
 }
 
