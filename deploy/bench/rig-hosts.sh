@@ -115,7 +115,7 @@ $rt_table
 ### Launch to a closed loop across three namespaced hosts
 $launch_table
 
-Not measured: the lockstep step rate under a link delay (this kernel has no sch_netem)."
+The lockstep step rate under a link delay: deploy/bench/link-delay.sh."
 echo "$report"
 [[ -n "$out" ]] && echo "$report" >"$out"
 exit 0
