@@ -17,10 +17,16 @@ int main(int argc, char** argv) {
   app.add_option("--duration", options.duration_s, "stop after this long [s]; 0 = until signal")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   app.add_option("--phase-us", options.phase_us,
-                 "realtime: wake this long after each sensor instant of the plant [µs]")
+                 "realtime: wake this long after each sensor instant of the plant (--phase-lock clock) or after each sample's arrival (arrival) [µs]")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
+  std::string phase_lock{"clock"};
+  app.add_option("--phase-lock", phase_lock,
+                 "realtime: clock = phase after the plant's sensor instants (plant on this host); "
+                 "arrival = after the samples' arrival (plant on another host)")
+      ->capture_default_str()->check(CLI::IsMember({"clock", "arrival"}));
   if (const int rc = adcs::cli::Parse(app, argc, argv); rc >= 0) return rc;
 
+  if (phase_lock == "arrival") options.phase_lock = adcs::controller::ControllerOptions::PhaseLock::kArrival;
   return adcs::dds::RunMain("controller", [&] {
     adcs::dds::SetUpRig(options.rig);
     adcs::controller::ControllerNode node(options);

@@ -10,7 +10,7 @@ endif()
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 set(_idl_files stamp attitude body_rate sensor_set wheel_torque_command wheel_telemetry
-               loop_timing)
+               loop_timing command_receipt)
 set(_gen_root ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set(_gen_dir ${_gen_root}/adcs/idl)
 

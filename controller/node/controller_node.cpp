@@ -12,6 +12,7 @@
 #include "adcs/idl/topics.h"
 #include "adcs/rt/clock.h"
 #include "adcs/rt/stop_signal.h"
+#include "adcs/rt/timing_stats.h"
 
 namespace adcs::controller {
 namespace {
@@ -57,6 +58,8 @@ ControllerNode::ControllerNode(const ControllerOptions& options) : options_(opti
       *participant_, idl::kWheelTorqueCommandTopic,
       Lockstep(options) ? adcs::idl::qos::kLockstepWriter : adcs::idl::qos::kRtCommandWriter);
   command_.satellite_id(options.rig.satellite_id);
+  age_ring_ = std::make_unique<rt::SpscRing<std::int64_t, 4096>>();
+  ages_ns_.reserve(std::size_t{1} << 16);
   if (Lockstep(options)) {
     lockstep_input_ = std::make_unique<LockstepInput>(
         *participant_, options.rig.satellite_id,
@@ -80,6 +83,7 @@ void ControllerNode::Publish(const control::ControlOutput& out, const MeasuredAt
   command_.answers().seq(answered.seq);
   command_.answers().mono_ns(answered.source_mono_ns);
   command_.answers().real_ns(answered.source_real_ns);
+  command_.answers_rx_mono_ns(answered.seq != 0 ? answered.rx_mono_ns : 0);
   command_.rate_seq(rate_seq);
   for (int i = 0; i < 3; ++i) {
     command_.wheel_torque_cmd_nm()[static_cast<std::size_t>(i)] = safe ? 0.0 : out.wheel_torque_cmd_nm(i);
@@ -109,6 +113,9 @@ bool ControllerNode::Cycle(std::int64_t intended_ns) noexcept {
     return m && now_ns - m->rx_mono_ns <= max_age_ns && m->rx_mono_ns > miss_time_ns_;
   };
   const bool ok = fresh(a) && fresh(r) && fresh(w);
+  if (options_.phase_lock == ControllerOptions::PhaseLock::kArrival && fresh(a)) {
+    LockPhaseTo(*a, intended_ns);
+  }
   if (ok) {
     if (safe_) {
       if (controlled_once_) safe_exits_.fetch_add(1, std::memory_order_relaxed);
@@ -117,6 +124,7 @@ bool ControllerNode::Cycle(std::int64_t intended_ns) noexcept {
       in_safe_mode_.store(false, std::memory_order_relaxed);
     }
     controlled_once_ = true;
+    age_ring_->TryPush(now_ns - a->rx_mono_ns);
     Publish(law_->Update(InputOf(*a, *r, *w)), *a, r->seq, false);
   } else {
     if (!safe_) {
@@ -127,6 +135,18 @@ bool ControllerNode::Cycle(std::int64_t intended_ns) noexcept {
     Publish({}, a.value_or(MeasuredAttitude{}), 0, true);
   }
   return rt::StopRequested().load(std::memory_order_relaxed);
+}
+
+void ControllerNode::LockPhaseTo(const MeasuredAttitude& a, std::int64_t intended_ns) noexcept {
+  // How far this wake-up was from phase_us after the newest sample's arrival, modulo the
+  // period: the arrivals keep the plant's period, so an older sample (this one's not in yet:
+  // woke too early) tells the same phase.
+  const std::int64_t period_ns = ControlPeriodNs(options_.rig.rate_hz);
+  std::int64_t error_ns = (intended_ns - a.rx_mono_ns - options_.phase_us * 1000) % period_ns;
+  if (error_ns >= period_ns / 2) error_ns -= period_ns;
+  if (error_ns < -period_ns / 2) error_ns += period_ns;
+  // An eighth of it each sample: settles in tens of periods, and averages the arrival jitter.
+  harness_->ShiftLoopDeadlines(-error_ns / 8);
 }
 
 void ControllerNode::LockstepStep(const MeasuredAttitude& a, const MeasuredRate& r,
@@ -169,9 +189,13 @@ dds::Outcome ControllerNode::Run() {
   });
   if (!Lockstep(options_)) {
     const std::int64_t period_ns = ControlPeriodNs(options_.rig.rate_hz);
-    // The plant samples at multiples of the period (same host, same CLOCK_MONOTONIC): waking
-    // phase_us after each, the loop reads a sample of known age and never races its write.
-    const rt::LoopPhase after_sensors{period_ns, options_.phase_us * 1000};
+    // kClock: the plant samples at multiples of the period (same host, same CLOCK_MONOTONIC):
+    // waking phase_us after each, the loop reads a sample of known age and never races its
+    // write. kArrival: the deadlines start anywhere and follow the arrivals (LockPhaseTo).
+    const rt::LoopPhase after_sensors =
+        options_.phase_lock == ControllerOptions::PhaseLock::kClock
+            ? rt::LoopPhase{period_ns, options_.phase_us * 1000}
+            : rt::LoopPhase{};
     harness_->StartLoop({period_ns, after_sensors, std::size_t{1} << 20,
                          [this](std::int64_t now_ns) { return Cycle(now_ns); }});
   } else {
@@ -186,6 +210,9 @@ dds::Outcome ControllerNode::Run() {
     });
   };
   supervision.deadline_misses = [this] { return DeadlineMisses(); };
+  supervision.drain = [this] {
+    while (const auto age = age_ring_->TryPop()) ages_ns_.push_back(*age);
+  };
   harness_->Supervise(supervision);
   harness_->Stop();
   spdlog::info("controller: stopped after {} commands ({} in safe mode, {} safe episodes, "
@@ -223,7 +250,15 @@ nlohmann::json ControllerNode::Stats() const {
   });
   j["sched"] = harness_->rt_report().Describe();
   j["memory_locked"] = harness_->rt_report().memory_locked;
-  if (harness_->has_loop()) j["timing"] = harness_->TimingJson();
+  if (harness_->has_loop()) {
+    j["timing"] = harness_->TimingJson();
+    std::vector<std::int64_t> ages = ages_ns_;
+    const rt::Percentiles p = rt::Summarize(ages);
+    j["phase_lock"] = options_.phase_lock == ControllerOptions::PhaseLock::kClock ? "clock" : "arrival";
+    j["phase_us"] = options_.phase_us;
+    j["sample_age_ns"] = {{"p50", p.p50_ns}, {"p99", p.p99_ns}, {"max", p.max_ns},
+                          {"count", p.count}, {"dropped", age_ring_->dropped()}};
+  }
   return j;
 }
 

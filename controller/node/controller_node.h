@@ -17,12 +17,14 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "adcs/control/attitude_law.h"
 #include "adcs/dds/endpoints.h"
 #include "adcs/dds/exit_codes.h"
 #include "adcs/dds/node_harness.h"
 #include "adcs/dds/rig_options.h"
+#include "adcs/rt/spsc_ring.h"
 #include "lockstep_input.h"
 #include "sensor_inputs.h"
 
@@ -42,6 +44,10 @@ struct ControllerOptions {
   /// host [µs], less than the control period. 500: past the sample's delivery (the UDPv4
   /// one-way p99 is ~75 µs here) and halfway between the plant's 1 ms steps.
   std::int64_t phase_us{500};
+  /// What the realtime phase is measured from. kClock: the plant's sensor instants, on this
+  /// host's CLOCK_MONOTONIC (plant on this host). kArrival: the samples' arrival here, tracked
+  /// each cycle (the plant on another host, whose clock this one does not share).
+  enum class PhaseLock { kClock, kArrival } phase_lock{PhaseLock::kClock};
 };
 
 class ControllerNode {
@@ -57,6 +63,8 @@ class ControllerNode {
 
  private:
   bool Cycle(std::int64_t intended_ns) noexcept;  // one realtime period, on the RT thread
+  // PhaseLock::kArrival: moves the loop's deadlines towards phase_us after a's arrival.
+  void LockPhaseTo(const MeasuredAttitude& a, std::int64_t intended_ns) noexcept;
   // One lockstep step, on the listener thread.
   void LockstepStep(const MeasuredAttitude& a, const MeasuredRate& r, const MeasuredWheels& w);
   void Publish(const control::ControlOutput& out, const MeasuredAttitude& answered,
@@ -86,6 +94,9 @@ class ControllerNode {
   bool controlled_once_{false};
   std::uint64_t misses_seen_{0};
   std::int64_t miss_time_ns_{0};
+  // Age of the attitude sample each commanding cycle used (now − its arrival here) [ns].
+  std::unique_ptr<rt::SpscRing<std::int64_t, 4096>> age_ring_;
+  std::vector<std::int64_t> ages_ns_;  // supervisor thread
   // Counters read by the supervisor.
   std::atomic<std::uint64_t> commands_{0};
   std::atomic<std::uint64_t> safe_commands_{0};

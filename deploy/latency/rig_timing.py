@@ -73,6 +73,36 @@ def ccdf_files(hist_csv, data_dir):
     return written
 
 
+def cells(h, keys):
+    """A distribution's table cells in µs; "not comparable" where the monitor withheld it (its
+    two stamps come from hosts whose clocks it cannot relate: monitor/README.md)."""
+    if h.get("comparable") is False:
+        return ["not comparable"] + [""] * (len(keys) - 1)
+    q = h if h.get("count") else {}  # no samples: no percentiles
+    return [us(q.get(k)) for k in keys]
+
+
+def clock_lines(c):
+    """The loop's clocks (monitor_summary.json "clocks"): round trip, dwell, offset."""
+    if not c or not c.get("receipts"):
+        return []
+    off = c["controller_offset"]
+    rows = [("round trip (plant's clock)", c["round_trip"]),
+            ("controller dwell (its clock)", c["controller_dwell"]),
+            ("network, both legs", c["network"]),
+            ("plant → controller", c["one_way"]["plant_to_controller"]),
+            ("controller → plant", c["one_way"]["controller_to_plant"])]
+    out = ["## The loop's clocks (the plant's command receipts)", "",
+           f"Hosts: {', '.join(f'{p} on {h}' for p, h in c['hosts'].items())}; synchronised: "
+           f"{'yes' if c['synchronised'] else 'no'}. Controller clock offset "
+           f"{off['offset_ns'] / 1e3:.1f} ± {off['uncertainty_ns'] / 1e3:.1f} µs "
+           f"({c['receipts']} receipts, {off['restarts']} restarts).", "",
+           "| figure | count | p50 | p99 | max |", "|---|---:|---:|---:|---:|"]
+    for label, h in rows:
+        out.append(f"| {label} | {h.get('count', 0)} | {' | '.join(cells(h, ('p50', 'p99', 'max')))} |")
+    return out + [""]
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--run", required=True)
@@ -153,18 +183,17 @@ def main():
                   "| topic | received | lost | lost % | deadline misses | rate [Hz] | age p50 | age p99 | age max | jitter p50 | jitter p99 | jitter max |",
                   "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
         for name, t in summary.get("topics", {}).items():
+            age = " | ".join(cells(t["age"], ("p50", "p99", "max")))
             lines.append(f"| {name} | {t['received']} | {t['lost']} | {100 * t['lost_fraction']:.2f} | "
-                         f"{t['deadline_misses']} | {t['rate_hz']:.1f} | {us(t['age']['p50'])} | "
-                         f"{us(t['age']['p99'])} | {us(t['age']['max'])} | {us(t['jitter']['p50'])} | "
+                         f"{t['deadline_misses']} | {t['rate_hz']:.1f} | {age} | {us(t['jitter']['p50'])} | "
                          f"{us(t['jitter']['p99'])} | {us(t['jitter']['max'])} |")
         e2e = summary.get("end_to_end", {})
         lines += ["", "## End to end (from the stamps the samples carry)", "",
                   "| hop | count | p50 | p99 | p99.9 | max |", "|---|---:|---:|---:|---:|---:|"]
         for hop, label in HOPS:
             h = e2e.get(hop, {})
-            q = h if h.get("count") else {}  # no samples: no percentiles
-            lines.append(f"| {label} | {h.get('count', 0)} | {us(q.get('p50'))} | "
-                         f"{us(q.get('p99'))} | {us(q.get('p999'))} | {us(q.get('max'))} |")
+            lines.append(f"| {label} | {h.get('count', 0)} | "
+                         f"{' | '.join(cells(h, ('p50', 'p99', 'p999', 'max')))} |")
         lag = e2e.get("answer_lag_samples", {})
         lines += ["", "Telemetry hops come from the first telemetry that answers each command "
                   "(`answers`); the CAN hops need the bridge's `adcs/wheel_telemetry_bus`.", "",
@@ -177,6 +206,7 @@ def main():
                   f"{e2e.get('telemetry_unjoined', 0)}. Answer lag (attitude samples newer than the one "
                   f"answered): p50 "
                   f"{lag.get('p50', '–')}, max {lag.get('max', '–')}.", ""]
+        lines += clock_lines(summary.get("clocks", {}))
         lines += wheel_bus_lines(summary.get("wheel_bus", {}))
         lines += ["![age](timing_age.png)", "", "![jitter](timing_jitter.png)", "",
                   "![end to end](timing_e2e.png)", "", "![loops](timing_loops.png)", ""]

@@ -4,6 +4,8 @@
 #include <spdlog/spdlog.h>
 
 #include <array>
+#include <string>
+#include <vector>
 
 #include "adcs/common/cli_parse.h"
 #include "adcs/common/control_rate.h"
@@ -38,6 +40,19 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1.0, 10000.0))->capture_default_str();
   app.add_option("--age-clock", age_clock, "monotonic: one host; realtime: across hosts with synchronised clocks")
       ->check(CLI::IsMember({"monotonic", "realtime"}))->capture_default_str();
+  std::vector<std::string> hosts;
+  app.add_option("--host", hosts, "PROCESS=HOST, once per process (plant_sim, controller, "
+                 "wheel_bridge, monitor): where it runs; stamps of different hosts are compared "
+                 "only as their clocks allow (default: all on one host)")
+      ->each([](const std::string& v) {
+        const auto eq = v.find('=');
+        const std::string p = v.substr(0, eq);
+        if (eq == std::string::npos || eq + 1 == v.size() ||
+            (p != "plant_sim" && p != "controller" && p != "wheel_bridge" && p != "monitor")) {
+          throw CLI::ValidationError("--host", "'" + v + "': PROCESS=HOST with PROCESS one of "
+                                     "plant_sim, controller, wheel_bridge, monitor");
+        }
+      });
   app.add_option("--duration", runner.duration_s, "stop after this many seconds (0 = until SIGINT/SIGTERM) [s]")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--raw-limit", stats_options.raw_limit, "raw samples kept per topic for monitor_raw.csv (0 = none)")
@@ -50,6 +65,11 @@ int main(int argc, char** argv) {
   if (const int rc = adcs::cli::Parse(app, argc, argv); rc >= 0) return rc;
   spdlog::set_level(spdlog::level::from_str(log_level));
   stats_options.age_clock = age_clock == "realtime" ? AgeClock::kRealtime : AgeClock::kMonotonic;
+  stats_options.clocks.synchronised = stats_options.age_clock == AgeClock::kRealtime;
+  for (const std::string& h : hosts) {
+    stats_options.clocks.host_of[h.substr(0, h.find('='))] = h.substr(h.find('=') + 1);
+  }
+  stats_options.bus_wheels = node_options.wheel_telemetry_topic == adcs::idl::kMeasuredWheelTelemetryTopic;
   node_options.stream_profile = clock == "lockstep" ? adcs::idl::qos::kMonitorLockstepReader
                                                      : adcs::idl::qos::kMonitorRealtimeReader;
   runner.screen = quiet ? ScreenMode::kQuiet : plain ? ScreenMode::kPlain : ScreenMode::kAuto;

@@ -79,6 +79,20 @@ LoopTimingEvent ToTimingEvent(const adcs::msg::LoopTiming& s, std::int64_t rx) n
   return e;
 }
 
+ReceiptEvent ToReceiptEvent(const adcs::msg::CommandReceipt& s) noexcept {
+  ReceiptEvent e;
+  e.satellite_id = s.satellite_id();
+  e.sensor_seq = s.answers().seq();
+  e.sensor_mono_ns = s.answers().mono_ns();
+  e.sensor_real_ns = s.answers().real_ns();
+  e.sensor_rx_mono_ns = s.answers_rx_mono_ns();
+  e.command_mono_ns = s.command().mono_ns();
+  e.command_real_ns = s.command().real_ns();
+  e.receipt_mono_ns = s.stamp().mono_ns();
+  e.receipt_real_ns = s.stamp().real_ns();
+  return e;
+}
+
 // The listener's whole job: copy the stamps, push, return.
 // FNV-1a over the writer's GUID: a stable id per writer for the per-writer sequences.
 std::uint64_t WriterId(const fdds::SampleInfo& info) noexcept {
@@ -104,7 +118,8 @@ struct MonitorNode::Readers {
   using R = dds::Reader<PubSubT>;
 
   Readers(dds::Participant& p, const std::string& stream, const std::string& telemetry_topic,
-          std::array<std::unique_ptr<SampleRing>, kStreamCount>& rings, TimingRing& timing)
+          std::array<std::unique_ptr<SampleRing>, kStreamCount>& rings, TimingRing& timing,
+          ReceiptRing& receipts)
       : attitude(p, TopicName(Topic::kAttitude), stream,
                  Push<adcs::msg::Attitude>(*rings[Index(Topic::kAttitude)])),
         body_rate(p, TopicName(Topic::kBodyRate), stream,
@@ -115,13 +130,17 @@ struct MonitorNode::Readers {
                   Push<adcs::msg::WheelTelemetry>(*rings[Index(Topic::kWheelTelemetry)])),
         timing_reader(p, TopicName(Topic::kLoopTiming), idl::qos::kMonitorTimingReader,
                       [&timing](const adcs::msg::LoopTiming& s, const fdds::SampleInfo&,
-                                std::int64_t rx) { timing.TryPush(ToTimingEvent(s, rx)); }) {}
+                                std::int64_t rx) { timing.TryPush(ToTimingEvent(s, rx)); }),
+        receipt(p, idl::kCommandReceiptTopic, stream,
+                [&receipts](const adcs::msg::CommandReceipt& s, const fdds::SampleInfo&,
+                            std::int64_t) { receipts.TryPush(ToReceiptEvent(s)); }) {}
 
   R<adcs::msg::AttitudePubSubType> attitude;
   R<adcs::msg::BodyRatePubSubType> body_rate;
   R<adcs::msg::WheelTorqueCommandPubSubType> command;
   R<adcs::msg::WheelTelemetryPubSubType> telemetry;
   R<adcs::msg::LoopTimingPubSubType> timing_reader;
+  R<adcs::msg::CommandReceiptPubSubType> receipt;
 };
 
 namespace {
@@ -135,9 +154,11 @@ std::array<std::unique_ptr<MonitorNode::SampleRing>, kStreamCount> MakeRings() {
 MonitorNode::MonitorNode(const MonitorNodeOptions& options)
     : rings_(MakeRings()),
       timing_ring_(std::make_unique<TimingRing>()),
+      receipt_ring_(std::make_unique<ReceiptRing>()),
       participant_(options.participant),
       readers_(std::make_unique<Readers>(participant_, options.stream_profile,
-                                       options.wheel_telemetry_topic, rings_, *timing_ring_)) {}
+                                       options.wheel_telemetry_topic, rings_, *timing_ring_,
+                                       *receipt_ring_)) {}
 
 MonitorNode::~MonitorNode() = default;
 
@@ -174,7 +195,7 @@ int MonitorNode::matched(Topic topic) const noexcept {
 }
 
 std::uint64_t MonitorNode::ring_dropped() const noexcept {
-  std::uint64_t total = timing_ring_->dropped();
+  std::uint64_t total = timing_ring_->dropped() + receipt_ring_->dropped();
   for (const auto& r : rings_) total += r->dropped();
   return total;
 }

@@ -41,6 +41,10 @@ std::size_t Drain(MonitorNode& node, MonitorStats& stats, std::FILE* timing_csv,
     }
     ++consumed;
   }
+  while (const auto event = node.receipt_ring().TryPop()) {
+    stats.Observe(*event);
+    ++consumed;
+  }
   return consumed;
 }
 

@@ -13,7 +13,8 @@ TopicStats Make(double rate_hz, const MonitorStatsOptions& o) {
 MonitorStats::MonitorStats(const MonitorStatsOptions& options)
     : options_(options),
       topics_{Make(options.rate_hz, options), Make(options.rate_hz, options),
-              Make(options.rate_hz, options), Make(options.rate_hz, options)} {}
+              Make(options.rate_hz, options), Make(options.rate_hz, options)},
+      loop_clocks_(options.clocks.Between("plant_sim", "controller")) {}
 
 void MonitorStats::Observe(Topic t, const SampleEvent& event) noexcept {
   if (static_cast<std::size_t>(t) >= kStreamCount) return;
@@ -42,6 +43,24 @@ void MonitorStats::Observe(const LoopTimingEvent& event) noexcept {
     return;
   }
   processes_.Observe(event, options_.age_clock);
+}
+
+void MonitorStats::Observe(const ReceiptEvent& event) noexcept {
+  if (event.satellite_id != options_.satellite_id) return;  // another satellite's loop
+  loop_clocks_.Observe(event);
+}
+
+const char* MonitorStats::WriterOf(Topic t) const noexcept {
+  switch (t) {
+    case Topic::kTorqueCommand: return "controller";
+    case Topic::kWheelTelemetry: return options_.bus_wheels ? "wheel_bridge" : "plant_sim";
+    default: return "plant_sim";
+  }
+}
+
+bool MonitorStats::Comparable(const std::string& a, const std::string& b, bool realtime) const {
+  const ClockBasis basis = options_.clocks.Between(a, b);
+  return basis == ClockBasis::kSameHost || (realtime && basis == ClockBasis::kSynchronised);
 }
 
 std::size_t MonitorStats::MemoryBytes() const noexcept {

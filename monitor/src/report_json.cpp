@@ -1,6 +1,7 @@
 #include "adcs/monitor/report_json.h"
 
 #include <stdexcept>
+#include <vector>
 
 namespace adcs::monitor {
 namespace {
@@ -21,6 +22,38 @@ void AppendHistogram(std::FILE* f, const std::string& metric, const LogHistogram
                  static_cast<long long>(LogHistogram::kMaxTrackedNs + 1),
                  static_cast<unsigned long long>(h.overflow()));
   }
+}
+
+// The end-to-end hops (CLOCK_MONOTONIC differences): name, histogram, from and to process.
+struct Hop {
+  const char* name;
+  const LogHistogram& histogram;
+  std::string from, to;
+};
+std::vector<Hop> HopsOf(const MonitorStats& stats) {
+  const EndToEnd& e = stats.end_to_end();
+  const std::string tlm = stats.WriterOf(Topic::kWheelTelemetry);
+  return {{"sensor_to_command_made", e.sensor_to_command_made(), "plant_sim", "controller"},
+          {"sensor_to_command_seen", e.sensor_to_command_seen(), "plant_sim", "monitor"},
+          {"command_to_frame", e.command_to_frame(), "controller", "wheel_bridge"},
+          {"frame_to_telemetry", e.frame_to_telemetry(), "wheel_bridge", "wheel_bridge"},
+          {"command_to_telemetry", e.command_to_telemetry(), "controller", tlm},
+          {"sensor_to_telemetry", e.sensor_to_telemetry(), "plant_sim", tlm}};
+}
+
+// A one-way figure: its distribution where its two clocks compare; else only its count and
+// why it is withheld.
+nlohmann::json OneWay(const LogHistogram& h, bool comparable, const std::string& basis) {
+  nlohmann::json j = comparable ? ToJson(Summarize(h)) : nlohmann::json{{"count", h.count()}};
+  j["comparable"] = comparable;
+  j["basis"] = basis;
+  return j;
+}
+
+std::string Between(const MonitorStats& stats, const std::string& a, const std::string& b) {
+  const ClockPlan& plan = stats.options().clocks;
+  return a + " on " + plan.HostOf(a) + ", " + b + " on " + plan.HostOf(b) + ": " +
+         Describe(plan.Between(a, b));
 }
 
 std::FILE* OpenOrThrow(const std::string& path) {
@@ -51,6 +84,7 @@ nlohmann::json SummaryJson(const MonitorStats& stats, const ReaderCounters& read
                     {"max_tracked_ns", LogHistogram::kMaxTrackedNs}};
   j["memory_bytes"] = stats.MemoryBytes();
   j["ring_dropped"] = readers.ring_dropped;
+  const bool realtime_age = o.age_clock == AgeClock::kRealtime;
   for (const Topic t : kStreams) {
     const TopicStats& s = stats.topic(t);
     const SequenceTracker& q = s.sequence();
@@ -70,7 +104,8 @@ nlohmann::json SummaryJson(const MonitorStats& stats, const ReaderCounters& read
         {"nominal_period_ns", s.nominal_period_ns()},
         {"interarrival", ToJson(Summarize(s.interarrival()))},
         {"jitter", ToJson(Summarize(s.jitter()))},
-        {"age", ToJson(Summarize(s.age()))}};
+        {"age", OneWay(s.age(), stats.Comparable(stats.WriterOf(t), "monitor", realtime_age),
+                       Between(stats, stats.WriterOf(t), "monitor"))}};
   }
   nlohmann::json processes = nlohmann::json::object();
   for (std::size_t i = 0; i < stats.processes().size(); ++i) {
@@ -91,7 +126,8 @@ nlohmann::json SummaryJson(const MonitorStats& stats, const ReaderCounters& read
         {"exec", {{"median_window_p50", p.exec_p50.Percentile(0.5)},
                   {"worst_window_p99", p.exec_p99.max()},
                   {"max", p.exec_max.max()}}},
-        {"sample_age", ToJson(Summarize(p.age))}};
+        {"sample_age", OneWay(p.age, stats.Comparable(p.process, "monitor", realtime_age),
+                              Between(stats, p.process, "monitor"))}};
   }
   j["processes"] = processes;
   j["loop_timing_topic"] = {{"deadline_misses", readers.deadline_misses[Index(Topic::kLoopTiming)]},
@@ -101,12 +137,6 @@ nlohmann::json SummaryJson(const MonitorStats& stats, const ReaderCounters& read
                             {"processes_ignored", stats.processes().ignored()}};
   const EndToEnd& e = stats.end_to_end();
   j["end_to_end"] = {
-      {"sensor_to_command_made", ToJson(Summarize(e.sensor_to_command_made()))},
-      {"sensor_to_command_seen", ToJson(Summarize(e.sensor_to_command_seen()))},
-      {"command_to_frame", ToJson(Summarize(e.command_to_frame()))},
-      {"frame_to_telemetry", ToJson(Summarize(e.frame_to_telemetry()))},
-      {"command_to_telemetry", ToJson(Summarize(e.command_to_telemetry()))},
-      {"sensor_to_telemetry", ToJson(Summarize(e.sensor_to_telemetry()))},
       {"answer_lag_samples", ToJson(Summarize(e.answer_lag_samples()))},
       {"unanswered_commands", e.unanswered_commands()},
       {"repeated_answers", e.repeated_answers()},
@@ -115,6 +145,32 @@ nlohmann::json SummaryJson(const MonitorStats& stats, const ReaderCounters& read
       {"telemetry_answering_older", e.telemetry_answering_older()},
       {"telemetry_unjoined", e.telemetry_unjoined()},
       {"commands_overtaken", e.commands_overtaken()}};
+  for (const Hop& h : HopsOf(stats)) {
+    j["end_to_end"][h.name] = OneWay(h.histogram, stats.Comparable(h.from, h.to, false),
+                                     Between(stats, h.from, h.to));
+  }
+  const LoopClocks& c = stats.loop_clocks();
+  const auto leg = [&c](const LogHistogram& h) {
+    nlohmann::json l = OneWay(h, c.OneWayComparable(h), Describe(c.basis()));
+    if (c.basis() == ClockBasis::kEstimated) l["uncertainty_ns"] = c.offset_uncertainty_ns();
+    return l;
+  };
+  nlohmann::json hosts = nlohmann::json::object();  // as --host named them (none: one host)
+  for (const auto& [process, host] : o.clocks.host_of) hosts[process] = host;
+  j["clocks"] = {
+      {"hosts", hosts},
+      {"synchronised", o.clocks.synchronised},
+      {"receipts", c.receipts()},
+      {"incomplete_receipts", c.incomplete()},
+      {"round_trip", ToJson(Summarize(c.round_trip()))},
+      {"controller_dwell", ToJson(Summarize(c.controller_dwell()))},
+      {"network", ToJson(Summarize(c.network()))},
+      {"controller_offset", {{"of", "controller's CLOCK_MONOTONIC minus plant_sim's"},
+                             {"offset_ns", c.offset_ns()},
+                             {"uncertainty_ns", c.offset_uncertainty_ns()},
+                             {"restarts", c.offset_restarts()}}},
+      {"one_way", {{"plant_to_controller", leg(c.plant_to_controller())},
+                   {"controller_to_plant", leg(c.controller_to_plant())}}}};
   const BusView& b = stats.bus();
   nlohmann::json samples_in = nlohmann::json::object();
   for (std::uint32_t code = 0; code < kBusStateCount; ++code) {
@@ -139,15 +195,15 @@ void WriteHistogramsCsv(const MonitorStats& stats, const std::string& path) {
     const std::string name = TopicLabel(t);
     AppendHistogram(f, name + ".interarrival", stats.topic(t).interarrival());
     AppendHistogram(f, name + ".jitter", stats.topic(t).jitter());
-    AppendHistogram(f, name + ".age", stats.topic(t).age());
+    if (stats.Comparable(stats.WriterOf(t), "monitor",
+                         stats.options().age_clock == AgeClock::kRealtime)) {
+      AppendHistogram(f, name + ".age", stats.topic(t).age());
+    }
   }
-  const EndToEnd& e = stats.end_to_end();
-  AppendHistogram(f, "e2e.sensor_to_command_made", e.sensor_to_command_made());
-  AppendHistogram(f, "e2e.sensor_to_command_seen", e.sensor_to_command_seen());
-  AppendHistogram(f, "e2e.command_to_frame", e.command_to_frame());
-  AppendHistogram(f, "e2e.frame_to_telemetry", e.frame_to_telemetry());
-  AppendHistogram(f, "e2e.command_to_telemetry", e.command_to_telemetry());
-  AppendHistogram(f, "e2e.sensor_to_telemetry", e.sensor_to_telemetry());
+  for (const Hop& h : HopsOf(stats)) {  // only the hops whose clocks compare
+    if (stats.Comparable(h.from, h.to, false)) AppendHistogram(f, std::string("e2e.") + h.name, h.histogram);
+  }
+  AppendHistogram(f, "clocks.round_trip", stats.loop_clocks().round_trip());
   for (std::size_t i = 0; i < stats.processes().size(); ++i) {
     const ProcessTiming& p = stats.processes().at(i);
     AppendHistogram(f, p.process + ".wake_window_p99", p.wake_p99);

@@ -14,6 +14,11 @@ std::string Triple(const LogHistogram& h) {
   return buf;
 }
 
+// Triple, or "not comparable" when the figure's two clocks do not compare (clock_plan.h).
+std::string TripleIf(const LogHistogram& h, bool comparable) {
+  return comparable ? Triple(h) : "not comparable";
+}
+
 std::string Us(std::int64_t ns) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.1f", static_cast<double>(ns) / 1e3);
@@ -47,7 +52,9 @@ std::string RenderSummary(const MonitorStats& stats, const ReaderCounters& reade
                   100.0 * s.sequence().loss_fraction());
     Line(out, "%-12s %8.1f %9llu %14s %7llu  %-26s %-26s", TopicLabel(t), rates[i],
          static_cast<unsigned long long>(s.sequence().received()), lost,
-         static_cast<unsigned long long>(readers.deadline_misses[i]), Triple(s.age()).c_str(),
+         static_cast<unsigned long long>(readers.deadline_misses[i]),
+         TripleIf(s.age(), stats.Comparable(stats.WriterOf(t), "monitor",
+                                            o.age_clock == AgeClock::kRealtime)).c_str(),
          Triple(s.jitter()).c_str());
   }
   Line(out, "%-12s %-13s %9s %9s %7s  %-26s %-26s", "process", "sched", "cycles", "overruns",
@@ -68,16 +75,27 @@ std::string RenderSummary(const MonitorStats& stats, const ReaderCounters& reade
   const EndToEnd& e = stats.end_to_end();
   Line(out, "end to end p50/p99/max [us]: sensor->cmd made %s | sensor->cmd seen %s | "
        "unanswered %llu safe-mode %llu",
-       Triple(e.sensor_to_command_made()).c_str(), Triple(e.sensor_to_command_seen()).c_str(),
+       TripleIf(e.sensor_to_command_made(), stats.Comparable("plant_sim", "controller", false)).c_str(),
+       TripleIf(e.sensor_to_command_seen(), stats.Comparable("plant_sim", "monitor", false)).c_str(),
        static_cast<unsigned long long>(e.unanswered_commands()),
        static_cast<unsigned long long>(e.safe_mode_commands()));
   Line(out, "  cmd->frame %s | frame->telemetry %s | cmd->telemetry %s | sensor->telemetry %s | "
        "telemetry answering nothing %llu older %llu, cmds overtaken %llu",
-       Triple(e.command_to_frame()).c_str(), Triple(e.frame_to_telemetry()).c_str(),
-       Triple(e.command_to_telemetry()).c_str(), Triple(e.sensor_to_telemetry()).c_str(),
+       TripleIf(e.command_to_frame(), stats.Comparable("controller", "wheel_bridge", false)).c_str(),
+       Triple(e.frame_to_telemetry()).c_str(),
+       TripleIf(e.command_to_telemetry(),
+                stats.Comparable("controller", stats.WriterOf(Topic::kWheelTelemetry), false)).c_str(),
+       TripleIf(e.sensor_to_telemetry(),
+                stats.Comparable("plant_sim", stats.WriterOf(Topic::kWheelTelemetry), false)).c_str(),
        static_cast<unsigned long long>(e.telemetry_answering_nothing()),
        static_cast<unsigned long long>(e.telemetry_answering_older()),
        static_cast<unsigned long long>(e.commands_overtaken()));
+  const LoopClocks& c = stats.loop_clocks();
+  Line(out, "loop round trip p50/p99/max [us] %s (plant's clock) | controller dwell %s | "
+       "controller clock offset %s +- %s us (%llu receipts)", Triple(c.round_trip()).c_str(),
+       Triple(c.controller_dwell()).c_str(), c.receipts() ? Us(c.offset_ns()).c_str() : "-",
+       c.receipts() ? Us(c.offset_uncertainty_ns()).c_str() : "-",
+       static_cast<unsigned long long>(c.receipts()));
   const BusView& b = stats.bus();
   if (b.seen()) {
     Line(out, "wheel bus %s  error frames %llu  bus-off %llu  dropped on write %llu  "

@@ -134,6 +134,7 @@ bool PlantNode::RunLockstep() {
                                       options_.answer_timeout_s));
     }
     round_trips_ns_.push_back(answer->rx_mono_ns - answer->answers.mono_ns);
+    sensors_->PublishReceipt(*answer);
     commands_used_.fetch_add(1, std::memory_order_relaxed);
     flags_.commands_rx = commands_used_.load();
     const Eigen::Vector3d cmd = ToVector(answer->wheel_torque_cmd_nm);
@@ -200,7 +201,10 @@ bool PlantNode::Step(std::int64_t now_ns) noexcept {
     if (cmd->stamp.seq != last_cmd_seq_) {
       last_cmd_seq_ = cmd->stamp.seq;
       commands_used_.fetch_add(1, std::memory_order_relaxed);
-      if (cmd->answers.seq != 0) round_trip_ring_->TryPush(cmd->rx_mono_ns - cmd->answers.mono_ns);
+      if (cmd->answers.seq != 0) {
+        round_trip_ring_->TryPush(cmd->rx_mono_ns - cmd->answers.mono_ns);
+        sensors_->PublishReceipt(*cmd);
+      }
       // A command with torque computed from an attitude or rate sample a sensor fault made
       // invalid: torque commanded from bad data (the fault campaign's column that must stay 0).
       if (!cmd->safe_mode && sensors_->Invalid(cmd->answers.seq, cmd->rate_seq) &&

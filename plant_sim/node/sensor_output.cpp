@@ -15,6 +15,7 @@ SensorOutput::SensorOutput(dds::Participant& participant, const std::string& wri
       attitude_writer_(participant, idl::kAttitudeTopic, writer_profile),
       rate_writer_(participant, idl::kBodyRateTopic, writer_profile),
       wheel_writer_(participant, idl::kWheelTelemetryTopic, writer_profile),
+      receipt_writer_(participant, idl::kCommandReceiptTopic, writer_profile),
       faults_(std::move(faults)) {
   if (with_sensor_set) {
     set_writer_ = std::make_unique<dds::Writer<adcs::msg::SensorSetPubSubType>>(
@@ -24,6 +25,23 @@ SensorOutput::SensorOutput(dds::Participant& participant, const std::string& wri
   attitude_.satellite_id(satellite_id);
   rate_.satellite_id(satellite_id);
   wheels_.satellite_id(satellite_id);
+  receipt_.satellite_id(satellite_id);
+}
+
+void SensorOutput::PublishReceipt(const ReceivedTorqueCommand& c) noexcept {
+  const auto put = [](adcs::msg::SourceStamp& to, const Stamp& from) {
+    to.seq(from.seq);
+    to.mono_ns(from.mono_ns);
+    to.real_ns(from.real_ns);
+  };
+  // The real-time instant of arrival, from the monotonic one: both clocks read now.
+  const std::int64_t now_ns = rt::NowNs();
+  put(receipt_.stamp(), {receipt_.stamp().seq() + 1, c.rx_mono_ns,
+                         rt::RealNowNs() - (now_ns - c.rx_mono_ns)});
+  put(receipt_.command(), c.stamp);
+  put(receipt_.answers(), c.answers);
+  receipt_.answers_rx_mono_ns(c.answers_rx_mono_ns);
+  receipt_writer_.Write(receipt_);
 }
 
 std::int64_t SensorOutput::Publish(std::uint64_t seq, double t_s, const plant::PlantState& state,

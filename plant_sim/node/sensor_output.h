@@ -12,6 +12,7 @@
 #include <memory>
 #include <string>
 
+#include "adcs/common/torque_command.h"
 #include "adcs/dds/endpoints.h"
 #include "adcs/idl/topics.h"
 #include "adcs/plant/plant_params.h"
@@ -40,6 +41,10 @@ class SensorOutput {
   std::int64_t Publish(std::uint64_t seq, double t_s, const plant::PlantState& state,
                        const WheelFlags& flags) noexcept;
 
+  /// Publishes the plant's receipt of command c (adcs/command_receipt: its round trip's four
+  /// instants; the receipt's own stamp is c.rx_mono_ns, when it arrived here).
+  void PublishReceipt(const ReceivedTorqueCommand& c) noexcept;
+
   /// The controller's readers matched: the sensor set's in lockstep, else all three topics'.
   bool ControllerMatched() const;
   /// Each of attitude, body rate and (with_wheels) wheel telemetry has at least `count`
@@ -58,6 +63,8 @@ class SensorOutput {
   dds::Writer<adcs::msg::BodyRatePubSubType> rate_writer_;
   dds::Writer<adcs::msg::WheelTelemetryPubSubType> wheel_writer_;
   std::unique_ptr<dds::Writer<adcs::msg::SensorSetPubSubType>> set_writer_;  // lockstep only
+  dds::Writer<adcs::msg::CommandReceiptPubSubType> receipt_writer_;
+  adcs::msg::CommandReceipt receipt_;
   adcs::msg::SensorSet set_;
   adcs::msg::Attitude attitude_;
   adcs::msg::BodyRate rate_;

@@ -6,7 +6,7 @@ if(NOT ADCS_BUILD_RIG)
 endif()
 adcs_add_gtest(adcs_monitor_stats_tests LABEL monitor
   SOURCES log_histogram_test.cpp sequence_tracker_test.cpp monitor_stats_test.cpp
-          end_to_end_test.cpp bus_view_test.cpp
+          end_to_end_test.cpp bus_view_test.cpp loop_clocks_test.cpp
   LIBS adcs_monitor_stats adcs_test_alloc)
 adcs_add_gtest(adcs_monitor_dds_tests LABEL monitor
   SOURCES monitor_dds_test.cpp

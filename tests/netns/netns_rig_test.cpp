@@ -503,5 +503,93 @@ TEST(UnitsTest, EachHostGetsVerifiedUnitsOfItsOwnProcesses) {
   EXPECT_EQ(none.Wait(seconds(30)), 1) << none.Log();
 }
 
+// Clocks across hosts (issue #13): the controller's clocks shifted by a known offset, as on a
+// flight computer of its own (deploy/hil --test-clock-offset, $ADCS_TEST_CLOCK_OFFSET_NS).
+// The monitor, on the ground station, must recover the offset within its stated uncertainty,
+// report the loop's round trip on the plant's clock alone (unchanged by the offset), and
+// withhold the one-way figures whose two clocks do not compare. The controller, locked to its
+// samples' arrival, uses each sample within about one phase of its arrival.
+struct ClockCase {
+  const char* label;
+  std::int64_t offset_ns;
+  int subnet;
+  const char* tag;
+};
+void PrintTo(const ClockCase& c, std::ostream* os) { *os << c.label; }
+class ClockAcrossHostsTest : public ::testing::TestWithParam<ClockCase> {};
+
+TEST_P(ClockAcrossHostsTest, OffsetRecoveredRoundTripKeptOneWayRefused) {
+  const ClockCase c = GetParam();
+  const std::string dir = FreshDir(std::string("netns_clock_") + c.label);
+  const std::string rig = WriteRig(dir, std::string("t_clk_") + c.tag, c.tag, c.subnet);
+  std::vector<std::string> args{"--rig", rig, "--clock", "realtime", "--duration", "40",
+                                "--controller", SourcePath("deploy/controllers/pd_smc_modified.yaml"),
+                                "--monitor"};
+  if (c.offset_ns != 0) {
+    args.insert(args.end(), {"--test-clock-offset", "controller=" + std::to_string(c.offset_ns)});
+  }
+  ChildProcess hil(Hil(args, dir), dir + "/hil.log");
+  ASSERT_EQ(hil.Wait(seconds(150)), 0) << hil.Log();
+  const std::string run = RunFolderOf(hil.Log());
+  ASSERT_FALSE(run.empty()) << hil.Log();
+  const auto summary = Json(run + "/monitor/monitor_summary.json");
+  const auto clocks = summary["clocks"];
+  const auto plant = Json(run + "/plant_stats.json");
+  const auto controller = Json(run + "/controller_stats.json");
+
+  // The namespaces share one kernel clock: the controller's runs exactly offset_ns ahead, and
+  // every receipt bounds it causally, so the estimate's interval holds it whatever the load.
+  ASSERT_GE(clocks["receipts"].get<long>(), 1000) << clocks.dump(2);  // of ~4000 commands
+  const auto offset = clocks["controller_offset"];
+  const auto estimate_ns = offset["offset_ns"].get<std::int64_t>();
+  const auto uncertainty_ns = offset["uncertainty_ns"].get<std::int64_t>();
+  EXPECT_LE(std::llabs(estimate_ns - c.offset_ns), uncertainty_ns) << offset.dump(2);
+  EXPECT_EQ(offset["restarts"].get<int>(), 0) << offset.dump(2);
+  // half the fastest legs of ~4000 round trips: far below a period even on a busy machine
+  EXPECT_LT(uncertainty_ns, 10'000'000) << offset.dump(2);
+
+  // The round trip is the plant's clock minus the plant's clock: the monitor's figure is the
+  // plant's own (the same receipts, within the histogram's 1/64 and a few best-effort losses),
+  // nowhere near the offset (a leak of it would read 3.1 s).
+  const auto rtt = clocks["round_trip"];
+  const double plant_p50 = plant["loop_round_trip_ns"]["p50"].get<double>();
+  EXPECT_NEAR(rtt["p50"].get<double>(), plant_p50, 0.05 * plant_p50 + 20'000) << rtt.dump(2);
+  EXPECT_GT(rtt["p50"].get<double>(), 0.0);
+  EXPECT_LT(rtt["p50"].get<double>(), 1e9) << rtt.dump(2);
+
+  // One-way figures between two hosts' CLOCK_MONOTONIC are withheld, not printed wrong:
+  const auto made = summary["end_to_end"]["sensor_to_command_made"];
+  EXPECT_FALSE(made["comparable"].get<bool>()) << made.dump(2);
+  EXPECT_FALSE(made.contains("p50")) << made.dump(2);
+  const auto age = summary["topics"]["torque_cmd"]["age"];
+  EXPECT_FALSE(age["comparable"].get<bool>()) << age.dump(2);
+  EXPECT_FALSE(age.contains("p50")) << age.dump(2);
+  // and a leg corrected by the estimate is comparable only when its uncertainty is smaller
+  for (const char* leg : {"plant_to_controller", "controller_to_plant"}) {
+    const auto l = clocks["one_way"][leg];
+    if (l["comparable"].get<bool>()) {
+      EXPECT_GE(l["p50"].get<std::int64_t>(), uncertainty_ns) << l.dump(2);
+    } else {
+      EXPECT_FALSE(l.contains("p50")) << l.dump(2);
+    }
+  }
+
+  // The controller, on another host than its plant, locks to its samples' arrival: the median
+  // sample is used within one phase (500 us) of the wake-up after its arrival. Unlocked, the
+  // shifted controller would wake 3.5 ms + 0.5 ms after the sensor instants instead.
+  EXPECT_EQ(controller["phase_lock"], "arrival");
+  const auto sample_age = controller["sample_age_ns"];
+  EXPECT_GE(sample_age["count"].get<long>(), 3000) << sample_age.dump(2);
+  EXPECT_LE(sample_age["p50"].get<std::int64_t>(), 2 * 500'000) << sample_age.dump(2);
+  // and the loop converged (the clean 40 s run ends at ~0.01 deg; 2 deg is the 2 % band)
+  const auto metrics = Json(run + "/metrics.json")["values"];
+  EXPECT_LT(metrics["final_attitude_error_deg"].get<double>(), 2.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Clocks, ClockAcrossHostsTest,
+                         ::testing::Values(ClockCase{"shifted", 3'123'456'789, 70, "tk"},
+                                           ClockCase{"unshifted", 0, 71, "tu"}),
+                         [](const auto& info) { return std::string(info.param.label); });
+
 }  // namespace
 }  // namespace adcs::rigtest

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "adcs/rt/clock.h"
 #include "adcs/rt/stop_signal.h"
 
 namespace adcs::dds {
@@ -22,7 +23,16 @@ NodeHarness::NodeHarness(Participant& participant, std::string process,
     : participant_(participant),
       process_(std::move(process)),
       satellite_id_(satellite_id),
-      rt_options_(rt) {}
+      rt_options_(rt) {
+  if (const std::int64_t offset_ns = rt::TestClockOffsetNs(); offset_ns != 0) {
+    if (offset_ns < 0) {
+      throw std::invalid_argument(fmt::format("${} must be >= 0 (got {})",
+                                              rt::kTestClockOffsetEnvVar, offset_ns));
+    }
+    spdlog::warn("{}: TEST ONLY: this process's clocks run {} ns ahead (${})", process_,
+                 offset_ns, rt::kTestClockOffsetEnvVar);
+  }
+}
 
 NodeHarness::~NodeHarness() {
   if (loop_) {

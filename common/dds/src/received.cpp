@@ -11,6 +11,7 @@ ReceivedTorqueCommand TorqueCommandOf(const adcs::msg::WheelTorqueCommand& s, st
   c.rx_mono_ns = rx_mono_ns;
   c.answers = StampOf(s.answers());
   c.rate_seq = s.rate_seq();
+  c.answers_rx_mono_ns = s.answers_rx_mono_ns();
   c.sliding_variable = s.sliding_variable();
   c.safe_mode = s.safe_mode();
   return c;

@@ -75,7 +75,8 @@ void CyclicLoop::Loop(const Body& body) noexcept {
     const bool done = body(next_ns);
     const std::int64_t end_ns = NowNs();
     CycleRecord record{woke_ns - next_ns, end_ns - woke_ns, 0};
-    next_ns += period_ns_;
+    next_ns += period_ns_ + shift_ns_;
+    shift_ns_ = 0;
     if (end_ns > next_ns) {  // late: skip the missed periods, never burst
       const std::int64_t missed = (end_ns - next_ns) / period_ns_ + 1;
       next_ns += missed * period_ns_;

@@ -26,9 +26,7 @@ void LoopWakeup::Notify() noexcept {
 }
 
 void LoopWakeup::WaitUntil(std::uint32_t seen, std::int64_t deadline_ns) const noexcept {
-  timespec ts{};
-  ts.tv_sec = static_cast<time_t>(deadline_ns / kNsPerSecond);
-  ts.tv_nsec = static_cast<long>(deadline_ns % kNsPerSecond);
+  const timespec ts = KernelMonotonic(deadline_ns);
   // FUTEX_WAIT_BITSET takes an absolute timeout on CLOCK_MONOTONIC (no FUTEX_CLOCK_REALTIME).
   // It returns at once (EAGAIN) when the word no longer equals `seen`.
   syscall(SYS_futex, Word(count_), FUTEX_WAIT_BITSET_PRIVATE, seen, &ts, nullptr,

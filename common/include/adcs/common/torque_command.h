@@ -29,6 +29,8 @@ struct ReceivedTorqueCommand {
   /// The attitude sample it answers, and the seq of the rate sample it used (0: none).
   Stamp answers{};
   std::uint64_t rate_seq{0};
+  /// CLOCK_MONOTONIC at the controller when the answered sample arrived [ns] (its clock).
+  std::int64_t answers_rx_mono_ns{0};
   /// The law's sliding variable S when it was computed.
   std::array<double, 3> sliding_variable{};
   /// Made in safe mode (zero torque).

@@ -28,6 +28,11 @@ inline constexpr const char* kMeasuredWheelTelemetryTopic = "adcs/wheel_telemetr
 /// adcs::msg::LoopTiming, every periodic process → monitor, about 1 Hz.
 inline constexpr const char* kLoopTimingTopic = "adcs/loop_timing";
 
+/// adcs::msg::CommandReceipt, plant_sim → monitor: for each torque command the plant used, the
+/// four instants of its round trip (sensor sample, its arrival at the controller, the command,
+/// its arrival at the plant), at the control rate. Not in kObservedTopics: the monitor reads it
+/// for the loop's clocks (monitor/README.md).
+inline constexpr const char* kCommandReceiptTopic = "adcs/command_receipt";
 /// A topic an observer follows: its name, and the short label of tables and file columns.
 struct ObservedTopic {
   const char* name;

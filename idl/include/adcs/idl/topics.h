@@ -5,6 +5,7 @@
 
 #include "adcs/idl/attitudePubSubTypes.h"
 #include "adcs/idl/body_ratePubSubTypes.h"
+#include "adcs/idl/command_receiptPubSubTypes.h"
 #include "adcs/idl/loop_timingPubSubTypes.h"
 #include "adcs/idl/sensor_setPubSubTypes.h"
 #include "adcs/idl/wheel_telemetryPubSubTypes.h"

@@ -63,6 +63,19 @@ struct SampleEvent {
   std::uint64_t frames_rejected{0};
 };
 
+/// One received CommandReceipt (idl/command_receipt.idl): a round trip's four instants [ns].
+struct ReceiptEvent {
+  std::uint32_t satellite_id{0};
+  std::uint64_t sensor_seq{0};        ///< the answered sensor sample (0: none)
+  std::int64_t sensor_mono_ns{0};     ///< t1, plant
+  std::int64_t sensor_real_ns{0};
+  std::int64_t sensor_rx_mono_ns{0};  ///< t2, controller (0: unknown)
+  std::int64_t command_mono_ns{0};    ///< t3, controller
+  std::int64_t command_real_ns{0};
+  std::int64_t receipt_mono_ns{0};    ///< t4, plant
+  std::int64_t receipt_real_ns{0};
+};
+
 /// One received LoopTiming sample (the process name truncated to 32 characters).
 struct LoopTimingEvent {
   SampleEvent sample{};

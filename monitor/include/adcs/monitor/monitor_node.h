@@ -35,6 +35,7 @@ class MonitorNode {
   static constexpr std::size_t kRingCapacity = 4096;
   using SampleRing = rt::SpscRing<SampleEvent, kRingCapacity>;
   using TimingRing = rt::SpscRing<LoopTimingEvent, 256>;
+  using ReceiptRing = rt::SpscRing<ReceiptEvent, kRingCapacity>;
 
   /// Both QoS files must already be loaded. Throws std::runtime_error naming the failing step.
   explicit MonitorNode(const MonitorNodeOptions& options);
@@ -45,6 +46,8 @@ class MonitorNode {
   /// Consumer ends (one thread only). kLoopTiming has no sample ring: use timing_ring().
   SampleRing& ring(Topic topic) noexcept { return *rings_[static_cast<std::size_t>(topic)]; }
   TimingRing& timing_ring() noexcept { return *timing_ring_; }
+  /// The plant's command receipts (adcs/command_receipt).
+  ReceiptRing& receipt_ring() noexcept { return *receipt_ring_; }
 
   /// Requested-deadline misses so far on a topic's reader, with or without a writer matched
   /// (MatchedDeadlineMisses keeps those during which a writer stayed matched).
@@ -58,6 +61,7 @@ class MonitorNode {
   struct Readers;
   std::array<std::unique_ptr<SampleRing>, kStreamCount> rings_;
   std::unique_ptr<TimingRing> timing_ring_;
+  std::unique_ptr<ReceiptRing> receipt_ring_;
   dds::Participant participant_;
   std::unique_ptr<Readers> readers_;
 };

@@ -131,6 +131,8 @@ class NodeHarness {
   void Stop();
 
   bool has_loop() const noexcept { return loop_ != nullptr; }
+  /// From the loop's cycle only: rt::CyclicLoop::ShiftDeadlines.
+  void ShiftLoopDeadlines(std::int64_t delta_ns) noexcept { loop_->ShiftDeadlines(delta_ns); }
   /// What the loop thread (or LockMemory) obtained.
   const rt::RtReport& rt_report() const noexcept { return rt_report_; }
   /// The loop's timing over the run (TimingReporter::RunJson); null without a loop.

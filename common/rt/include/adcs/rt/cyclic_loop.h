@@ -69,6 +69,10 @@ class CyclicLoop {
     stop_.store(true, std::memory_order_relaxed);
     if (wakeup_ != nullptr) wakeup_->Notify();
   }
+  /// From the body only (the loop thread): moves the next deadline and all later ones by
+  /// delta_ns, so that a loop can lock its phase to something outside it (the controller to
+  /// its samples' arrivals, across hosts).
+  void ShiftDeadlines(std::int64_t delta_ns) noexcept { shift_ns_ += delta_ns; }
   /// Waits for the loop thread to end.
   void Join();
   bool finished() const noexcept { return finished_.load(std::memory_order_acquire); }
@@ -89,6 +93,7 @@ class CyclicLoop {
   EventBody on_event_;
   LoopWakeup* wakeup_{nullptr};
   std::uint32_t events_seen_{0};  // loop thread only
+  std::int64_t shift_ns_{0};      // loop thread only (ShiftDeadlines)
   Ring ring_;
   std::atomic<bool> stop_{false};
   std::atomic<bool> finished_{false};
