@@ -8,6 +8,7 @@
   rig.py counters FILE OUT               each host interface's packet counters, as JSON
   rig.py impair FILE HOST loss=N%|clear  drop N % of the packets each way on HOST's link
   rig.py link FILE HOST up|down          HOST's link up or down (a partition)
+  rig.py guest FILE                      a user-mode Linux guest host: bash assignments
   rig.py down FILE                       kill what runs in it and remove it
   rig.py clean [--all]                   remove what killed runs left (--all: every rig's)
 
@@ -36,6 +37,14 @@ SERVER_PREFIX = "44.53.{:02x}.5f.45.50.52.4f.53.49.4d.41"
 STATIC_PORT_BASE = 7800
 # The nftables table of a host's link impairment (rig.py impair), in the host's namespace.
 IMPAIR_TABLE = "adcs_link"
+# A host that is a guest (hosts.NAME.guest): uml, a user-mode Linux kernel whose network
+# interface is a TAP device in the host's namespace (deploy/rigs/README.md, "The wheel host").
+GUESTS = ("uml",)
+# What a guest runs: the wheel chain only (vcan exists only in the guest's kernel here).
+GUEST_PROCESSES = ("wheel_bridge", "wheel_emulator")
+# In a guest host's namespace: the TAP device of the guest's eth0 and the bridge joining it to
+# the host's link (its veth into the switch).
+GUEST_TAP, GUEST_BRIDGE = "uml0", "br0"
 
 
 class RigError(Exception):
@@ -88,8 +97,8 @@ def load(path):
         if not isinstance(h, dict):
             fail(path, key, "expected address, interface and (for tests) namespace")
         for k in h:
-            if k not in ("address", "interface", "namespace"):
-                fail(path, f"{key}.{k}", "unknown key (address, interface, namespace)")
+            if k not in ("address", "interface", "namespace", "guest"):
+                fail(path, f"{key}.{k}", "unknown key (address, interface, namespace, guest)")
         try:
             addr = ipaddress.ip_address(str(h.get("address")))
         except ValueError:
@@ -110,7 +119,8 @@ def load(path):
                 fail(path, "network.subnet", "a rig with namespaces needs its test subnet")
             if addr not in subnet or addr in (subnet.network_address, subnet.broadcast_address):
                 fail(path, f"{key}.address", f"{addr} is not a host address of {subnet}")
-        hosts[hname] = {"address": str(addr), "interface": iface, "namespace": ns}
+        hosts[hname] = {"address": str(addr), "interface": iface, "namespace": ns,
+                        "guest": check_guest(path, key, h, iface, ns)}
     if namespaced and namespaced != set(hosts):
         fail(path, "hosts", "either every host has a namespace (a test rig) or none (real hosts)")
     addrs = [h["address"] for h in hosts.values()]
@@ -170,10 +180,88 @@ def load(path):
         fail(path, "clocks.synchronised", "true (chrony or linuxptp keep CLOCK_REALTIME "
              "in step on every host) or false")
 
+    check_guest_placement(path, hosts, servers, place)
     return {"file": path, "name": name, "subnet": str(subnet) if subnet else None,
             "switch_namespace": switch_ns if namespaced else None, "hosts": hosts,
             "discovery": {"mode": mode, "servers": servers}, "place": place,
             "clocks": {"synchronised": sync}}
+
+
+def check_guest(path, key, h, iface, ns):
+    """hosts.NAME.guest: None or 'uml' (a user-mode Linux guest on the host's namespace)."""
+    guest = h.get("guest")
+    if guest is None:
+        return None
+    if guest not in GUESTS:
+        fail(path, f"{key}.guest", f"{guest!r}: the only guest is uml (user-mode Linux, "
+             "whose kernel has the vcan the wheel chain needs)")
+    if ns is None:
+        fail(path, f"{key}.guest", "a guest runs in a test rig's namespace: give the host a "
+             "namespace (real machines run their own kernel)")
+    if iface in (GUEST_TAP, GUEST_BRIDGE):
+        fail(path, f"{key}.interface", f"'{iface}' is the guest's own device in the namespace "
+             f"({GUEST_TAP}, {GUEST_BRIDGE}): name the link otherwise")
+    return guest
+
+
+def check_guest_placement(path, hosts, servers, place):
+    """A guest runs the wheel chain and nothing else; bridge and emulator share its vcan0."""
+    guests = [n for n, h in hosts.items() if h["guest"]]
+    if len(guests) > 1:
+        fail(path, "hosts", f"at most one guest host ({', '.join(guests)} are guests)")
+    for proc, hname in place.items():
+        if hosts[hname]["guest"] and proc not in GUEST_PROCESSES:
+            fail(path, f"place.{proc}", f"host '{hname}' is a {hosts[hname]['guest']} guest: "
+                 f"only {' and '.join(GUEST_PROCESSES)} run there")
+    for s in servers:
+        if hosts[s["host"]]["guest"]:
+            fail(path, f"discovery.servers[{s['id']}].host", f"host '{s['host']}' is a "
+                 f"{hosts[s['host']]['guest']} guest: only the wheel chain runs there")
+    bridge, emulator = place.get("wheel_bridge"), place.get("wheel_emulator")
+    if emulator is not None and emulator != bridge:
+        fail(path, "place.wheel_emulator", f"'{emulator}': must be wheel_bridge's host "
+             f"({bridge or 'none placed'}): the CAN bus (vcan0) is one kernel's")
+    if bridge is not None and hosts[bridge]["namespace"] and not hosts[bridge]["guest"]:
+        fail(path, "place.wheel_bridge", f"host '{bridge}' is a namespace of this machine's "
+             "kernel (no vcan here): a namespaced rig runs the wheel chain in a guest "
+             f"(hosts.{bridge}.guest: uml)")
+
+
+def guest_host(rig):
+    """The rig's guest host name, or None."""
+    return next((n for n, h in rig["hosts"].items() if h["guest"]), None)
+
+
+def guest_mac(address):
+    """The guest's eth0 MAC: locally administered, from its IPv4 address (02:00:a:b:c:d)."""
+    return "02:00:" + ":".join(f"{int(b):02x}" for b in address.split("."))
+
+
+def guest_shell(rig):
+    """bash assignments for deploy/hil: the guest host, its namespace, address, TAP and MAC."""
+    q = lambda s: "'" + str(s).replace("'", "'\\''") + "'"
+    g = guest_host(rig)
+    if g is None:
+        return "rig_guest_host=''"
+    h = rig["hosts"][g]
+    prefix = ipaddress.ip_network(rig["subnet"]).prefixlen
+    return "\n".join([f"rig_guest_host={q(g)}", f"rig_guest={q(h['guest'])}",
+                      f"rig_guest_ns={q(h['namespace'])}",
+                      f"rig_guest_addr={q(h['address'] + '/' + str(prefix))}",
+                      f"rig_guest_tap={q(GUEST_TAP)}", f"rig_guest_mac={q(guest_mac(h['address']))}"])
+
+
+def guest_link(rig, h):
+    """A guest host's namespace: no address of its own; its veth (the host's link) and the
+    guest's TAP device on one bridge, so the guest's eth0 (the TAP's other end, in the
+    user-mode Linux kernel) carries the host's address on the rig's switch and nowhere else."""
+    ns = h["namespace"]
+    ip("-n", ns, "tuntap", "add", GUEST_TAP, "mode", "tap")
+    ip("-n", ns, "link", "add", GUEST_BRIDGE, "type", "bridge")
+    for dev in (h["interface"], GUEST_TAP):
+        ip("-n", ns, "link", "set", dev, "master", GUEST_BRIDGE)
+        ip("-n", ns, "link", "set", dev, "up")
+    ip("-n", ns, "link", "set", GUEST_BRIDGE, "up")
 
 
 def placement(rig, proc):
@@ -410,6 +498,9 @@ def up(rig, owner):
            "netns", ns)
         ip("-n", sw, "link", "set", port, "master", "br0")
         ip("-n", sw, "link", "set", port, "up")
+        if h["guest"]:
+            guest_link(rig, h)
+            continue
         ip("-n", ns, "addr", "add", f"{h['address']}/{prefix}", "dev", h["interface"])
         ip("-n", ns, "link", "set", h["interface"], "up")
 
@@ -547,6 +638,9 @@ def main(argv):
             return 0
         if cmd == "shell":
             print(shell(rig))
+            return 0
+        if cmd == "guest":
+            print(guest_shell(rig))
             return 0
         if cmd == "qos":
             write_qos(rig, args[1], args[2])
