@@ -47,9 +47,12 @@ echo "$modules_dir" >"$job/modules"
 uml_pid=""
 stop() {
   : >"$job/stop"
-  local i
+  local i asked=$EPOCHREALTIME
   for ((i = 0; i < STOP_GRACE_DS; i++)); do
-    kill -0 "$uml_pid" 2>/dev/null || return
+    if ! kill -0 "$uml_pid" 2>/dev/null; then
+      echo "uml-guest: the guest powered off $(awk -v a="$asked" -v b="$EPOCHREALTIME" 'BEGIN{printf "%.1f", b - a}') s after the stop request"
+      return
+    fi
     sleep 0.1
   done
   echo "uml-guest: the guest did not power off within $((STOP_GRACE_DS / 10)) s: ending it" >&2
