@@ -7,8 +7,24 @@ if(NOT ADCS_BUILD_RIG)
 endif()
 adcs_add_gtest(adcs_netns_tests LABEL netns TIMEOUT 300
   SOURCES netns_rig_test.cpp
+          wheel_host_test.cpp
   LIBS adcs_rig_test_support)
 add_dependencies(adcs_netns_tests plant_sim controller monitor adcs_sim)
+# wheel_host_test.cpp: the wheel chain in a user-mode Linux guest host of the rig, against the
+# same chain on one host (inside one guest: deploy/vcan/with-vcan.sh). The one-host chain runs
+# every process under user-mode Linux, minutes for its 1000 lockstep steps on a loaded 2-core
+# machine: its own timeout, set after discovery (as adcs_add_gtest's LABELS).
+if(TARGET wheel_bridge AND TARGET wheel_emulator)
+  add_dependencies(adcs_netns_tests wheel_bridge wheel_emulator)
+endif()
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/adcs_netns_wheel_host_timeout.cmake
+     "foreach(t IN LISTS adcs_netns_tests_TESTS)\n"
+     "  if(t MATCHES \"^WheelHostTest\\\\.\")\n"
+     "    set_tests_properties(\${t} PROPERTIES TIMEOUT 1500)\n"
+     "  endif()\n"
+     "endforeach()\n")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
+             ${CMAKE_CURRENT_BINARY_DIR}/adcs_netns_wheel_host_timeout.cmake)
 
 # tests/rig/realtime_test.cpp across the three hosts of deploy/rigs/three_hosts.yaml: the same
 # run and checks (converges; no deadline miss unless a loop stalled past the slack), each
