@@ -19,7 +19,7 @@ if(TARGET wheel_bridge AND TARGET wheel_emulator)
 endif()
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/adcs_netns_wheel_host_timeout.cmake
      "foreach(t IN LISTS adcs_netns_tests_TESTS)\n"
-     "  if(t MATCHES \"^WheelHostTest\\\\.\")\n"
+     "  if(t MATCHES \"^WheelHostTest\\\\.Lockstep\")\n"
      "    set_tests_properties(\${t} PROPERTIES TIMEOUT 1500)\n"
      "  endif()\n"
      "endforeach()\n")
