@@ -7,13 +7,22 @@ if(NOT ADCS_BUILD_RIG)
 endif()
 adcs_add_gtest(adcs_netns_tests LABEL netns TIMEOUT 300
   SOURCES netns_rig_test.cpp
-          wheel_host_test.cpp
   LIBS adcs_rig_test_support)
 add_dependencies(adcs_netns_tests plant_sim controller monitor adcs_sim)
+
+# tests/rig/realtime_test.cpp across the three hosts of deploy/rigs/three_hosts.yaml: the same
+# run and checks (converges; no deadline miss unless a loop stalled past the slack), each
+# process on its own namespaced host. RUN_SERIAL for the same reason as rig.realtime: its
+# zero counts are a quiet machine's figures.
+add_test(NAME netns.realtime_three_hosts COMMAND adcs_rig_realtime_tests)
+set_tests_properties(netns.realtime_three_hosts PROPERTIES LABELS netns TIMEOUT 200 RUN_SERIAL TRUE
+  ENVIRONMENT "ADCS_TEST_RIG=${PROJECT_SOURCE_DIR}/deploy/rigs/three_hosts.yaml")
+
 # wheel_host_test.cpp: the wheel chain in a user-mode Linux guest host of the rig, against the
 # same chain on one host (inside one guest: deploy/vcan/with-vcan.sh). The one-host chain runs
 # every process under user-mode Linux, minutes for its 1000 lockstep steps on a loaded 2-core
 # machine: its own timeout, set after discovery (as adcs_add_gtest's LABELS).
+target_sources(adcs_netns_tests PRIVATE wheel_host_test.cpp)
 if(TARGET wheel_bridge AND TARGET wheel_emulator)
   add_dependencies(adcs_netns_tests wheel_bridge wheel_emulator)
 endif()
@@ -25,11 +34,3 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/adcs_netns_wheel_host_timeout.cmake
      "endforeach()\n")
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
              ${CMAKE_CURRENT_BINARY_DIR}/adcs_netns_wheel_host_timeout.cmake)
-
-# tests/rig/realtime_test.cpp across the three hosts of deploy/rigs/three_hosts.yaml: the same
-# run and checks (converges; no deadline miss unless a loop stalled past the slack), each
-# process on its own namespaced host. RUN_SERIAL for the same reason as rig.realtime: its
-# zero counts are a quiet machine's figures.
-add_test(NAME netns.realtime_three_hosts COMMAND adcs_rig_realtime_tests)
-set_tests_properties(netns.realtime_three_hosts PROPERTIES LABELS netns TIMEOUT 200 RUN_SERIAL TRUE
-  ENVIRONMENT "ADCS_TEST_RIG=${PROJECT_SOURCE_DIR}/deploy/rigs/three_hosts.yaml")
