@@ -11,6 +11,10 @@ table), campaign.xml (JUnit) and campaign.json into the campaign folder
 injection.json). Exit status: 0 when every fault met its bounds, 1 when one did not, 2 on a
 usage or set-up error.
 
+Entries with `where: rig` run across the namespaced hosts of the campaign's rig file (`rig:
+rig_file`, deploy/rigs/README.md): their faults are a host's link down for a while (`link`) or
+impaired for the whole run (`impair`, deploy/hil --impair).
+
 Entries with `where: guest` (the CAN wheel chain, the clock steps) run inside user-mode Linux
 through deploy/vcan/with-vcan.sh: this script re-invokes itself there (--guest-entry DIR) and
 injects from inside the guest, so the kill, the interface down/up and the clock step all happen
@@ -42,6 +46,7 @@ except ImportError:  # pragma: no cover
 REPO = Path(__file__).resolve().parents[2]
 HIL = REPO / "deploy" / "hil"
 WITH_VCAN = REPO / "deploy" / "vcan" / "with-vcan.sh"
+RIG_PY = REPO / "deploy" / "rigs" / "rig.py"
 RESTARTABLE = ("controller", "wheel_bridge", "wheel_emulator")  # deploy/hil --restart
 PROCESSES = ("controller", "plant_sim", "wheel_bridge", "wheel_emulator", "monitor")
 SIGNALS = {"kill": signal.SIGKILL, "stop": signal.SIGSTOP}
@@ -101,7 +106,7 @@ def load_campaign(path):
         doc = yaml.safe_load(f)
     if not isinstance(doc, dict) or "faults" not in doc:
         raise SystemExit(f"campaign: {path}: expected a mapping with 'faults'")
-    settings = {"host": doc.get("host", {}), "guest": doc.get("guest", {})}
+    settings = {"host": doc.get("host", {}), "guest": doc.get("guest", {}), "rig": doc.get("rig", {})}
     lo, hi = doc.get("domains", [180, 199])
     entries, seen = [], set()
     for i, raw in enumerate(doc["faults"]):
@@ -110,8 +115,8 @@ def load_campaign(path):
             raise SystemExit(f"campaign: {path}: faults[{i}]: missing, malformed or repeated name {name!r}")
         seen.add(name)
         where = raw.get("where", "host")
-        if where not in ("host", "guest"):
-            raise SystemExit(f"campaign: {path}: {name}: where must be host or guest")
+        if where not in ("host", "guest", "rig"):
+            raise SystemExit(f"campaign: {path}: {name}: where must be host, guest or rig")
         e = deep_merge(settings[where], {k: v for k, v in raw.items() if k not in ("expect",)})
         e["expect"] = raw.get("expect", {})
         e["where"] = where
@@ -120,6 +125,12 @@ def load_campaign(path):
         e.setdefault("fault", {"kind": "none"})
         e.setdefault("why", "")
         e["domain"] = lo + i % (hi - lo + 1)
+        kind = e["fault"].get("kind")
+        if (kind in ("link", "impair")) != (where == "rig" and kind != "none"):
+            raise SystemExit(f"campaign: {path}: {name}: the faults link and impair need where: rig, "
+                             "and a rig entry has one of them or none")
+        if where == "rig" and not e.get("rig_file"):
+            raise SystemExit(f"campaign: {path}: {name}: where: rig needs rig: {{rig_file: FILE}}")
         entries.append(e)
     names = {e["name"] for e in entries}
     for e in entries:
@@ -184,6 +195,10 @@ def hil_command(e, d, sc_path, emu_path, build_dir):
         cmd += ["--wheels", "emulator", "--emulator-config", str(emu_path)]
     if e.get("monitor"):
         cmd += ["--monitor"]
+    if e["where"] == "rig":
+        cmd += ["--rig", str(REPO / e["rig_file"])]
+        if fault["kind"] == "impair":
+            cmd += ["--impair", f"{fault['host']}:{fault['spec']}"]
     restart = fault.get("restart") and fault.get("process") in RESTARTABLE
     if restart or fault["kind"] == "restart_refused":
         cmd += ["--restart", fault["process"]]
@@ -390,7 +405,7 @@ def run_entry(e, d, build_dir):
         period = 1.0 / float(e["rate_hz"])
         clock = PlantClock(run_dir, period)
         inject_at = float(e["inject_at_s"])
-        runtime = kind in ("signal", "ifdown", "clock")
+        runtime = kind in ("signal", "ifdown", "clock", "link")
         # Locate step 0 from the CSV: polled up to shortly before the injection (3 s otherwise).
         clock.watch(max(0.5, inject_at - 0.8 - clock.plant_time_guess()) if runtime else 3.0)
         if clock.samples == 0:
@@ -422,6 +437,20 @@ def run_entry(e, d, build_dir):
                 m1 = mono()
                 subprocess.run(["ip", "link", "set", iface, "up"], check=True)
                 info["actions"].append({"what": f"ip link set {iface} up", "mono": m1})
+                info["inject_mono"] = m0
+            elif kind == "link":
+                # The host's link down (a partition: nothing in or out), then up again: what
+                # `rig.py link` does, with ip itself, so that the instants are the link's.
+                h = rig_host(e, fault["host"])
+                link = ["ip", "-n", h["namespace"], "link", "set", h["interface"]]
+                sleep_until(target)
+                m0 = mono()
+                subprocess.run(link + ["down"], check=True)
+                info["actions"].append({"what": f"{' '.join(link)} down", "mono": m0})
+                sleep_until(m0 + float(fault["down_s"]))
+                m1 = mono()
+                subprocess.run(link + ["up"], check=True)
+                info["actions"].append({"what": f"{' '.join(link)} up", "mono": m1})
                 info["inject_mono"] = m0
             elif kind == "clock":
                 if extra_monitor is None:
@@ -469,6 +498,16 @@ def run_entry(e, d, build_dir):
         info["offset_real_minus_mono_end"] = real_minus_mono()
         (d / "injection.json").write_text(json.dumps(info, indent=2) + "\n")
     return info
+
+
+def rig_host(e, name):
+    """Host `name` of the entry's rig file, as deploy/rigs/rig.py validates it."""
+    sys.path.insert(0, str(RIG_PY.parent))
+    import rig  # deploy/rigs/rig.py
+    try:
+        return rig.host(rig.load(str(REPO / e["rig_file"])), name)
+    except rig.RigError as err:
+        raise EntryError(str(err))
 
 
 def inject_signal(e, fault, run_dir, target, info, d):
@@ -712,7 +751,7 @@ def evaluate(e, d, refs):
     if kind == "sensor":
         t_inj = t_lo = t_hi = float(e["inject_at_s"])
         note = "exact (scenario sensor_faults start_s)"
-    elif kind in ("signal", "ifdown", "clock") and inj.get("t_inj") is not None:
+    elif kind in ("signal", "ifdown", "clock", "link") and inj.get("t_inj") is not None:
         t_inj = t_hi = inj["t_inj"]
         if inj.get("where") == "guest":
             # The guest cannot keep the plant on the wall clock's pace: it may lag. The plant had
@@ -1011,6 +1050,26 @@ def kind_checks(e, data, ck, row, refs):
         ck.add("bridge recovered", (b.get("recoveries", 0) or 0) >= 1, f"bus.recoveries {b.get('recoveries')}")
         ck.add("writes dropped, not blocked", (b.get("tx_down", 0) or 0) + (b.get("dropped_on_write", 0) or 0) > 0,
                f"tx_down {b.get('tx_down')}, dropped_on_write {b.get('dropped_on_write')}")
+        ck.add("plant completed", plant.get("completed") is True, f"{plant.get('completed')}")
+    if kind == "link":
+        # A partition longer than the 50 ms deadlines: both ends fail safe, each counting it.
+        ck.add("plant counted command deadline misses", (plant.get("command_deadline_misses") or 0) >= 1,
+               f"command_deadline_misses {plant.get('command_deadline_misses')}")
+        ck.add("controller counted deadline misses", (ctrl.get("deadline_misses") or 0) >= 1,
+               f"deadline_misses {ctrl.get('deadline_misses')}")
+        ck.add("controller safe mode during the partition (and at the end)",
+               (ctrl.get("safe_mode_episodes") or 0) >= 2, f"safe_mode_episodes {ctrl.get('safe_mode_episodes')}")
+        ck.add("plant completed", plant.get("completed") is True, f"{plant.get('completed')}")
+    if kind == "impair":
+        net = load_json(data["run_dir"] / "network.json") if data.get("run_dir") else None
+        dropped = ((net or {}).get(fault["host"]) or {}).get("impairment_dropped")
+        ck.add(f"packets dropped on {fault['host']}'s link (nftables' counter)", (dropped or 0) > 0,
+               f"impairment_dropped {dropped}")
+        mon = data.get("monitor") or {}
+        torque = (mon.get("topics") or {}).get("torque_cmd") or {}
+        if mon:
+            ck.add("the monitor counted lost commands", (torque.get("lost") or 0) > 0,
+                   f"received {torque.get('received')}, lost {torque.get('lost')}")
         ck.add("plant completed", plant.get("completed") is True, f"{plant.get('completed')}")
     if kind == "clock":
         step = float(fault["step_s"])

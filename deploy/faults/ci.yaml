@@ -11,7 +11,8 @@ description: >
   killed (and its restart refused), NaN attitude for 200 ms, the monitor stopped for 2 s, the
   controller stopped for 2 s and NaN rate for 200 ms (10 s runs: the two rig bugs the full
   campaign found, fixed), and
-  the wheel bridge killed and restarted inside user-mode Linux. Host rows: nominal case,
+  the wheel bridge killed and restarted inside user-mode Linux, and the flight computer's link
+  down for 200 ms across namespaced hosts. Host rows: nominal case,
   PD-SMC with the power-rate law, 100 Hz, 30 s, fault at 4 s.
 domains: [180, 199]
 
@@ -35,6 +36,18 @@ guest:
   plant_priority: 0
   discovery_timeout_s: 60
   emulator: {step_s: 0.005, motion_period_s: 0.01}
+  reference: null
+
+# The rig across hosts (where: rig): the host rows' run, each process on its own namespaced
+# host of deploy/faults/rig.yaml (plant_sim on sim, the controller on flight, the monitor and
+# the discovery server on ground).
+rig:
+  rig_file: deploy/faults/rig.yaml
+  scenario: deploy/scenarios/nominal.yaml
+  controller: deploy/controllers/pd_smc_modified.yaml
+  rate_hz: 100
+  duration_s: 30
+  inject_at_s: 4
   reference: null
 
 faults:
@@ -117,3 +130,10 @@ faults:
     fault: {kind: signal, process: wheel_bridge, action: kill, restart: true}
     expectation: "Zero body torque; the restarted bridge re-arms the wheels and the plant gets measured wheels again (user-mode Linux: functional checks only)."
     expect: {recover_s: any}
+
+  - name: link-partition-200ms
+    group: network
+    where: rig
+    fault: {kind: link, host: flight, down_s: 0.2}
+    expectation: "The flight computer's link down for 200 ms: the plant zero torque after its 50 ms command deadline, the controller in safe mode, both counting the misses; control back once the link is up; converges."
+    expect: {zero_torque_s: [0, 0.25], recover_s: [0.2, 2.0], final_error_deg_max: 2.5}

@@ -20,7 +20,8 @@ name: standard
 description: >
   The full campaign: every process killed, stopped for 2 s and restarted; five sensor faults
   on each channel; the wheel emulator's six bus faults and an interface down/up; CLOCK_REALTIME
-  stepped by ±1 s. Host rows: nominal case, PD-SMC with the power-rate law, 100 Hz, 45 s, fault
+  stepped by ±1 s; the flight computer's link partitioned for 200 ms and with 5 % loss across
+  namespaced hosts. Host rows: nominal case, PD-SMC with the power-rate law, 100 Hz, 45 s, fault
   at 10 s (mid-manoeuvre, 76° from the reference; 0.03° left at 45 s offline).
 domains: [180, 199]
 
@@ -49,6 +50,18 @@ guest:
   emulator: {step_s: 0.005, motion_period_s: 0.01}
   reference: guest-reference
 
+# The rig across hosts (where: rig): the host rows' run, each process on its own namespaced
+# host of deploy/faults/rig.yaml (plant_sim on sim, the controller on flight, the monitor and
+# the discovery server on ground).
+rig:
+  rig_file: deploy/faults/rig.yaml
+  scenario: deploy/scenarios/nominal.yaml
+  controller: deploy/controllers/pd_smc_modified.yaml
+  rate_hz: 100
+  duration_s: 45
+  inject_at_s: 10
+  reference: rig-reference
+
 faults:
   # ---- references (no fault) ----
   - name: reference
@@ -75,6 +88,14 @@ faults:
     fault: {kind: none}
     expectation: "No fault, model wheels inside user-mode Linux; the clock rows' reference."
     expect: {}
+
+  - name: rig-reference
+    group: reference
+    where: rig
+    reference: null
+    fault: {kind: none}
+    expectation: "No fault, each process on its own namespaced host; the network rows' reference."
+    expect: {final_error_deg_max: 1.0}
 
   # ---- processes ----
   - name: controller-sigkill
@@ -336,3 +357,19 @@ faults:
       reference_tolerance:
         default: {factor: 3.0, extra: 20}
         longest_zero_torque_s: {factor: 1.0, extra: 0.5}
+
+  # ---- the network between hosts (where: rig) ----
+  - name: link-partition-200ms
+    group: network
+    where: rig
+    fault: {kind: link, host: flight, down_s: 0.2}
+    expectation: "The flight computer's link down for 200 ms: the plant zero torque after its 50 ms command deadline, the controller in safe mode, both counting the misses; control back once the link is up; converges."
+    expect: {zero_torque_s: [0, 0.25], recover_s: [0.2, 2.0], final_error_deg_max: 1.0}
+
+  - name: link-loss-5pct
+    group: network
+    where: rig
+    monitor: true
+    fault: {kind: impair, host: flight, spec: "loss=5%"}
+    expectation: "5 % of the packets dropped each way on the flight computer's link, the whole run: counted (nftables, the monitor's lost commands); a lost sample or command is replaced 10 ms later, inside the 50 ms deadlines; converges."
+    expect: {final_error_deg_max: 1.0}

@@ -1,9 +1,10 @@
 # The CI fault campaign (issue #11 §3; deploy/faults/README.md): deploy/hil campaign
-# deploy/faults/ci.yaml, a subset of the full campaign (deploy/faults/standard.yaml; its 10 rows
-# took 3.4 min in a fresh-clone run of deploy/test.sh on the 2-core VM): the reference run, a
+# deploy/faults/ci.yaml, a subset of the full campaign (deploy/faults/standard.yaml; its first 10
+# rows took 3.4 min in a fresh-clone run of deploy/test.sh on the 2-core VM): the reference run, a
 # controller killed without and with --restart, plant_sim killed and its restart refused, NaN
 # attitude, the monitor stopped for 2 s, the controller stopped for 2 s, NaN rate, and the wheel
-# bridge killed and restarted inside user-mode Linux. It passes when every fault met its bounds (campaign.md and campaign.xml,
+# bridge killed and restarted inside user-mode Linux, and the flight computer's link down for
+# 200 ms across namespaced hosts (deploy/faults/rig.yaml: root, as CI runs). It passes when every fault met its bounds (campaign.md and campaign.xml,
 # JUnit, in the build tree's tests/faults/campaigns/).
 #
 # RUN_SERIAL: the campaign compares each fault's run with its own fault-free reference run (the
