@@ -17,3 +17,20 @@ add_dependencies(adcs_netns_tests plant_sim controller monitor adcs_sim adcs_lin
 add_test(NAME netns.realtime_three_hosts COMMAND adcs_rig_realtime_tests)
 set_tests_properties(netns.realtime_three_hosts PROPERTIES LABELS netns TIMEOUT 200 RUN_SERIAL TRUE
   ENVIRONMENT "ADCS_TEST_RIG=${PROJECT_SOURCE_DIR}/deploy/rigs/three_hosts.yaml")
+
+# wheel_host_test.cpp: the wheel chain in a user-mode Linux guest host of the rig, against the
+# same chain on one host (inside one guest: deploy/vcan/with-vcan.sh). The one-host chain runs
+# every process under user-mode Linux, minutes for its 1000 lockstep steps on a loaded 2-core
+# machine: its own timeout, set after discovery (as adcs_add_gtest's LABELS).
+target_sources(adcs_netns_tests PRIVATE wheel_host_test.cpp)
+if(TARGET wheel_bridge AND TARGET wheel_emulator)
+  add_dependencies(adcs_netns_tests wheel_bridge wheel_emulator)
+endif()
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/adcs_netns_wheel_host_timeout.cmake
+     "foreach(t IN LISTS adcs_netns_tests_TESTS)\n"
+     "  if(t MATCHES \"^WheelHostTest\\\\.Lockstep\")\n"
+     "    set_tests_properties(\${t} PROPERTIES TIMEOUT 1500)\n"
+     "  endif()\n"
+     "endforeach()\n")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
+             ${CMAKE_CURRENT_BINARY_DIR}/adcs_netns_wheel_host_timeout.cmake)
