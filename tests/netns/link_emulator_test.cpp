@@ -234,9 +234,8 @@ TEST(LinkEmulatorTest, LockstepThroughDelayJitterDupReorderEqualsAdcsSim) {
 // delay 2 ms ± 1 ms on the flight computer's link, realtime at 100 Hz: the loop still closes,
 // and its round trip on the plant's clock (sensor instant → the command answering it, back at
 // the plant) is at least 2 ms at the median: the sample and the command each cross the link
-// once, each delayed at least delay − jitter = 1 ms. (The controller wakes 0.5 ms after each
-// sensor instant, before that sample can have arrived, so it answers the previous one: about
-// 12 ms here, against about 0.6 ms on an unimpaired link.)
+// once, each delayed at least delay − jitter = 1 ms. (How long the controller holds a sample
+// before its answer, which depends on its phase, comes on top.)
 TEST(LinkEmulatorTest, RealtimeDelayShowsInTheLoopRoundTrip) {
   const std::string dir = FreshDir("netns_linkemu_realtime");
   const std::string rig = WriteRig(dir, "t_emrt", "tw", 69);
