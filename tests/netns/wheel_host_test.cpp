@@ -70,10 +70,10 @@ constexpr int kDurationS = 10;
 constexpr int kRateHz = 100;
 constexpr long kSteps = long{kDurationS} * kRateHz;
 
-// The four hosts: the wheel host a user-mode Linux guest running the wheel chain.
-std::string WriteWheelRig(const std::string& dir) {
+// The four hosts: the wheel host a user-mode Linux guest running the wheel chain. The refusal
+// test writes its own namespace prefix, so that ctest -j may run it beside the run's test.
+std::string WriteWheelRig(const std::string& dir, const std::string& ns = kNamespacePrefix) {
   const std::string net = "10.77.72.";
-  const std::string ns = kNamespacePrefix;
   const std::string path = dir + "/t_wheels.yaml";
   std::ofstream(path) << "name: t_wheels\n"
                       << "network: {subnet: " << net << "0/24}\n"
@@ -182,7 +182,8 @@ TEST(WheelHostTest, LockstepWithTheWheelsInAGuestEqualsTheChainOnOneHost) {
 // the file and the key named, before anything is created.
 TEST(WheelHostTest, BadGuestRigFilesAreRefusedNamingTheFileAndKey) {
   const std::string dir = FreshDir("netns_wheel_host_bad");
-  const std::string text = ReadFile(WriteWheelRig(dir));
+  const std::string prefix = "adcs-tw3-";
+  const std::string text = ReadFile(WriteWheelRig(dir, prefix));
   struct Bad {
     std::string from, to, key;
   };
@@ -218,7 +219,7 @@ TEST(WheelHostTest, BadGuestRigFilesAreRefusedNamingTheFileAndKey) {
   EXPECT_EQ(none.Wait(seconds(30)), 1) << none.Log();
   EXPECT_NE(none.Log().find("has no guest host (hosts.NAME.guest: uml)"), std::string::npos)
       << none.Log();
-  for (const auto& n : Namespaces()) EXPECT_NE(n.rfind(kNamespacePrefix, 0), 0u) << n;
+  for (const auto& n : Namespaces()) EXPECT_NE(n.rfind(prefix, 0), 0u) << n;
 }
 
 }  // namespace
