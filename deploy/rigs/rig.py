@@ -14,7 +14,8 @@
                                          --check: validate HOST and SPEC only
   rig.py link FILE HOST up|down          HOST's link up or down (a partition)
   rig.py guest FILE                      a user-mode Linux guest host: bash assignments
-  rig.py down FILE                       kill what runs in it and remove it
+  rig.py down FILE [--owner PID]         kill what runs in it and remove it (with --owner:
+                                         not while another live run holds it)
   rig.py clean [--all]                   remove what killed runs left (--all: every rig's)
 
 A namespaced rig's network exists only inside its namespaces: one "switch" namespace holds a
@@ -676,7 +677,18 @@ def link(rig, hname, state):
     ip("-n", h["namespace"], "link", "set", h["interface"], state)
 
 
-def down(rig):
+def down(rig, owner=None):
+    """Kills what runs in the rig's namespaces and removes them. With owner: only the rig that
+    run made (a run refused because another live run uses the rig leaves that run alone)."""
+    sp = state_path(rig["name"])
+    if owner is not None and os.path.exists(sp):
+        try:
+            with open(sp) as f:
+                holder = json.load(f).get("owner")
+        except (OSError, ValueError):
+            holder = None
+        if holder not in (None, owner) and alive(holder):
+            return []
     gone = remove(rig_namespaces(rig))
     sp = state_path(rig["name"])
     if os.path.exists(sp):
@@ -751,7 +763,7 @@ def main(argv):
             link(rig, args[1], args[2])
             return 0
         if cmd == "down":
-            down(rig)
+            down(rig, int(args[args.index("--owner") + 1]) if "--owner" in args else None)
             return 0
         raise RigError(f"rig.py: unknown command '{cmd}'")
     except RigError as e:

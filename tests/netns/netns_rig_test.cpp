@@ -185,7 +185,8 @@ TEST(RigFileTest, BadRigFilesAreRefusedNamingTheFileAndKey) {
   for (const auto& n : Namespaces()) EXPECT_NE(n.rfind("adcs-tb-", 0), 0u) << n;
 }
 
-// A run that fails, and one stopped by SIGINT, remove the rig's network and everything in it.
+// A run that fails, and one stopped by SIGINT, remove the rig's network and everything in it; a
+// run refused because the rig is in use leaves the run that holds it alone.
 TEST(LeftoverTest, FailedAndInterruptedRunsRemoveTheNetwork) {
   const std::string dir = FreshDir("netns_ends");
   const std::string rig = WriteRig(dir, "t_end", "te", 64);
@@ -205,6 +206,14 @@ TEST(LeftoverTest, FailedAndInterruptedRunsRemoveTheNetwork) {
                      out + ".log");
     const std::string run = RunOnceLoopRuns(out);
     ASSERT_FALSE(run.empty()) << hil.Log();
+    // a second run of the same rig meanwhile is refused, and leaves the first one running
+    ChildProcess second(Hil({"--rig", rig, "--clock", "lockstep", "--duration", "1"}, dir + "/s"),
+                        dir + "/s.log");
+    EXPECT_EQ(second.Wait(seconds(60)), 2) << second.Log();
+    EXPECT_NE(second.Log().find("is in use by the run of pid"), std::string::npos) << second.Log();
+    const int plant = PidOf(run, "plant_sim");
+    EXPECT_GT(plant, 0);
+    EXPECT_EQ(kill(plant, 0), 0) << "the refused run stopped the first run's plant_sim";
     hil.Signal(SIGINT);
     EXPECT_EQ(hil.Wait(seconds(30)), 130) << hil.Log();
   }
