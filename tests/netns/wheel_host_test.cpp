@@ -4,51 +4,15 @@
 // switch; wheel_bridge and wheel_emulator run in the guest on its vcan0, and plant_sim, the
 // controller and the discovery server in their own namespaces. Needs root (CI runs as root):
 // never skipped. Rig t_wheels, subnet 10.77.72.0/24, namespaces adcs-tw2-*.
-#include <gtest/gtest.h>
-
-#include <nlohmann/json.hpp>
-
-#include <chrono>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <set>
 #include <string>
 #include <vector>
 
-#include "child_process.h"
+#include "netns_helpers.h"
 
 namespace adcs::rigtest {
 namespace {
-
-using std::chrono::seconds;
-
-// Copied from netns_rig_test.cpp (which may move them into a shared helper later).
-std::string Output(const std::string& command) {
-  std::string out;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return out;
-  char buf[4096];
-  while (const size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
-  pclose(pipe);
-  return out;
-}
-
-std::set<std::string> Namespaces() {
-  std::set<std::string> names;
-  const std::string out = Output("ip netns list");
-  size_t at = 0;
-  while (at < out.size()) {
-    const size_t end = out.find('\n', at);
-    const std::string line = out.substr(at, end - at);
-    if (!line.empty()) names.insert(line.substr(0, line.find(' ')));
-    if (end == std::string::npos) break;
-    at = end + 1;
-  }
-  return names;
-}
-
-nlohmann::json Json(const std::string& path) { return nlohmann::json::parse(ReadFile(path)); }
 
 // The processes whose command line mentions `text` (the guest's job folder: user-mode Linux
 // and its helper processes name it in uml_dir= or their arguments).
