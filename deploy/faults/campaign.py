@@ -1062,14 +1062,30 @@ def kind_checks(e, data, ck, row, refs):
         ck.add("plant completed", plant.get("completed") is True, f"{plant.get('completed')}")
     if kind == "impair":
         net = load_json(data["run_dir"] / "network.json") if data.get("run_dir") else None
-        dropped = ((net or {}).get(fault["host"]) or {}).get("impairment_dropped")
-        ck.add(f"packets dropped on {fault['host']}'s link (nftables' counter)", (dropped or 0) > 0,
-               f"impairment_dropped {dropped}")
-        mon = data.get("monitor") or {}
-        torque = (mon.get("topics") or {}).get("torque_cmd") or {}
-        if mon:
-            ck.add("the monitor counted lost commands", (torque.get("lost") or 0) > 0,
-                   f"received {torque.get('received')}, lost {torque.get('lost')}")
+        link = (net or {}).get(fault["host"]) or {}
+        items = dict(i.partition("=")[::2] for i in fault["spec"].split(",") if i)
+        if "loss" in items:
+            dropped = link.get("impairment_dropped")
+            ck.add(f"packets dropped on {fault['host']}'s link (nftables' counter)", (dropped or 0) > 0,
+                   f"impairment_dropped {dropped}")
+            mon = data.get("monitor") or {}
+            torque = (mon.get("topics") or {}).get("torque_cmd") or {}
+            if mon:
+                ck.add("the monitor counted lost commands", (torque.get("lost") or 0) > 0,
+                       f"received {torque.get('received')}, lost {torque.get('lost')}")
+        emulator = link.get("emulator") or {}
+        for item, counter in (("delay", "delayed"), ("dup", "duplicated"), ("reorder", "reordered")):
+            if item in items:
+                n = [(emulator.get(way) or {}).get(counter) or 0 for way in ("from_host", "to_host")]
+                ck.add(f"the link emulator {counter} frames both ways", min(n) > 0,
+                       f"{counter} from/to {fault['host']}: {n[0]} / {n[1]}")
+        if "delay" in items:
+            # the sample and the command each cross the delayed link once: ≥ delay − jitter each
+            d_s = float(items["delay"].rstrip("ms")) / 1e3
+            j_s = float(items.get("jitter", "0ms").rstrip("ms")) / 1e3
+            rtt = ((plant.get("loop_round_trip_ns") or {}).get("p50") or 0) / 1e9
+            ck.add("the loop's round trip shows the delay (p50 ≥ 2 (delay − jitter))",
+                   rtt >= 2 * (d_s - j_s), f"round trip p50 {rtt * 1e3:.2f} ms")
         ck.add("plant completed", plant.get("completed") is True, f"{plant.get('completed')}")
     if kind == "clock":
         step = float(fault["step_s"])

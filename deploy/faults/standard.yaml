@@ -21,7 +21,7 @@ description: >
   The full campaign: every process killed, stopped for 2 s and restarted; five sensor faults
   on each channel; the wheel emulator's six bus faults and an interface down/up; CLOCK_REALTIME
   stepped by ±1 s; the flight computer's link partitioned for 200 ms and with 5 % loss across
-  namespaced hosts. Host rows: nominal case, PD-SMC with the power-rate law, 100 Hz, 45 s, fault
+  namespaced hosts, and delayed, duplicated and reordered by the link emulator. Host rows: nominal case, PD-SMC with the power-rate law, 100 Hz, 45 s, fault
   at 10 s (mid-manoeuvre, 76° from the reference; 0.03° left at 45 s offline).
 domains: [180, 199]
 
@@ -373,3 +373,17 @@ faults:
     fault: {kind: impair, host: flight, spec: "loss=5%"}
     expectation: "5 % of the packets dropped each way on the flight computer's link, the whole run: counted (nftables, the monitor's lost commands); a lost sample or command is replaced 10 ms later, inside the 50 ms deadlines; converges."
     expect: {final_error_deg_max: 1.0}
+
+  - name: link-delay-dup-reorder
+    group: network
+    where: rig
+    fault: {kind: impair, host: flight, spec: "delay=2ms,jitter=1ms,dup=1%,reorder=10%"}
+    expectation: "The flight computer's link through the link emulator, the whole run: 2 ± 1 ms each way, 1 % duplicated, 10 % reordered. Duplicates are dropped by DDS, late samples are still inside the 50 ms deadlines: ridden through, the round trip longer by the delay; converges."
+    expect:
+      final_error_deg_max: 1.0
+      no_worse_than_reference: true
+      reference_tolerance:
+        default: {factor: 1.0, extra: 2}
+        command_deadline_misses: {factor: 1.0, extra: 12}
+        controller_deadline_misses: {factor: 1.0, extra: 12}
+        longest_zero_torque_s: {factor: 1.0, extra: 0.15}
