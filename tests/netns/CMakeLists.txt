@@ -21,7 +21,8 @@ set_tests_properties(netns.realtime_three_hosts PROPERTIES LABELS netns TIMEOUT 
 # wheel_host_test.cpp: the wheel chain in a user-mode Linux guest host of the rig, against the
 # same chain on one host (inside one guest: deploy/vcan/with-vcan.sh). The one-host chain runs
 # every process under user-mode Linux, minutes for its 1000 lockstep steps on a loaded 2-core
-# machine: its own timeout, set after discovery (as adcs_add_gtest's LABELS).
+# machine: its own timeout, set after discovery (as adcs_add_gtest's LABELS). Not in the ASan
+# run (label no_asan): user-mode Linux cannot run ASan's binaries (deploy/vcan/with-vcan.sh).
 target_sources(adcs_netns_tests PRIVATE wheel_host_test.cpp)
 if(TARGET wheel_bridge AND TARGET wheel_emulator)
   add_dependencies(adcs_netns_tests wheel_bridge wheel_emulator)
@@ -29,7 +30,7 @@ endif()
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/adcs_netns_wheel_host_timeout.cmake
      "foreach(t IN LISTS adcs_netns_tests_TESTS)\n"
      "  if(t MATCHES \"^WheelHostTest\\\\.Lockstep\")\n"
-     "    set_tests_properties(\${t} PROPERTIES TIMEOUT 1500)\n"
+     "    set_tests_properties(\${t} PROPERTIES TIMEOUT 1500 LABELS \"netns;no_asan\")\n"
      "  endif()\n"
      "endforeach()\n")
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
