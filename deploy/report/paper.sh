@@ -39,7 +39,8 @@ if [[ -n "$publish" ]]; then
       "deploy/report/paper.sh $build --publish $publish${*:+ $*}"
     results_build_line "$build"
     echo
-    sed '1{/^# /d}' "$out/table.md"; } > "$publish/table.md"
+    sed '1{/^# /d}' "$out/table.md"; } > "$out/table.published.md"
+  mv "$out/table.published.md" "$publish/table.md"
   # The figures controller/README.md shows.
   for stem in table3_pd_smc_nominal_rates table3_pd_smc_nominal_torque \
               table3_pd_smc_disturbance_rates table3_pd_smc_disturbance_hold100ms_rates \
