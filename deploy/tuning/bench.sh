@@ -20,7 +20,7 @@ source deploy/bench/results_header.sh
 results_header "Speed of the tuning protocol (controller/README.md)" \
   "deploy/tuning/bench.sh $build ${modes[*]}"
 results_build_line "$build"
-echo "- adcs_tune --threads 2 -s deploy/tuning/tuning_nominal_20ms.yaml, seed 1, each law's preset in deploy/controllers/"
+echo "- adcs_tune --threads 2 -s deploy/tuning/tuning_nominal_20ms.yaml, seed 1, each law's preset in deploy/controllers/; niceness $(nice)"
 echo
 echo "| law | mode | starts | wall [s] | CPU [s] | evaluations | CPU per run [ms] | best cost eq. (30) |"
 echo "|---|---|---|---|---|---|---|---|"
