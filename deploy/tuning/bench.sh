@@ -7,6 +7,7 @@
 # Prints Markdown; the results file is exactly its output. Targets: quick < 1 min per law; all
 # four full protocols < 10 min. CPU per run = the law's CPU time / its closed-loop runs
 # (evaluations). Writes only to a temporary folder (the committed presets are not touched).
+# Beside other work, give it the machine as an idle one would: setsid sh -c 'echo -10 > /proc/self/autogroup; exec nice -n -10 deploy/tuning/bench.sh ...' (the file records both).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 build="${1:-build/default}"
@@ -20,7 +21,7 @@ source deploy/bench/results_header.sh
 results_header "Speed of the tuning protocol (controller/README.md)" \
   "deploy/tuning/bench.sh $build ${modes[*]}"
 results_build_line "$build"
-echo "- adcs_tune --threads 2 -s deploy/tuning/tuning_nominal_20ms.yaml, seed 1, each law's preset in deploy/controllers/; niceness $(nice)"
+echo "- adcs_tune --threads 2 -s deploy/tuning/tuning_nominal_20ms.yaml, seed 1, each law's preset in deploy/controllers/; niceness $(nice), $(sed 's/^\/autogroup-[0-9]* /autogroup /' /proc/self/autogroup 2>/dev/null)"
 echo
 echo "| law | mode | starts | wall [s] | CPU [s] | evaluations | CPU per run [ms] | best cost eq. (30) |"
 echo "|---|---|---|---|---|---|---|---|"
