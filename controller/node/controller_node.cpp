@@ -243,6 +243,7 @@ nlohmann::json ControllerNode::Stats() const {
   j["safe_mode_commands"] = safe_commands_.load();
   j["safe_mode_episodes"] = safe_episodes_.load();
   j["deadline_misses"] = DeadlineMisses();
+  j["foreign_deadline_misses"] = WithInputs([](auto& in) { return in.foreign_deadline_misses(); });
   j["rejected"] = WithInputs([](auto& in) {
     nlohmann::json rejected;
     for (auto [key, counters] : in.fault_counters()) rejected[key] = FaultJson(*counters);

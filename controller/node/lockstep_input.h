@@ -35,6 +35,7 @@ class LockstepInput {
   /// "sensor set 1" (for the discovery-timeout message).
   std::string MatchSummary() const;
   std::uint64_t deadline_misses() const { return input_.deadline_misses(); }
+  std::uint64_t foreign_deadline_misses() const { return input_.foreign_deadline_misses(); }
   /// The rejection counter, with its key in the controller's stats JSON.
   std::array<std::pair<const char*, dds::FaultCounters*>, 1> fault_counters() {
     return {{{"sensor_set", &input_.faults()}}};

@@ -43,6 +43,11 @@ std::uint64_t SensorInputs::deadline_misses() const {
   return attitude_.deadline_misses() + rate_.deadline_misses() + wheels_.deadline_misses();
 }
 
+std::uint64_t SensorInputs::foreign_deadline_misses() const {
+  return attitude_.foreign_deadline_misses() + rate_.foreign_deadline_misses() +
+         wheels_.foreign_deadline_misses();
+}
+
 std::int64_t SensorInputs::deadline_ns() const {
   return std::min({attitude_.deadline_ns(), rate_.deadline_ns(), wheels_.deadline_ns()});
 }

@@ -51,6 +51,8 @@ class SensorInputs {
   std::string MatchSummary() const;
   /// Requested-deadline misses over the three topics.
   std::uint64_t deadline_misses() const;
+  /// Other satellites' instances' misses, counted apart (dds::Input::foreign_deadline_misses).
+  std::uint64_t foreign_deadline_misses() const;
   /// The smallest requested deadline of the three readers [ns]: older data is stale.
   std::int64_t deadline_ns() const;
 

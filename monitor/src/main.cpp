@@ -69,6 +69,7 @@ int main(int argc, char** argv) {
   for (const std::string& h : hosts) {
     stats_options.clocks.host_of[h.substr(0, h.find('='))] = h.substr(h.find('=') + 1);
   }
+  node_options.satellite_id = stats_options.satellite_id;
   stats_options.bus_wheels = node_options.wheel_telemetry_topic == adcs::idl::kMeasuredWheelTelemetryTopic;
   node_options.stream_profile = clock == "lockstep" ? adcs::idl::qos::kMonitorLockstepReader
                                                      : adcs::idl::qos::kMonitorRealtimeReader;

@@ -118,15 +118,15 @@ struct MonitorNode::Readers {
   using R = dds::Reader<PubSubT>;
 
   Readers(dds::Participant& p, const std::string& stream, const std::string& telemetry_topic,
-          std::array<std::unique_ptr<SampleRing>, kStreamCount>& rings, TimingRing& timing,
-          ReceiptRing& receipts)
-      : attitude(p, TopicName(Topic::kAttitude), stream,
+          std::uint32_t satellite, std::array<std::unique_ptr<SampleRing>, kStreamCount>& rings,
+          TimingRing& timing, ReceiptRing& receipts)
+      : attitude(p, TopicName(Topic::kAttitude), stream, satellite,
                  Push<adcs::msg::Attitude>(*rings[Index(Topic::kAttitude)])),
-        body_rate(p, TopicName(Topic::kBodyRate), stream,
+        body_rate(p, TopicName(Topic::kBodyRate), stream, satellite,
                   Push<adcs::msg::BodyRate>(*rings[Index(Topic::kBodyRate)])),
-        command(p, TopicName(Topic::kTorqueCommand), stream,
+        command(p, TopicName(Topic::kTorqueCommand), stream, satellite,
                 Push<adcs::msg::WheelTorqueCommand>(*rings[Index(Topic::kTorqueCommand)])),
-        telemetry(p, telemetry_topic, stream,
+        telemetry(p, telemetry_topic, stream, satellite,
                   Push<adcs::msg::WheelTelemetry>(*rings[Index(Topic::kWheelTelemetry)])),
         timing_reader(p, TopicName(Topic::kLoopTiming), idl::qos::kMonitorTimingReader,
                       [&timing](const adcs::msg::LoopTiming& s, const fdds::SampleInfo&,
@@ -157,8 +157,8 @@ MonitorNode::MonitorNode(const MonitorNodeOptions& options)
       receipt_ring_(std::make_unique<ReceiptRing>()),
       participant_(options.participant),
       readers_(std::make_unique<Readers>(participant_, options.stream_profile,
-                                       options.wheel_telemetry_topic, rings_, *timing_ring_,
-                                       *receipt_ring_)) {}
+                                       options.wheel_telemetry_topic, options.satellite_id, rings_,
+                                       *timing_ring_, *receipt_ring_)) {}
 
 MonitorNode::~MonitorNode() = default;
 

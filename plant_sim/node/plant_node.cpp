@@ -317,6 +317,7 @@ void PlantNode::Finish(bool completed, double wall_s) {
   stats["zero_torque_steps"] = safe_steps_.load();
   stats["caught_up_steps"] = caught_up_steps_.load();
   stats["command_deadline_misses"] = commands_->deadline_misses();
+  stats["command_foreign_deadline_misses"] = commands_->foreign_deadline_misses();
   stats["sensor_offered_deadline_misses"] = sensors_->deadline_misses();
   stats["rejected_commands"] = commands_->faults().total();
   stats["wheel_source"] = wheels_ ? "bus" : "model";

@@ -125,5 +125,52 @@ TEST_F(InputTest, TheCommandInputKeepsTheNewestAndWakesTheLoopOncePerAdmittedCom
   EXPECT_GT(c->rx_mono_ns, 0);
 }
 
+// Fast DDS reports a requested deadline miss for every instance a reader has seen. A stranger
+// that sends a burst of another satellite's commands and goes quiet (issue #14: 98 samples left a
+// controller in and out of safe mode every 50 ms for the rest of the run) must not count as a
+// miss of ours; our own instance's misses still count.
+TEST_F(InputTest, AnotherSatellitesQuietInstanceIsNoDeadlineMissOfOurs) {
+  dds::TorqueCommandInput<dds::LatestSlot<ReceivedTorqueCommand>> input(
+      *participant_, idl::kWheelTorqueCommandTopic, idl::qos::kRtCommandReader, kSatellite,
+      &dds::TorqueCommandOf);
+  dds::Writer<adcs::msg::WheelTorqueCommandPubSubType> writer(
+      *participant_, idl::kWheelTorqueCommandTopic, idl::qos::kRtCommandWriter);
+  ASSERT_TRUE(writer.WaitForMatch(1, std::chrono::seconds(10)));
+  const auto send = [&](std::uint64_t seq, std::uint32_t satellite) {
+    adcs::msg::WheelTorqueCommand c;
+    c.satellite_id(satellite);
+    c.stamp().seq(seq);
+    c.wheel_torque_cmd_nm({0.01, 0.02, 0.03});
+    ASSERT_TRUE(writer.Write(c));
+  };
+  // Waits for a counter to reach `at_least`; 10 s bounds a loaded machine's delay, while a quiet
+  // instance misses its 50 ms deadline about 20 times a second.
+  const auto wait_for = [](const auto& counter, std::uint64_t at_least) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (counter() < at_least && std::chrono::steady_clock::now() < end) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return counter();
+  };
+  // GIVEN a burst of 98 commands for another satellite, then silence
+  constexpr std::uint64_t kStrangerSamples = 98;
+  for (std::uint64_t seq = 1; seq <= kStrangerSamples; ++seq) send(seq, kSatellite + 1);
+  // THEN its quiet instance misses its deadline, and those misses are counted apart;
+  EXPECT_GE(wait_for([&] { return input.foreign_deadline_misses(); }, 3), 3U);
+  // none is a miss of ours: our satellite's instance has not been seen, so Fast DDS cannot
+  // report a miss of it (before the fix, each of the stranger's misses counted here);
+  EXPECT_EQ(input.deadline_misses(), 0U);
+  // each of the stranger's samples that arrived was rejected as another satellite's.
+  const std::uint64_t wrong = input.faults().count(dds::SampleFault::kWrongSatellite);
+  EXPECT_GE(wrong, 1U);
+  EXPECT_LE(wrong, kStrangerSamples);
+  EXPECT_FALSE(input.latest().Load().has_value());
+  // WHEN our own satellite's commands arrive and then stop
+  for (std::uint64_t seq = 1; seq <= 5; ++seq) send(seq, kSatellite);
+  // THEN our instance's deadline misses count again.
+  EXPECT_GE(wait_for([&] { return input.deadline_misses(); }, 1), 1U);
+  EXPECT_TRUE(input.latest().Load().has_value());
+}
+
 }  // namespace
 }  // namespace adcs

@@ -322,6 +322,7 @@ nlohmann::json BridgeNode::Stats() const {
               {"tx_sent", c.sent}, {"tx_queue_full", c.tx_queue_full}, {"tx_down", c.tx_down},
               {"tx_errors", c.tx_errors}, {"rx_frames", c.received}};
   j["rejected_commands"] = commands_->faults().total();
+  j["command_foreign_deadline_misses"] = commands_->foreign_deadline_misses();
   auto a = command_to_frame_ns_;
   auto b = frame_to_sample_ns_;
   j["latency_ns"] = {{"command_to_frame", PercentileJson(a)},

@@ -27,6 +27,9 @@ struct MonitorNodeOptions {
   /// wheels measured on the CAN bus (idl/TOPICS.md), where the end-to-end chain through CAN and
   /// the bus state are reported.
   std::string wheel_telemetry_topic{idl::kWheelTelemetryTopic};
+  /// The satellite watched: the periodic topics' deadline misses count only for its instance
+  /// (another satellite's samples are still received, and counted as wrong_satellite).
+  std::uint32_t satellite_id{1};
 };
 
 class MonitorNode {

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// Typed writer and reader with small counting listeners (matches, deadline misses,
-/// liveliness). The reader's listener thread takes each sample and hands it to a callback
+/// Typed writer and reader with small counting listeners (matches, deadline misses — of the
+/// followed satellite only, when the reader follows one — liveliness). The reader's listener thread takes each sample and hands it to a callback
 /// that validates it and writes it into a LatestSlot; it never blocks the RT loop.
 
 #include <atomic>
@@ -19,6 +19,18 @@ namespace adcs::dds {
 /// A DDS duration in nanoseconds (not for an infinite one).
 inline std::int64_t DurationNs(const eprosima::fastrtps::Duration_t& d) noexcept {
   return static_cast<std::int64_t>(d.seconds) * rt::kNsPerSecond + d.nanosec;
+}
+
+/// The instance handle Fast DDS gives the samples of one satellite on a topic keyed by
+/// satellite_id alone (their key hash, as the writer computes it).
+template <typename PubSubT>
+fdds::InstanceHandle_t SatelliteInstance(std::uint32_t satellite_id) {
+  typename PubSubT::type sample;
+  sample.satellite_id(satellite_id);
+  PubSubT type;
+  fdds::InstanceHandle_t handle;
+  type.getKey(&sample, &handle, false);
+  return handle;
 }
 
 /// A writer of the generated type PubSubT::type.
@@ -98,6 +110,17 @@ class Reader {
     reader_ = participant.CreateReader(fdds::TypeSupport(new PubSubT()), topic, profile,
                                        &listener_);
   }
+  /// A reader that follows one satellite: Fast DDS reports a requested deadline miss for every
+  /// instance the reader has seen, so a miss of another satellite's instance (a stranger that
+  /// sent a few samples and went quiet) is counted apart, in foreign_misses(), never as a miss.
+  Reader(Participant& participant, const std::string& topic, const std::string& profile,
+         std::uint32_t followed_satellite, OnSample on_sample)
+      : participant_(participant), listener_(std::move(on_sample)) {
+    listener_.followed = SatelliteInstance<PubSubT>(followed_satellite);
+    listener_.follows_one = true;
+    reader_ = participant.CreateReader(fdds::TypeSupport(new PubSubT()), topic, profile,
+                                       &listener_);
+  }
   ~Reader() { participant_.DeleteReader(reader_); }
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
@@ -111,6 +134,10 @@ class Reader {
   /// still sees the data age and fails safe.
   std::uint64_t unmatched_misses() const noexcept {
     return listener_.unmatched_misses.load(std::memory_order_relaxed);
+  }
+  /// Misses of instances other than the followed satellite's (a following reader only).
+  std::uint64_t foreign_misses() const noexcept {
+    return listener_.foreign_misses.load(std::memory_order_relaxed);
   }
   /// Writers currently alive (liveliness).
   int alive_writers() const noexcept { return listener_.alive.load(std::memory_order_relaxed); }
@@ -135,7 +162,11 @@ class Reader {
       matched.store(status.current_count, std::memory_order_relaxed);
     }
     void on_requested_deadline_missed(fdds::DataReader*,
-                                      const fdds::RequestedDeadlineMissedStatus&) override {
+                                      const fdds::RequestedDeadlineMissedStatus& status) override {
+      if (follows_one && status.last_instance_handle != followed) {
+        foreign_misses.fetch_add(1, std::memory_order_relaxed);
+        return;
+      }
       // A miss with no matched writer means the peer is gone (or never came), not late.
       if (matched.load(std::memory_order_relaxed) > 0) {
         deadline_misses.fetch_add(1, std::memory_order_relaxed);
@@ -152,7 +183,11 @@ class Reader {
     std::atomic<int> matched{0};
     std::atomic<std::uint64_t> deadline_misses{0};
     std::atomic<std::uint64_t> unmatched_misses{0};
+    std::atomic<std::uint64_t> foreign_misses{0};
     std::atomic<int> alive{0};
+    // Set before the reader exists, read-only after.
+    bool follows_one{false};
+    fdds::InstanceHandle_t followed;
   };
 
   Participant& participant_;

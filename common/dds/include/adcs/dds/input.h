@@ -65,7 +65,7 @@ class Input {
         convert_(convert),
         slot_(std::forward<SlotArgs>(slot_args)...),
         faults_(topic),
-        reader_(participant, topic, profile,
+        reader_(participant, topic, profile, satellite_id,
                 [this](const Sample& s, const fdds::SampleInfo& info, std::int64_t rx_ns) {
                   if (Admit(s, info, satellite_id_, gate_, faults_)) slot_.Store(convert_(s, rx_ns));
                 }) {}
@@ -83,8 +83,11 @@ class Input {
   }
 
   int matched() const { return reader_.matched(); }
-  /// Requested-deadline misses while a writer was matched.
+  /// Requested-deadline misses of this satellite's instance while a writer was matched.
   std::uint64_t deadline_misses() const { return reader_.deadline_misses(); }
+  /// Deadline misses of other satellites' instances (seen once, rejected, then quiet): counted
+  /// apart, so a stranger's few samples cannot put the loop into safe mode for the rest of the run.
+  std::uint64_t foreign_deadline_misses() const { return reader_.foreign_misses(); }
   /// The requested deadline of the profile [ns]: data older than this is stale.
   std::int64_t deadline_ns() const { return reader_.deadline_ns(); }
   FaultCounters& faults() { return faults_; }
