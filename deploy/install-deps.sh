@@ -11,6 +11,8 @@ readonly PACKAGES=(
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libnlopt-cxx-dev libnlopt-dev
   # DDS
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+  # DDS Security: the checks of the security files (libcrypto) and deploy/security/make-pki.sh
+  libssl-dev openssl
   # CAN, kernel for vcan where the host has none
   can-utils user-mode-linux kmod iproute2
   # sanitizers and fuzzing
