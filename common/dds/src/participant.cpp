@@ -8,10 +8,42 @@
 #include <sched.h>
 
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 #include <thread>
 
 namespace adcs::dds {
+namespace {
+
+// DDS Security with Fast DDS's builtin plugins: PKI-DH authentication, Access-Permissions
+// access control, AES-GCM-GMAC cryptography; the files as file:// URIs.
+void AddSecurityProperties(const SecurityFiles& files, fdds::DomainParticipantQos& qos) {
+  const auto uri = [](const std::string& path) {
+    return "file://" + std::filesystem::absolute(path).string();
+  };
+  auto& properties = qos.properties().properties();
+  properties.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  properties.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", uri(files.ca_cert));
+  properties.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", uri(files.cert));
+  properties.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", uri(files.key));
+  properties.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  properties.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca",
+                          uri(files.ca_cert));
+  properties.emplace_back("dds.sec.access.builtin.Access-Permissions.governance",
+                          uri(files.governance));
+  properties.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions",
+                          uri(files.permissions));
+  properties.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
+// Access control refuses an endpoint the permissions do not grant with a null entity only.
+std::string PermissionsHint(const SecurityFiles& security, const char* action) {
+  return security.enabled() ? std::string("; with DDS Security, does ") + security.permissions +
+                                  " grant " + action + " it?"
+                            : std::string();
+}
+
+}  // namespace
 
 Participant::Participant(const ParticipantOptions& options) : options_(options) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
@@ -21,6 +53,10 @@ Participant::Participant(const ParticipantOptions& options) : options_(options) 
                              "' not found in the loaded QoS file");
   }
   qos.name(options.name);
+  if (options.security.enabled()) {
+    CheckSecurityFiles(options.security);
+    AddSecurityProperties(options.security, qos);
+  }
   if (options.thread_priority > 0) {
     // Fast DDS's threads inherit the scheduling of the thread that creates the participant.
     std::thread creator([&] {
@@ -40,7 +76,10 @@ Participant::Participant(const ParticipantOptions& options) : options_(options) 
   if (participant_ == nullptr) {
     throw std::runtime_error("could not create the DDS participant on domain " +
                              std::to_string(options.domain_id) + " with profile '" +
-                             options.profile + "'");
+                             options.profile + "'" +
+                             (options.security.enabled()
+                                  ? " and DDS Security (Fast DDS's log above says why)"
+                                  : ""));
   }
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
@@ -81,7 +120,8 @@ fdds::DataWriter* Participant::CreateWriter(const fdds::TypeSupport& type, const
   fdds::DataWriter* writer =
       publisher_->create_datawriter(TopicFor(type, topic), qos, listener, fdds::StatusMask::all());
   if (writer == nullptr) {
-    throw std::runtime_error("could not create writer on '" + topic + "' (profile " + profile + ")");
+    throw std::runtime_error("could not create writer on '" + topic + "' (profile " + profile +
+                             ")" + PermissionsHint(options_.security, "publishing"));
   }
   return writer;
 }
@@ -97,7 +137,8 @@ fdds::DataReader* Participant::CreateReader(const fdds::TypeSupport& type, const
   fdds::DataReader* reader =
       subscriber_->create_datareader(TopicFor(type, topic), qos, listener, fdds::StatusMask::all());
   if (reader == nullptr) {
-    throw std::runtime_error("could not create reader on '" + topic + "' (profile " + profile + ")");
+    throw std::runtime_error("could not create reader on '" + topic + "' (profile " + profile +
+                             ")" + PermissionsHint(options_.security, "subscribing to"));
   }
   return reader;
 }

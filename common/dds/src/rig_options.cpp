@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <map>
+#include <vector>
 
 #include "adcs/common/control_rate.h"
 #include "adcs/dds/qos_file.h"
@@ -50,6 +52,15 @@ void AddRigOptions(CLI::App& app, RigOptions& o) {
                "fail instead of warning when mlockall, affinity or SCHED_FIFO is refused");
   app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error")
       ->capture_default_str()->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
+  CLI::Option* security_dir =
+      app.add_option("--security-dir", o.security_dir,
+                     "DDS Security: the folder deploy/security/make-pki.sh made (default: "
+                     "security off)");
+  const std::vector<std::string> roles(std::begin(kSecurityRoles), std::end(kSecurityRoles));
+  app.add_option("--security-role", o.security_role,
+                 "DDS Security: the identity in --security-dir: plant_sim, controller, "
+                 "controller_standby, wheel_bridge, monitor (default: the process's name)")
+      ->check(CLI::IsMember(roles))->needs(security_dir);
 }
 
 std::string SetUpRig(const RigOptions& options) {
@@ -66,6 +77,10 @@ ParticipantOptions EffectiveParticipant(const RigOptions& options, const std::st
   p.thread_priority = options.rt.fifo_priority > 0
                           ? std::min(p.thread_priority, options.rt.fifo_priority - 1)
                           : 0;
+  if (!options.security_dir.empty()) {
+    p.security = SecurityFilesIn(options.security_dir,
+                                 options.security_role.empty() ? name : options.security_role);
+  }
   return p;
 }
 

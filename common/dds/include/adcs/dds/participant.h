@@ -19,6 +19,7 @@
 #include <map>
 #include <string>
 
+#include "adcs/dds/security_files.h"
 #include "adcs/idl/topics.h"
 
 namespace adcs::dds {
@@ -40,22 +41,29 @@ struct ParticipantOptions {
   /// (keep it below the loop's, so the receive path is real-time but never preempts the
   /// loop). Refused (no privilege): one warning, then created as if 0.
   int thread_priority{0};
+  /// DDS Security (deploy/security/README.md): the identity, governance and permissions of
+  /// this participant. Empty (the default): security off.
+  SecurityFiles security{};
 };
 
 class Participant {
  public:
   /// Creates the participant and one publisher and one subscriber. The QoS file must be
-  /// loaded (LoadQosFile). Throws std::runtime_error naming the step that failed, e.g.
-  /// "participant profile 'x' not found in the loaded QoS file".
+  /// loaded (LoadQosFile). With options.security set, checks the files first
+  /// (CheckSecurityFiles) and creates the participant with Fast DDS's builtin security plugins.
+  /// Throws std::runtime_error naming the step that failed, e.g. "participant profile 'x' not
+  /// found in the loaded QoS file", or the security file and why it is refused.
   explicit Participant(const ParticipantOptions& options);
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
 
-  /// A writer on `topic` with the data_writer profile `profile`. Throws on failure.
+  /// A writer on `topic` with the data_writer profile `profile`. Throws on failure (with
+  /// security on, also when the permissions do not grant publishing `topic`).
   fdds::DataWriter* CreateWriter(const fdds::TypeSupport& type, const std::string& topic,
                                  const std::string& profile, fdds::DataWriterListener* listener);
-  /// A reader on `topic` with the data_reader profile `profile`. Throws on failure.
+  /// A reader on `topic` with the data_reader profile `profile`. Throws on failure (with
+  /// security on, also when the permissions do not grant subscribing to `topic`).
   fdds::DataReader* CreateReader(const fdds::TypeSupport& type, const std::string& topic,
                                  const std::string& profile, fdds::DataReaderListener* listener);
   /// Deletes one writer/reader (detaching its listener first). Null is ignored.

@@ -30,11 +30,17 @@ struct RigOptions {
   double discovery_timeout_s{10.0};
   rt::RtOptions rt;
   std::string log_level{"info"};
+  /// DDS Security (deploy/security/README.md): the folder deploy/security/make-pki.sh made;
+  /// empty (the default): security off.
+  std::string security_dir;
+  /// The identity in security_dir; empty: the process's own name (plant_sim, controller,
+  /// wheel_bridge).
+  std::string security_role;
 };
 
 /// Adds --qos, --transport, --domain, --satellite, --clock, --rate-hz, --discovery-timeout,
-/// --priority, --dds-priority, --cpu, --fair-slice-ns, --no-mlock, --require-rt, --log-level
-/// to app.
+/// --priority, --dds-priority, --cpu, --fair-slice-ns, --no-mlock, --require-rt, --log-level,
+/// --security-dir, --security-role to app.
 void AddRigOptions(CLI::App& app, RigOptions& options);
 
 /// Applies --log-level, resolves and loads the QoS file and checks its control-loop deadlines
@@ -43,7 +49,8 @@ void AddRigOptions(CLI::App& app, RigOptions& options);
 std::string SetUpRig(const RigOptions& options);
 
 /// The participant options to use: those given, with thread_priority capped below the loop's
-/// SCHED_FIFO priority (0 when the loop runs SCHED_OTHER: DDS never above the loop).
+/// SCHED_FIFO priority (0 when the loop runs SCHED_OTHER: DDS never above the loop), and with
+/// --security-dir the security files of --security-role (default: `name`).
 ParticipantOptions EffectiveParticipant(const RigOptions& options, const std::string& name);
 
 }  // namespace adcs::dds
