@@ -3,7 +3,7 @@ if(NOT ADCS_BUILD_RIG)
   return()
 endif()
 # DDS Security (deploy/security/): the PKI of deploy/security/make-pki.sh in a temporary folder,
-# real participants with Fast DDS's builtin plugins; DDS domains 190..193.
+# real participants with Fast DDS's builtin plugins; DDS domains 40..43 (no other test uses them).
 adcs_add_gtest(adcs_security_tests LABEL unit TIMEOUT 120
   SOURCES security_test.cpp
   LIBS adcs_dds)

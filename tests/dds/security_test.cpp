@@ -1,9 +1,9 @@
 // DDS Security with real participants and Fast DDS's builtin plugins (PKI-DH, Access-Permissions,
 // AES-GCM-GMAC), on PKIs that deploy/security/make-pki.sh makes in a temporary folder: who gets
 // in, what each role may do, and the refusals of bad security files before a participant exists.
-// DDS domains 190..193, on UDPv4 loopback. Fast DDS's intraprocess delivery is off in this binary,
-// so samples between participants of this one process go through UDP and the crypto plugin as
-// between processes.
+// DDS domains 40..43 (no other test uses them), on UDPv4 loopback. Fast DDS's intraprocess
+// delivery is off in this binary, so samples between participants of this one process go through
+// UDP and the crypto plugin as between processes.
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <gtest/gtest.h>
 
@@ -36,12 +36,12 @@ using std::chrono::seconds;
 using AttitudeReader = Reader<adcs::msg::AttitudePubSubType>;
 using AttitudeWriter = Writer<adcs::msg::AttitudePubSubType>;
 
-constexpr std::uint32_t kDeliveryDomain = 190;
-constexpr std::uint32_t kOtherCaDomain = 191;
-constexpr std::uint32_t kPermissionsDomain = 192;
-constexpr std::uint32_t kRefusalDomain = 193;
-// The samples of these tests carry their own satellite id, so that a rig run on the same domain
-// (the fault campaign uses 180..199) cannot be counted as theirs.
+constexpr std::uint32_t kDeliveryDomain = 40;
+constexpr std::uint32_t kOtherCaDomain = 41;
+constexpr std::uint32_t kPermissionsDomain = 42;
+constexpr std::uint32_t kRefusalDomain = 43;
+// The samples of these tests carry their own satellite id, so that another run on the same domain
+// cannot be counted as theirs.
 constexpr std::uint32_t kSatellite = 190190;
 // Discovery and the PKI-DH handshake take well under a second on loopback; 10 s leaves room for
 // a loaded 2-core machine (other suites beside this one) without hiding a real failure.
