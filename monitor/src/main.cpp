@@ -10,6 +10,7 @@
 #include "adcs/common/cli_parse.h"
 #include "adcs/common/control_rate.h"
 #include "adcs/dds/qos_file.h"
+#include "adcs/dds/security_files.h"
 #include "adcs/idl/topics.h"
 #include "adcs/monitor/monitor_runner.h"
 #include "adcs/rt/stop_signal.h"
@@ -34,6 +35,13 @@ int main(int argc, char** argv) {
                  "wheel telemetry topic: adcs/wheel_telemetry, or adcs/wheel_telemetry_bus for the CAN wheels")
       ->capture_default_str();
   app.add_option("--satellite", stats_options.satellite_id, "satellite id to watch")->capture_default_str();
+  std::string security_dir;
+  std::string security_role = "monitor";
+  CLI::Option* security_dir_option = app.add_option(
+      "--security-dir", security_dir,
+      "DDS Security: the folder deploy/security/make-pki.sh made (default: security off)");
+  app.add_option("--security-role", security_role, "DDS Security: the identity in --security-dir")
+      ->needs(security_dir_option)->capture_default_str();
   app.add_option("--clock", clock, "rig clock mode (picks the requested deadlines)")
       ->check(CLI::IsMember({"realtime", "lockstep"}))->capture_default_str();
   app.add_option("--rate-hz", stats_options.rate_hz, "nominal sensor/control rate [Hz] (jitter reference)")
@@ -75,6 +83,9 @@ int main(int argc, char** argv) {
                                                      : adcs::idl::qos::kMonitorRealtimeReader;
   runner.screen = quiet ? ScreenMode::kQuiet : plain ? ScreenMode::kPlain : ScreenMode::kAuto;
   try {
+    if (!security_dir.empty()) {
+      node_options.participant.security = adcs::dds::SecurityFilesIn(security_dir, security_role);
+    }
     const std::string rig_qos = adcs::dds::ResolveQosFile(qos);
     adcs::dds::LoadQosFile(rig_qos);
     const std::string monitor_qos_file = ResolveMonitorQosFile(monitor_qos);
