@@ -8,3 +8,16 @@ adcs_add_gtest(adcs_security_tests LABEL unit TIMEOUT 120
   SOURCES security_test.cpp
   LIBS adcs_dds)
 target_compile_definitions(adcs_security_tests PRIVATE ADCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Under ASan: Fast DDS 2.9.1 leaks a certificate per retried handshake with an identity of another
+# CA (AnIdentityFromAnotherCaIsNotAdmitted); deploy/sanitizers/lsan.supp suppresses that one
+# function. Its frames are found only with the slow unwinder (libcrypto keeps no frame pointers),
+# so this binary alone runs with it.
+if(ADCS_SANITIZE)
+  set(_lsan ${CMAKE_CURRENT_BINARY_DIR}/adcs_security_tests_lsan.cmake)
+  file(WRITE ${_lsan}
+       "if(DEFINED adcs_security_tests_TESTS)\n"
+       "  set_tests_properties(\${adcs_security_tests_TESTS} PROPERTIES ENVIRONMENT\n"
+       "    \"LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/deploy/sanitizers/lsan.supp:fast_unwind_on_malloc=0\")\n"
+       "endif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${_lsan})
+endif()
