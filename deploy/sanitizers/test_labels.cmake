@@ -45,3 +45,12 @@ set_tests_properties(MonitorStatsTest.MemoryConstantOverTenMillionSamples
 # strace of the loop threads' system calls: a property of the default build's code; a
 # sanitizer runtime's own calls would not be the program's (not tried under either).
 set_tests_properties(rig.loop_syscalls PROPERTIES LABELS "rig;no_asan;no_tsan")
+
+# deploy/hil run --secure under TSan: Fast DDS 2.9.1's DDS Security takes its SecurityManager's
+# locks in orders that TSan reports as lock-order cycles with the writer history, the message
+# receiver and the participant's endpoint locks (7 reports in each of plant_sim and controller:
+# SecurityManager::destroy, encode_writer_submessage, discovered_participant, decode_rtps_message
+# against WriterHistory::add_change_, MessageReceiver::associateEndpoint, ...). Every lock site is
+# in libfastrtps, none is this project's; they are not yet analysed one by one for tsan.supp, so
+# the test runs in the default and ASan builds only. The plain rig runs under TSan as before.
+set_tests_properties(rig.hil_secure PROPERTIES LABELS "rig;no_tsan")

@@ -5,9 +5,10 @@
 # whole run. The same 10 s realtime run twice, on DDS domain 44:
 #   1. without --secure: the stranger's commands reach the plant (it uses more commands than
 #      the controller sent: the check below could fail, and does without security);
-#   2. with --secure: the plant uses no command the controller did not send, rejects none,
-#      and the controller rejects no sample: the stranger got nothing in. The run's manifest
-#      says security was on, and each process had its own identity.
+#   2. with --secure (and --monitor): the plant uses no command the controller did not send,
+#      rejects none, and the controller rejects no sample: the stranger got nothing in. The run's
+#      manifest says security was on, each process had its own identity, and the monitor (role
+#      monitor) saw the rig.
 # Counts only, compared with the controller's own (no timing). Usage: secure_run_test.sh <bin>
 set -euo pipefail
 repo="$(cd "$(dirname "$0")/../.." && pwd)"
@@ -30,7 +31,7 @@ run() {  # run NAME [hil options]: a 10 s realtime run beside the stranger; prin
 }
 
 open_run="$(run open)"
-secure_run="$(run secure --secure)"
+secure_run="$(run secure --secure --monitor)"
 python3 - "$open_run" "$secure_run" <<'PY'
 import json, os, sys
 def load(run, name): return json.load(open(os.path.join(run, name)))
@@ -58,5 +59,11 @@ for proc in ("controller", "plant_sim"):
 for role in ("plant_sim", "controller"):
     assert os.path.isfile(os.path.join(sec, role, "permissions.p7s")), role
 assert not load(sys.argv[1], "manifest.json")["security"]["on"]
+# The monitor, with its own role, watched the secure rig (best effort: at least half of the
+# ~1 000 attitude samples of 10 s at 100 Hz, a bound a loaded machine keeps).
+assert f"--security-dir {sec}" in manifest["commands"]["monitor"], manifest["commands"]["monitor"]
+seen = load(sys.argv[2], "monitor/monitor_summary.json")["topics"]["attitude"]["received"]
+assert seen >= 500, f"the secure monitor received {seen} attitude samples"
+print(f"with --secure the monitor received {seen} attitude samples")
 PY
 echo "hil --secure: the stranger's commands reached the open rig, not the secure one"
