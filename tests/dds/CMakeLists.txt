@@ -6,7 +6,7 @@ endif()
 # real participants with Fast DDS's builtin plugins; DDS domains 40..43 (no other test uses them).
 adcs_add_gtest(adcs_security_tests LABEL unit TIMEOUT 120
   SOURCES security_test.cpp
-  LIBS adcs_dds)
+  LIBS adcs_dds adcs_test_eventually)
 target_compile_definitions(adcs_security_tests PRIVATE ADCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Under ASan: Fast DDS 2.9.1 leaks a certificate per retried handshake with an identity of another
 # CA (AnIdentityFromAnotherCaIsNotAdmitted); deploy/sanitizers/lsan.supp suppresses that one

@@ -26,6 +26,7 @@
 #include "adcs/dds/rig_options.h"
 #include "adcs/dds/security_files.h"
 #include "adcs/idl/topics.h"
+#include "eventually.h"
 
 namespace adcs::dds {
 namespace {
@@ -35,6 +36,7 @@ using std::chrono::milliseconds;
 using std::chrono::seconds;
 using AttitudeReader = Reader<adcs::msg::AttitudePubSubType>;
 using AttitudeWriter = Writer<adcs::msg::AttitudePubSubType>;
+using test_support::Eventually;
 
 constexpr std::uint32_t kDeliveryDomain = 40;
 constexpr std::uint32_t kOtherCaDomain = 41;
@@ -121,17 +123,6 @@ adcs::msg::Attitude Sample(std::uint64_t seq) {
   return a;
 }
 
-// Polls `done` until it holds or `timeout` passes.
-template <class Done>
-bool WaitFor(Done done, milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (!done()) {
-    if (std::chrono::steady_clock::now() > end) return false;
-    std::this_thread::sleep_for(milliseconds(5));
-  }
-  return true;
-}
-
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), {});
@@ -194,9 +185,9 @@ TEST_F(SecurityTest, TheRigsRolesMatchAndDeliverAndAStrangerGetsNothingIn) {
                                       idl::qos::kLockstepReader, at_stranger_peer.Counter());
   // The secure pair matches, and so do the stranger's two participants: discovery works on
   // this domain for both kinds within the same bound.
-  ASSERT_TRUE(WaitFor([&] { return plant_writer.matched() >= 1 && controller_reader.matched() >= 1; },
+  ASSERT_TRUE(Eventually([&] { return plant_writer.matched() >= 1 && controller_reader.matched() >= 1; },
                       kDiscovery));
-  ASSERT_TRUE(WaitFor([&] { return stranger_writer.matched() >= 2; }, kDiscovery))
+  ASSERT_TRUE(Eventually([&] { return stranger_writer.matched() >= 2; }, kDiscovery))
       << "the stranger's writer matched " << stranger_writer.matched() << " of its 2 readers";
 
   // WHEN each writes N samples, one at a time: the stranger's first, then the plant's, each
@@ -205,10 +196,10 @@ TEST_F(SecurityTest, TheRigsRolesMatchAndDeliverAndAStrangerGetsNothingIn) {
   for (std::uint64_t i = 1; i <= kSamples; ++i) {
     auto forged = Sample(kStrangerSeq + i);
     ASSERT_TRUE(stranger_writer.Write(forged));
-    ASSERT_TRUE(WaitFor([&] { return at_stranger_peer.stranger.load() >= i; }, kDiscovery));
+    ASSERT_TRUE(Eventually([&] { return at_stranger_peer.stranger.load() >= i; }, kDiscovery));
     auto sample = Sample(i);
     ASSERT_TRUE(plant_writer.Write(sample));
-    ASSERT_TRUE(WaitFor([&] { return at_controller.secure.load() >= i; }, kDiscovery));
+    ASSERT_TRUE(Eventually([&] { return at_controller.secure.load() >= i; }, kDiscovery));
   }
 
   // THEN the controller took exactly the plant's N samples and none of the stranger's; the
@@ -239,13 +230,13 @@ TEST_F(SecurityTest, AnIdentityFromAnotherCaIsNotAdmitted) {
                                  at_intruder.Counter());
   // WHEN the rig's pair has matched (within kDiscovery), and the intruder has had 3 s more: its
   // handshake started when the rig's did, and the rig's took well under a second
-  ASSERT_TRUE(WaitFor([&] { return plant_writer.matched() >= 1; }, kDiscovery));
+  ASSERT_TRUE(Eventually([&] { return plant_writer.matched() >= 1; }, kDiscovery));
   std::this_thread::sleep_for(seconds(3));
   constexpr std::uint64_t kSamples = 20;
   for (std::uint64_t i = 1; i <= kSamples; ++i) {
     auto sample = Sample(i);
     ASSERT_TRUE(plant_writer.Write(sample));
-    ASSERT_TRUE(WaitFor([&] { return at_controller.secure.load() >= i; }, kDiscovery));
+    ASSERT_TRUE(Eventually([&] { return at_controller.secure.load() >= i; }, kDiscovery));
   }
   // THEN the writer matched only the rig's reader, and the intruder took nothing
   EXPECT_EQ(plant_writer.matched(), 1);

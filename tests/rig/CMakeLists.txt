@@ -14,7 +14,7 @@ target_compile_definitions(adcs_rig_test_support PUBLIC ADCS_SOURCE_DIR="${PROJE
 adcs_add_gtest(adcs_rig_tests LABEL rig TIMEOUT 240
   SOURCES lockstep_test.cpp bad_input_test.cpp failure_test.cpp
           restart_test.cpp lockstep_bad_input_test.cpp stale_wheels_test.cpp input_test.cpp
-  LIBS adcs_rig_test_support adcs_offline)
+  LIBS adcs_rig_test_support adcs_offline adcs_test_eventually)
 add_dependencies(adcs_rig_tests plant_sim controller)
 
 # Lockstep == adcs_sim for each of the 8 presets at 100 Hz and 1 kHz, 200 s (16 cases, DDS
@@ -29,7 +29,7 @@ add_dependencies(adcs_rig_lockstep_tests plant_sim controller adcs_sim)
 # builds, so the only ones of its unit label (CMakePresets.json).
 adcs_add_gtest(adcs_rig_unit_tests LABEL unit
   SOURCES sample_check_test.cpp lockfree_test.cpp loop_wakeup_test.cpp cyclic_loop_phase_test.cpp
-  LIBS adcs_dds adcs_rt)
+  LIBS adcs_dds adcs_rt adcs_test_eventually)
 
 # The node harness (common/dds/node_harness.h: watches, stats file, a supervised real loop) and
 # the exit codes of every rig process (exit_codes.h); one participant on DDS domain 229.
@@ -40,7 +40,7 @@ adcs_add_gtest(adcs_node_harness_tests LABEL unit TIMEOUT 60
 # The controller's RT thread allocates nothing (own binary: it replaces global operator new).
 adcs_add_gtest(adcs_rig_alloc_tests LABEL rig TIMEOUT 120
   SOURCES loop_allocation_test.cpp
-  LIBS adcs_rig_test_support adcs_controller_node adcs_plant_node adcs_test_alloc)
+  LIBS adcs_rig_test_support adcs_controller_node adcs_plant_node adcs_test_alloc adcs_test_eventually)
 
 # The "idle machine" realtime run: its own binary so ctest runs it alone (RUN_SERIAL) and
 # the other rig tests' processes do not load the 2 cores meanwhile.

@@ -17,6 +17,7 @@
 #include "adcs/idl/topics.h"
 #include "adcs/rt/loop_wakeup.h"
 #include "child_process.h"
+#include "eventually.h"
 
 namespace adcs {
 namespace {
@@ -66,10 +67,8 @@ class InputTest : public ::testing::Test {
 template <typename In>
 void ExpectTheRejections(In& input) {
   // Reliable: every sample arrives; wait until all six were seen (admitted + rejected).
-  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while (input.faults().total() < 4 && std::chrono::steady_clock::now() < end) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
+  test_support::Eventually([&] { return input.faults().total() >= 4; },
+                           std::chrono::milliseconds(10'000));
   EXPECT_EQ(input.faults().count(dds::SampleFault::kNonFinite), 1U);
   EXPECT_EQ(input.faults().count(dds::SampleFault::kWrongSatellite), 1U);
   EXPECT_EQ(input.faults().count(dds::SampleFault::kStaleSequence), 2U);  // 1 again, 4 again
@@ -143,20 +142,15 @@ TEST_F(InputTest, AnotherSatellitesQuietInstanceIsNoDeadlineMissOfOurs) {
     c.wheel_torque_cmd_nm({0.01, 0.02, 0.03});
     ASSERT_TRUE(writer.Write(c));
   };
-  // Waits for a counter to reach `at_least`; 10 s bounds a loaded machine's delay, while a quiet
-  // instance misses its 50 ms deadline about 20 times a second.
-  const auto wait_for = [](const auto& counter, std::uint64_t at_least) {
-    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-    while (counter() < at_least && std::chrono::steady_clock::now() < end) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    return counter();
-  };
+  // 10 s bounds a loaded machine's delay, while a quiet instance misses its 50 ms deadline about
+  // 20 times a second.
+  constexpr std::chrono::milliseconds kMisses{10'000};
   // GIVEN a burst of 98 commands for another satellite, then silence
   constexpr std::uint64_t kStrangerSamples = 98;
   for (std::uint64_t seq = 1; seq <= kStrangerSamples; ++seq) send(seq, kSatellite + 1);
   // THEN its quiet instance misses its deadline, and those misses are counted apart;
-  EXPECT_GE(wait_for([&] { return input.foreign_deadline_misses(); }, 3), 3U);
+  test_support::Eventually([&] { return input.foreign_deadline_misses() >= 3; }, kMisses);
+  EXPECT_GE(input.foreign_deadline_misses(), 3U);
   // none is a miss of ours: our satellite's instance has not been seen, so Fast DDS cannot
   // report a miss of it (before the fix, each of the stranger's misses counted here);
   EXPECT_EQ(input.deadline_misses(), 0U);
@@ -168,7 +162,8 @@ TEST_F(InputTest, AnotherSatellitesQuietInstanceIsNoDeadlineMissOfOurs) {
   // WHEN our own satellite's commands arrive and then stop
   for (std::uint64_t seq = 1; seq <= 5; ++seq) send(seq, kSatellite);
   // THEN our instance's deadline misses count again.
-  EXPECT_GE(wait_for([&] { return input.deadline_misses(); }, 1), 1U);
+  test_support::Eventually([&] { return input.deadline_misses() >= 1; }, kMisses);
+  EXPECT_GE(input.deadline_misses(), 1U);
   EXPECT_TRUE(input.latest().Load().has_value());
 }
 

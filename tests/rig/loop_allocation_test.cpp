@@ -20,6 +20,7 @@
 #include "adcs/rt/cyclic_loop.h"
 #include "child_process.h"
 #include "controller_node.h"
+#include "eventually.h"
 #include "plant_node.h"
 #include "fake_plant.h"
 #include "thread_allocation_counter.h"
@@ -28,17 +29,10 @@ namespace adcs::rigtest {
 namespace {
 
 using std::chrono::milliseconds;
+using test_support::Eventually;
 
-// Polls until `done` or `timeout`: on a loaded machine threads start and run late, never early.
-template <typename F>
-bool Eventually(F done, milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (!done()) {
-    if (std::chrono::steady_clock::now() > end) return false;
-    std::this_thread::sleep_for(milliseconds(10));
-  }
-  return true;
-}
+// On a loaded machine threads start and run late, never early: poll, every 10 ms.
+constexpr milliseconds kPoll{10};
 
 TEST(LoopAllocationTest, TheCounterSeesAnAllocatingLoop) {
   // GIVEN a loop whose body allocates every cycle (proves the counter is not blind)
@@ -55,7 +49,7 @@ TEST(LoopAllocationTest, TheCounterSeesAnAllocatingLoop) {
   // THEN its allocations are counted: more than 10, waited for (10 cycles take 10 ms on a quiet
   // machine; a starved SCHED_OTHER loop thread only takes longer).
   EXPECT_TRUE(Eventually([] { return AllocationsOfThread(rt::CyclicLoop::kThreadName) > 10; },
-                         milliseconds(10000)))
+                         milliseconds(10000), kPoll))
       << AllocationsOfThread(rt::CyclicLoop::kThreadName);
   loop.RequestStop();
   loop.Join();
@@ -131,7 +125,7 @@ LoopRun RunPlantAndController(const std::string& profile, int domain) {
   // Each loop starts once discovery matched the other: waited for, since that takes longer on
   // a loaded machine. The window is well inside the plant's 4 s.
   run.both_running = Eventually(
-      [] { return ThreadsNamed(rt::CyclicLoop::kThreadName) == 2; }, milliseconds(20000));
+      [] { return ThreadsNamed(rt::CyclicLoop::kThreadName) == 2; }, milliseconds(20000), kPoll);
   std::this_thread::sleep_for(milliseconds(500));
   const long before = AllocationsOfThread(rt::CyclicLoop::kThreadName);
   std::this_thread::sleep_for(milliseconds(1500));

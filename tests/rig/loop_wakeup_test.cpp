@@ -11,11 +11,13 @@
 
 #include "adcs/rt/clock.h"
 #include "adcs/rt/cyclic_loop.h"
+#include "eventually.h"
 
 namespace adcs::rt {
 namespace {
 
 using std::chrono::milliseconds;
+using test_support::Eventually;
 
 RtOptions PlainThread() {
   RtOptions o;
@@ -24,16 +26,8 @@ RtOptions PlainThread() {
   return o;
 }
 
-// Polls until `done` or `timeout` (the only wait in these tests; generous for a loaded VM).
-template <typename F>
-bool Eventually(F done, milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (!done()) {
-    if (std::chrono::steady_clock::now() > end) return false;
-    std::this_thread::sleep_for(milliseconds(1));
-  }
-  return true;
-}
+// On a loaded machine threads start and run late, never early: poll, every 1 ms.
+constexpr milliseconds kPoll{1};
 
 TEST(LoopWakeupTest, WaitReturnsAtOnceWhenTheCountMovedAndAtTheDeadlineOtherwise) {
   LoopWakeup wakeup;
@@ -65,11 +59,11 @@ TEST(CyclicLoopEventTest, ANotificationIsHandledBeforeTheNextDeadline) {
              wakeup);
   // WHEN another thread notifies, THEN the event body runs now, on the loop thread,
   wakeup.Notify();
-  EXPECT_TRUE(Eventually([&] { return events.load() == 1; }, milliseconds(5000)));
+  EXPECT_TRUE(Eventually([&] { return events.load() == 1; }, milliseconds(5000), kPoll));
   EXPECT_TRUE(on_loop_thread.load());
   // and a second notification is handled too.
   wakeup.Notify();
-  EXPECT_TRUE(Eventually([&] { return events.load() == 2; }, milliseconds(5000)));
+  EXPECT_TRUE(Eventually([&] { return events.load() == 2; }, milliseconds(5000), kPoll));
   EXPECT_EQ(periodic.load(), 0);
   // AND a stop does not wait for the deadline (Join would take an hour otherwise).
   loop.RequestStop();
