@@ -22,6 +22,8 @@
 #   rtps_encrypt_only  rtps_protection_kind ENCRYPT, every topic's metadata and data NONE
 #   data_only     committed, but rtps_protection_kind and every metadata_protection_kind NONE
 #                 (only the payloads: the command encrypted, the rest signed)
+#   meta_only     committed, but every data_protection_kind NONE (the submessage protection,
+#                 which covers the payload too: the command encrypted, the rest signed)
 # Variants are copies of one PKI folder with governance.xml edited and signed again by that
 # folder's CA (make-pki.sh's openssl smime command). Default: 5 rounds (about 15 min on the
 # 2-core VM); --quick: 2 rounds of the 20 s case (about 2 min). Prints Markdown (progress on
@@ -31,7 +33,7 @@ set -u -o pipefail
 REPO="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 cd "$REPO"
 
-usage() { sed -n '2,29p' "$0"; }
+usage() { sed -n '2,31p' "$0"; }
 quick="" rounds="" build_dir="build/default/bin"
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -51,7 +53,7 @@ command -v openssl >/dev/null || { echo "secbench: openssl missing" >&2; exit 1;
 
 scenario=deploy/scenarios/nominal.yaml
 preset=deploy/controllers/pd_beta_smc_modified.yaml
-variants=(secure committed rtps_none rtps_encrypt cmd_sign disc_sign auth_only rtps_encrypt_only data_only)
+variants=(secure committed rtps_none rtps_encrypt cmd_sign disc_sign auth_only rtps_encrypt_only data_only meta_only)
 domains=(47 48 49)
 work="$(mktemp -d /tmp/secbench.XXXXXX)"
 trap 'rm -rf "$work"' EXIT
@@ -89,6 +91,8 @@ elif variant == "auth_only":
 elif variant == "rtps_encrypt_only":
     g = kind("rtps_protection_kind", "ENCRYPT", g)
     g = kind("metadata_protection_kind", "NONE", kind("data_protection_kind", "NONE", g))
+elif variant == "meta_only":
+    g = kind("data_protection_kind", "NONE", g)
 elif variant == "data_only":
     g = kind("rtps_protection_kind", "NONE", kind("metadata_protection_kind", "NONE", g))
 else:
@@ -229,6 +233,7 @@ labels = {
     "auth_only": "authentication + access control only (every protection NONE)",
     "rtps_encrypt_only": "rtps_protection ENCRYPT, topics' metadata and data NONE",
     "data_only": "payloads only: rtps and metadata NONE, command data ENCRYPT, others SIGN",
+    "meta_only": "submessages only: data NONE, command metadata ENCRYPT, others SIGN, rtps SIGN",
 }
 configs = [c for c in labels if any(r["config"] == c for r in rows)]
 
