@@ -272,8 +272,9 @@ print()
 
 print("### 3. Time from launch to a closed loop\n")
 print("From starting `deploy/hil run` to plant_sim's \"controller matched\" (its first step, "
-      "one round trip later, closes the loop); \"discovery\" is the part after plant_sim's "
-      "participant and endpoints exist (its first log line) [ms].\n")
+      "one round trip later, closes the loop); the later column is the part after plant_sim's "
+      "participant and endpoints exist (its first log line): the wait for the controller to "
+      "match [ms].\n")
 print("| | runs | launch → closed loop median | p90 | min–max | of which after plant_sim's endpoints exist, median | min–max |")
 print("|---|---|---|---|---|---|---|")
 for c in ("plain", "committed", "secure"):
