@@ -25,8 +25,8 @@
 #   meta_only     committed, but every data_protection_kind NONE (the submessage protection,
 #                 which covers the payload too: the command encrypted, the rest signed)
 # Variants are copies of one PKI folder with governance.xml edited and signed again by that
-# folder's CA (make-pki.sh's openssl smime command). Default: 5 rounds (about 15 min on the
-# 2-core VM); --quick: 2 rounds of the 20 s case (about 2 min). Prints Markdown (progress on
+# folder's CA (make-pki.sh's openssl smime command). Default: 5 rounds (about 14 min on the
+# 2-core VM); --quick: 2 rounds of the 20 s case (about 3 min). Prints Markdown (progress on
 # stderr). Beside other work: setsid sh -c 'echo -10 > /proc/self/autogroup; exec nice -n -10 deploy/security/bench.sh'.
 # Uses DDS domains 47, 48, 49 (loopback) and a temporary folder only.
 set -u -o pipefail
