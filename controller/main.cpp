@@ -24,6 +24,9 @@ int main(int argc, char** argv) {
                  "realtime: clock = phase after the plant's sensor instants (plant on this host); "
                  "arrival = after the samples' arrival (plant on another host)")
       ->capture_default_str()->check(CLI::IsMember({"clock", "arrival"}));
+  app.add_flag("--standby", options.standby,
+               "hot standby (realtime): publish commands with a lower ownership strength; the "
+               "readers use them only while the primary controller's are missing");
   if (const int rc = adcs::cli::Parse(app, argc, argv); rc >= 0) return rc;
 
   if (phase_lock == "arrival") options.phase_lock = adcs::controller::ControllerOptions::PhaseLock::kArrival;

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
@@ -18,6 +19,10 @@ namespace adcs::controller {
 namespace {
 
 bool Lockstep(const ControllerOptions& o) { return o.rig.clock == dds::ClockMode::kLockstep; }
+
+const char* ProcessName(const ControllerOptions& o) {
+  return o.standby ? "controller_standby" : "controller";
+}
 
 control::ControlInput InputOf(const MeasuredAttitude& a, const MeasuredRate& r,
                               const MeasuredWheels& w) {
@@ -46,17 +51,28 @@ ControllerNode::ControllerNode(const ControllerOptions& options) : options_(opti
         "--phase-us {} must be less than the control period ({} us at {} Hz)",
         options.phase_us, period_ns / 1000, options.rig.rate_hz));
   }
+  if (options.standby && Lockstep(options)) {
+    throw std::invalid_argument(
+        "--standby needs --clock realtime (in lockstep the plant waits for the answer to each "
+        "step; a handover would lose it)");
+  }
   const control::ControllerConfig preset = control::LoadControllerConfig(options.controller_file);
   const config::ScenarioReference reference = config::LoadReference(options.scenario_file);
   const double period_s = ControlPeriodS(options.rig.rate_hz);
   law_ = control::MakeLaw(preset, {reference.q_IR, reference.w_IR_B}, period_s);
-  spdlog::info("controller: law {} ({}), {:.1f} Hz, clock {}", preset.name, law_->name(),
-               options.rig.rate_hz, Lockstep(options) ? "lockstep" : "realtime");
+  spdlog::info("controller: law {} ({}), {:.1f} Hz, clock {}{}", preset.name, law_->name(),
+               options.rig.rate_hz, Lockstep(options) ? "lockstep" : "realtime",
+               options.standby ? fmt::format(", hot standby (ownership strength {})",
+                                             idl::qos::kStandbyOwnershipStrength)
+                               : std::string());
 
-  participant_ = std::make_unique<dds::Participant>(dds::EffectiveParticipant(options.rig, "controller"));
+  participant_ =
+      std::make_unique<dds::Participant>(dds::EffectiveParticipant(options.rig, ProcessName(options)));
   command_writer_ = std::make_unique<dds::Writer<adcs::msg::WheelTorqueCommandPubSubType>>(
       *participant_, idl::kWheelTorqueCommandTopic,
-      Lockstep(options) ? adcs::idl::qos::kLockstepWriter : adcs::idl::qos::kRtCommandWriter);
+      Lockstep(options) ? adcs::idl::qos::kLockstepWriter : adcs::idl::qos::kRtCommandWriter,
+      options.standby ? std::optional<std::uint32_t>(idl::qos::kStandbyOwnershipStrength)
+                      : std::nullopt);
   command_.satellite_id(options.rig.satellite_id);
   age_ring_ = std::make_unique<rt::SpscRing<std::int64_t, 4096>>();
   ages_ns_.reserve(std::size_t{1} << 16);
@@ -176,7 +192,7 @@ void ControllerNode::WaitForPlant() {
 
 dds::Outcome ControllerNode::Run() {
   WaitForPlant();
-  harness_ = std::make_unique<dds::NodeHarness>(*participant_, "controller",
+  harness_ = std::make_unique<dds::NodeHarness>(*participant_, ProcessName(options_),
                                                 options_.rig.satellite_id, options_.rig.rt);
   // Safe-mode transitions: one line per episode, from the counters (never from the loop).
   harness_->OnChange(safe_episodes_, [this](std::uint64_t e) {
@@ -205,9 +221,7 @@ dds::Outcome ControllerNode::Run() {
   supervision.duration_s = options_.duration_s;
   supervision.tick = std::chrono::milliseconds(50);
   supervision.report = [this] {
-    WithInputs([](auto& in) {
-      for (auto [key, counters] : in.fault_counters()) counters->ReportChanges();
-    });
+    WithInputs([](auto& in) { in.ReportChanges(); });
   };
   supervision.deadline_misses = [this] { return DeadlineMisses(); };
   supervision.drain = [this] {
@@ -236,7 +250,8 @@ std::uint64_t ControllerNode::Rejected() const {
 
 nlohmann::json ControllerNode::Stats() const {
   nlohmann::json j;
-  j["process"] = "controller";
+  j["process"] = ProcessName(options_);
+  j["standby"] = options_.standby;
   j["clock"] = Lockstep(options_) ? "lockstep" : "realtime";
   j["rate_hz"] = options_.rig.rate_hz;
   j["commands"] = commands_.load();
@@ -244,6 +259,8 @@ nlohmann::json ControllerNode::Stats() const {
   j["safe_mode_episodes"] = safe_episodes_.load();
   j["deadline_misses"] = DeadlineMisses();
   j["foreign_deadline_misses"] = WithInputs([](auto& in) { return in.foreign_deadline_misses(); });
+  j["sensor_handovers"] = WithInputs([](auto& in) { return in.handovers(); });
+  j["sensor_writers_matched"] = WithInputs([](auto& in) { return in.writers_matched_total(); });
   j["rejected"] = WithInputs([](auto& in) {
     nlohmann::json rejected;
     for (auto [key, counters] : in.fault_counters()) rejected[key] = FaultJson(*counters);

@@ -9,6 +9,7 @@
 /// - lockstep: the law runs once for each sensor-set sample (one per plant step), on the DDS
 ///   listener thread, and answers it; no deadline logic.
 /// Bad samples never reach the law (SensorInputs / LockstepInput reject and count them).
+/// With --standby, a hot standby of the primary controller (ControllerOptions::standby).
 
 #include <nlohmann/json.hpp>
 
@@ -48,6 +49,11 @@ struct ControllerOptions {
   /// host's CLOCK_MONOTONIC (plant on this host). kArrival: the samples' arrival here, tracked
   /// each cycle (the plant on another host, whose clock this one does not share).
   enum class PhaseLock { kClock, kArrival } phase_lock{PhaseLock::kClock};
+  /// A hot standby (realtime only): the same law on the same samples, its commands published
+  /// with a lower ownership strength (idl::qos::kStandbyOwnershipStrength), so the readers use
+  /// them only while the primary's are missing. Participant, loop timing and the default
+  /// security role are "controller_standby".
+  bool standby{false};
 };
 
 class ControllerNode {

@@ -36,6 +36,9 @@ class LockstepInput {
   std::string MatchSummary() const;
   std::uint64_t deadline_misses() const { return input_.deadline_misses(); }
   std::uint64_t foreign_deadline_misses() const { return input_.foreign_deadline_misses(); }
+  std::uint64_t handovers() const { return input_.handovers(); }
+  int writers_matched_total() const { return input_.writers_matched_total(); }
+  void ReportChanges() { input_.ReportChanges(); }
   /// The rejection counter, with its key in the controller's stats JSON.
   std::array<std::pair<const char*, dds::FaultCounters*>, 1> fault_counters() {
     return {{{"sensor_set", &input_.faults()}}};

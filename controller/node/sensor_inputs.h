@@ -5,6 +5,7 @@
 /// reads without waiting.
 /// (Lockstep reads one sensor-set sample instead: lockstep_input.h.)
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <string>
@@ -55,6 +56,21 @@ class SensorInputs {
   std::uint64_t foreign_deadline_misses() const;
   /// The smallest requested deadline of the three readers [ns]: older data is stale.
   std::int64_t deadline_ns() const;
+  /// Ownership handovers over the three topics (dds::Input::handovers).
+  std::uint64_t handovers() const {
+    return attitude_.handovers() + rate_.handovers() + wheels_.handovers();
+  }
+  /// The most writers any of the three topics matched (a second one is ignored).
+  int writers_matched_total() const {
+    return std::max({attitude_.writers_matched_total(), rate_.writers_matched_total(),
+                     wheels_.writers_matched_total()});
+  }
+  /// dds::Input::ReportChanges of each topic (the supervision thread, once a second).
+  void ReportChanges() {
+    attitude_.ReportChanges();
+    rate_.ReportChanges();
+    wheels_.ReportChanges();
+  }
 
   /// The rejection counters, each with its key in the controller's stats JSON.
   std::array<std::pair<const char*, dds::FaultCounters*>, 3> fault_counters() {

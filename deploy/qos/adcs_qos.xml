@@ -24,6 +24,15 @@
   Real-time streams: KEEP_LAST 1, best effort (the newest sample is the only one that
   matters). Lockstep: reliable and TRANSIENT_LOCAL (every step must arrive, to a late reader
   too). Liveliness: AUTOMATIC with a lease.
+  Ownership of the real-time streams: EXCLUSIVE (one owner per command and sensor stream,
+  issue #14). Each reader of an instance uses the samples of one writer, the strongest alive
+  one (equal strengths: the smaller GUID); Fast DDS 2.9.1 drops the others' samples in the
+  reader's history. The owner loses the instance when it misses the reader's deadline or goes
+  away, and the next strongest takes it then; a stronger writer takes it back with its first
+  sample. The rig's writers offer strength 10, the standby controller 5 (controller --standby).
+  Exclusive ownership is arbitration, not protection: a stranger may offer any strength (DDS
+  Security keeps strangers out: deploy/security/). Lockstep topics stay SHARED: the plant waits
+  for the answer to each step, which a handover would lose (a standby is realtime only).
   The UDP transports send non-blocking: a loop thread writes its sample itself (synchronous
   publish), and Fast DDS 2.9's per-send socket timeout for best-effort writers is out of range
   (setsockopt SO_SNDTIMEO fails with EDOM), which left the send blocking with no timeout. A
@@ -84,6 +93,8 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <ownershipStrength><value>10</value></ownershipStrength>
         <deadline><period><sec>0</sec><nanosec>40000000</nanosec></period></deadline>
           <liveliness>
             <kind>AUTOMATIC</kind>
@@ -102,6 +113,7 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
         <deadline><period><sec>0</sec><nanosec>50000000</nanosec></period></deadline>
           <liveliness>
             <kind>AUTOMATIC</kind>
@@ -118,6 +130,8 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <ownershipStrength><value>10</value></ownershipStrength>
         <deadline><period><sec>0</sec><nanosec>40000000</nanosec></period></deadline>
           <liveliness>
             <kind>AUTOMATIC</kind>
@@ -136,6 +150,7 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
         <deadline><period><sec>0</sec><nanosec>50000000</nanosec></period></deadline>
           <liveliness>
             <kind>AUTOMATIC</kind>

@@ -10,6 +10,8 @@
      realtime 50 ms (writers offer 25 ms), lockstep 2 s (writers offer 1 s), loop timing 4 s
      (writers offer 2 s). A miss is reported by on_requested_deadline_missed and counted;
    - liveliness AUTOMATIC with a 3 s lease (writers offer 1 s or 3 s).
+   - realtime: EXCLUSIVE ownership, as the rig's readers (the kinds must match): the monitor
+     sees each stream's owner, the writer the rig uses.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -20,6 +22,7 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
         <deadline><period><sec>0</sec><nanosec>50000000</nanosec></period></deadline>
         <liveliness>
           <kind>AUTOMATIC</kind>

@@ -8,10 +8,12 @@ namespace adcs::monitor {
 
 struct PatternSource::Writers {
   Writers(dds::Participant& p, const PatternOptions& o)
-      : attitude(p, idl::kAttitudeTopic, o.sensor_profile),
-        body_rate(p, idl::kBodyRateTopic, o.sensor_profile),
-        telemetry(p, idl::kWheelTelemetryTopic, o.sensor_profile) {
-    if (o.with_commands) command.emplace(p, idl::kWheelTorqueCommandTopic, o.command_profile);
+      : attitude(p, idl::kAttitudeTopic, o.sensor_profile, o.ownership_strength),
+        body_rate(p, idl::kBodyRateTopic, o.sensor_profile, o.ownership_strength),
+        telemetry(p, idl::kWheelTelemetryTopic, o.sensor_profile, o.ownership_strength) {
+    if (o.with_commands) {
+      command.emplace(p, idl::kWheelTorqueCommandTopic, o.command_profile, o.ownership_strength);
+    }
   }
   dds::Writer<adcs::msg::AttitudePubSubType> attitude;
   dds::Writer<adcs::msg::BodyRatePubSubType> body_rate;

@@ -30,6 +30,9 @@ int main(int argc, char** argv) {
   app.add_option("--pause-after", pause_after_s, "stop writing after this many seconds [s] (0 = never)")->capture_default_str();
   app.add_option("--pause-for", pause_for_s, "... for this long, then resume [s]")->capture_default_str();
   app.add_option("--wait-readers", wait_readers, "wait (10 s max) for this many readers per topic first")->capture_default_str();
+  app.add_option("--ownership-strength", pattern.ownership_strength,
+                 "ownership strength of every writer (the rig's writers offer 10, a standby "
+                 "controller 5; the stronger owns an EXCLUSIVE stream) [the profile's]");
   if (const int rc = adcs::cli::Parse(app, argc, argv); rc >= 0) return rc;
   pattern.stamp_delay_ns = static_cast<std::int64_t>(delay_us * 1e3);
   try {

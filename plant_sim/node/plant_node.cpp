@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -198,8 +199,8 @@ bool PlantNode::Step(std::int64_t now_ns) noexcept {
   const bool fresh = cmd && now_ns - cmd->rx_mono_ns <= commands_->deadline_ns() &&
                      cmd->rx_mono_ns > miss_time_ns_;
   if (fresh) {
-    if (cmd->stamp.seq != last_cmd_seq_) {
-      last_cmd_seq_ = cmd->stamp.seq;
+    if (cmd->rx_mono_ns != last_cmd_rx_ns_) {  // each received command once (seqs are per writer)
+      last_cmd_rx_ns_ = cmd->rx_mono_ns;
       commands_used_.fetch_add(1, std::memory_order_relaxed);
       if (cmd->answers.seq != 0) {
         round_trip_ring_->TryPush(cmd->rx_mono_ns - cmd->answers.mono_ns);
@@ -216,12 +217,16 @@ bool PlantNode::Step(std::int64_t now_ns) noexcept {
     held_s_ = ToVector(cmd->sliding_variable);
     had_command_ = true;
     safe_ = false;
+    safe_run_steps_ = 0;
   } else {
     if (had_command_ && !safe_) safe_episodes_.fetch_add(1, std::memory_order_relaxed);
     safe_ = had_command_;
     held_cmd_nm_.setZero();  // no fresh command: zero wheel torque
     held_s_.setZero();
-    if (had_command_) safe_steps_.fetch_add(1, std::memory_order_relaxed);
+    if (had_command_) {
+      safe_steps_.fetch_add(1, std::memory_order_relaxed);
+      longest_safe_steps_ = std::max(longest_safe_steps_, ++safe_run_steps_);
+    }
   }
   flags_.safe = !fresh;
   flags_.commands_rx = commands_used_.load(std::memory_order_relaxed);
@@ -289,8 +294,8 @@ bool PlantNode::RunRealtime() {
     while (const auto rtt = round_trip_ring_->TryPop()) round_trips_ns_.push_back(*rtt);
   };
   supervision.report = [this] {
-    commands_->faults().ReportChanges();
-    if (wheels_) wheels_->faults().ReportChanges();
+    commands_->ReportChanges();
+    if (wheels_) wheels_->ReportChanges();
   };
   supervision.deadline_misses = [this] { return commands_->deadline_misses(); };
   harness_->Supervise(supervision);
@@ -315,9 +320,12 @@ void PlantNode::Finish(bool completed, double wall_s) {
   stats["commands_used"] = commands_used_.load();
   stats["zero_torque_episodes"] = safe_episodes_.load();
   stats["zero_torque_steps"] = safe_steps_.load();
+  stats["zero_torque_longest_steps"] = longest_safe_steps_;  // the loop was joined
   stats["caught_up_steps"] = caught_up_steps_.load();
   stats["command_deadline_misses"] = commands_->deadline_misses();
   stats["command_foreign_deadline_misses"] = commands_->foreign_deadline_misses();
+  stats["command_handovers"] = commands_->handovers();
+  stats["command_writers_matched"] = commands_->writers_matched_total();
   stats["sensor_offered_deadline_misses"] = sensors_->deadline_misses();
   stats["rejected_commands"] = commands_->faults().total();
   stats["wheel_source"] = wheels_ ? "bus" : "model";

@@ -107,7 +107,9 @@ class PlantNode {
   // RT-loop state.
   Eigen::Vector3d held_cmd_nm_{Eigen::Vector3d::Zero()};
   Eigen::Vector3d held_s_{Eigen::Vector3d::Zero()};
-  std::uint64_t last_cmd_seq_{0};
+  std::int64_t last_cmd_rx_ns_{-1};  // the receive time of the last command counted
+  long safe_run_steps_{0};      // plant steps of the zero-torque episode under way
+  long longest_safe_steps_{0};  // the longest episode [plant steps]
   bool had_command_{false};
   bool safe_{false};
   std::uint64_t misses_seen_{0};

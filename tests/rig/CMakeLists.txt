@@ -56,11 +56,17 @@ add_test(NAME rig.hil_monitor_report
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_monitor_test.sh ${PROJECT_BINARY_DIR}/bin)
 set_tests_properties(rig.hil_monitor_report PROPERTIES LABELS rig TIMEOUT 120)
 
-# The launcher with --secure: a stranger's commands reach the open rig, not the secure one (two
-# 10 s realtime runs on DDS domain 44).
+# The launcher with --secure: a stranger's commands reach the open rig, not the secure one, and
+# a weaker second writer is ignored (three 10 s realtime runs on DDS domain 44).
 add_test(NAME rig.hil_secure
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/secure_run_test.sh ${PROJECT_BINARY_DIR}/bin)
 set_tests_properties(rig.hil_secure PROPERTIES LABELS rig TIMEOUT 240)
+
+# The launcher with --standby: the primary controller killed, the standby takes the command
+# stream; and with --restart controller, the primary takes it back (two 40 s runs).
+add_test(NAME rig.hil_standby
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_standby_test.sh ${PROJECT_BINARY_DIR}/bin)
+set_tests_properties(rig.hil_standby PROPERTIES LABELS rig TIMEOUT 240)
 
 # The launcher's supervision: a killed controller, with and without --restart (two 40 s runs).
 add_test(NAME rig.hil_supervision

@@ -4,8 +4,10 @@
 // admitted sample. Counts are compared with what the writer sent (reliable, so none is lost).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <limits>
 #include <mutex>
 #include <thread>
@@ -165,6 +167,103 @@ TEST_F(InputTest, AnotherSatellitesQuietInstanceIsNoDeadlineMissOfOurs) {
   test_support::Eventually([&] { return input.deadline_misses() >= 1; }, kMisses);
   EXPECT_GE(input.deadline_misses(), 1U);
   EXPECT_TRUE(input.latest().Load().has_value());
+}
+
+// One owner per command stream (issue #14): the real-time topics are EXCLUSIVE. Of two writers
+// of our satellite's commands, only the stronger one's samples are used, never mixed with the
+// other's; when it falls silent, the weaker one takes over at the reader's deadline (counted as
+// a handover), and the stronger one takes the stream back with its first sample.
+TEST_F(InputTest, OnlyTheStrongestWritersCommandsAreUsedAndTheNextTakesOverAtItsDeadline) {
+  std::mutex mutex;
+  std::vector<double> used;  // wheel 0's torque of each admitted command: which writer sent it
+  dds::TorqueCommandInput<dds::CallbackSink<ReceivedTorqueCommand>> input(
+      *participant_, idl::kWheelTorqueCommandTopic, idl::qos::kRtCommandReader, kSatellite,
+      &dds::TorqueCommandOf, [&](const ReceivedTorqueCommand& c) {
+        const std::lock_guard<std::mutex> lock(mutex);
+        used.push_back(c.wheel_torque_cmd_nm[0]);
+      });
+  dds::Writer<adcs::msg::WheelTorqueCommandPubSubType> primary(
+      *participant_, idl::kWheelTorqueCommandTopic, idl::qos::kRtCommandWriter);
+  dds::Writer<adcs::msg::WheelTorqueCommandPubSubType> standby(
+      *participant_, idl::kWheelTorqueCommandTopic, idl::qos::kRtCommandWriter,
+      idl::qos::kStandbyOwnershipStrength);
+  ASSERT_TRUE(primary.WaitForMatch(1, std::chrono::seconds(10)));
+  ASSERT_TRUE(standby.WaitForMatch(1, std::chrono::seconds(10)));
+  constexpr double kPrimary = 0.01, kStandby = 0.05;
+  std::uint64_t seq = 0;
+  const auto send = [&](auto& writer, double torque_nm) {
+    adcs::msg::WheelTorqueCommand c;
+    c.satellite_id(kSatellite);
+    c.stamp().seq(++seq);
+    c.wheel_torque_cmd_nm({torque_nm, 0.0, 0.0});
+    ASSERT_TRUE(writer.Write(c));
+  };
+  const auto count = [&](double marker) {
+    const std::lock_guard<std::mutex> lock(mutex);
+    return std::count(used.begin(), used.end(), marker);
+  };
+  const auto last = [&] {
+    const std::lock_guard<std::mutex> lock(mutex);
+    return used.empty() ? 0.0 : used.back();
+  };
+  // 10 s bounds a loaded machine's delays; the deadline (50 ms) is what the handover waits for.
+  constexpr std::chrono::milliseconds kWait{10'000};
+  // GIVEN the primary owns the stream (its first command is in)
+  send(primary, kPrimary);
+  test_support::Eventually([&] { return count(kPrimary) >= 1; }, kWait);
+  ASSERT_GE(count(kPrimary), 1);
+  // WHEN both publish, 10 ms apart, for 0.3 s
+  for (int k = 0; k < 30; ++k) {
+    send(primary, kPrimary);
+    send(standby, kStandby);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  // THEN both writers are counted and none of the standby's commands is used (best effort may
+  // lose a few of the primary's), unless the primary missed a deadline (a host stall over
+  // 40 ms between two sends: the standby may take over then, and the primary takes it back).
+  EXPECT_EQ(input.writers_matched_total(), 2);
+  if (input.deadline_misses() == 0) {
+    EXPECT_EQ(count(kStandby), 0);
+    EXPECT_EQ(input.handovers(), 0U);
+  }
+  const std::uint64_t handovers_before = input.handovers();
+  // WHEN the primary falls silent and the standby goes on
+  const auto standby_until = [&](const std::function<bool()>& done) {
+    const auto end = std::chrono::steady_clock::now() + kWait;
+    while (!done() && std::chrono::steady_clock::now() < end) {
+      send(standby, kStandby);
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  };
+  standby_until([&] { return count(kStandby) >= 5; });
+  // THEN the standby's commands are used from the primary's deadline miss on: a handover.
+  EXPECT_GE(count(kStandby), 5);
+  EXPECT_GE(input.handovers(), handovers_before + 1);
+  EXPECT_GE(input.deadline_misses(), 1U);
+  EXPECT_EQ(last(), kStandby);
+  const std::uint64_t handovers_to_standby = input.handovers();
+  // WHEN the primary returns THEN it takes the stream back with its first command.
+  const long primary_before = count(kPrimary);
+  for (const auto end = std::chrono::steady_clock::now() + kWait;
+       count(kPrimary) == primary_before && std::chrono::steady_clock::now() < end;) {
+    send(primary, kPrimary);  // (best effort: until one is in)
+    send(standby, kStandby);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_GT(count(kPrimary), primary_before);
+  EXPECT_GE(input.handovers(), handovers_to_standby + 1);
+  EXPECT_EQ(last(), kPrimary);
+  // AND never mixed: after the primary's return only its commands are used (it keeps it).
+  const long standby_before = count(kStandby);
+  const std::uint64_t misses_before = input.deadline_misses();
+  for (int k = 0; k < 10; ++k) {
+    send(primary, kPrimary);
+    send(standby, kStandby);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  if (input.deadline_misses() == misses_before) {
+    EXPECT_EQ(count(kStandby), standby_before);
+  }
 }
 
 }  // namespace

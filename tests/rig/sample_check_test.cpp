@@ -123,6 +123,39 @@ TEST(SequenceGateTest, ARestartedWriterReArmsTheGate) {
   EXPECT_EQ(gate.Accept(1, Writer(2)), SampleFault::kStaleSequence);
 }
 
+TEST(SequenceGateTest, AnotherWritersSamplesInBetweenDoNotReArmAWriterSeenBefore) {
+  // Issue #14's third probe: repeated and stale seqs from a second writer, alternating with the
+  // owner's samples, re-armed the gate at every change of writer and were used. Now each
+  // writer is held to its own sequence. (A second writer's *increasing* stream is not the
+  // gate's to judge: exclusive ownership uses one writer per stream, and DDS Security keeps
+  // strangers out.)
+  SequenceGate gate;
+  std::uint64_t stale_accepted = 0;
+  ASSERT_EQ(gate.Accept(1000, Writer(2)), SampleFault::kNone);  // the second writer's first
+  for (std::uint64_t seq = 1; seq <= 100; ++seq) {
+    ASSERT_EQ(gate.Accept(seq, Writer(1)), SampleFault::kNone);  // the owner's stream
+    if (gate.Accept(1000, Writer(2)) == SampleFault::kNone) ++stale_accepted;        // repeated
+    if (gate.Accept(1000 - seq, Writer(2)) == SampleFault::kNone) ++stale_accepted;  // stale
+  }
+  EXPECT_EQ(stale_accepted, 0U);
+  // AND the owner's own repeat is still stale.
+  EXPECT_EQ(gate.Accept(100, Writer(1)), SampleFault::kStaleSequence);
+}
+
+TEST(SequenceGateTest, RemembersTheLastFewWritersAndForgetsTheLongestUnused) {
+  SequenceGate gate;
+  constexpr auto kAll = static_cast<std::uint8_t>(SequenceGate::kWriters);
+  for (std::uint8_t w = 1; w <= kAll; ++w) ASSERT_EQ(gate.Accept(10, Writer(w)), SampleFault::kNone);
+  for (std::uint8_t w = 1; w <= kAll; ++w) {
+    EXPECT_EQ(gate.Accept(10, Writer(w)), SampleFault::kStaleSequence) << "writer " << int{w};
+  }
+  // GIVEN one writer more WHEN it arrives THEN it takes the longest unused entry (writer 1's).
+  ASSERT_EQ(gate.Accept(3, Writer(99)), SampleFault::kNone);
+  EXPECT_EQ(gate.Accept(3, Writer(99)), SampleFault::kStaleSequence);
+  EXPECT_EQ(gate.Accept(1, Writer(1)), SampleFault::kNone);  // forgotten: starts again
+  EXPECT_EQ(gate.Accept(10, Writer(4)), SampleFault::kStaleSequence);  // still remembered
+}
+
 TEST(SequenceGateTest, SequenceZeroIsNeverValid) {
   SequenceGate gate;
   EXPECT_EQ(gate.Accept(0, Writer(1)), SampleFault::kStaleSequence);

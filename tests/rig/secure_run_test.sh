@@ -2,13 +2,22 @@
 # deploy/hil run --secure (deploy/security/README.md): only the rig's own processes get in.
 # A stranger on the rig's domain — pattern_publisher, a participant without the rig CA's
 # identity — publishes torque commands for satellite 1 at 500 Hz (and sensor samples) for the
-# whole run. The same 10 s realtime run twice, on DDS domain 44:
+# whole run, with ownership strength 1000, above the rig's 10 (exclusive ownership is
+# arbitration, not protection: a stranger picks its strength). The same 10 s realtime run
+# three times, on DDS domain 44:
 #   1. without --secure: the stranger's commands reach the plant (it uses more commands than
 #      the controller sent: the check below could fail, and does without security);
 #   2. with --secure (and --monitor): the plant uses no command the controller did not send,
 #      rejects none, and the controller rejects no sample: the stranger got nothing in. The run's
 #      manifest says security was on, each process had its own identity, and the monitor (role
-#      monitor) saw the rig.
+#      monitor) saw the rig;
+#   3. without --secure, a second writer of commands that is weaker (strength 1) and starts
+#      once the loop is closed (issue #14, test 5): exclusive ownership ignores it. The plant
+#      counts it as a writer, uses no more commands than the controller sent and sees no
+#      handover. In the same run, a burst of 100 samples of satellite 2 (sensors and commands,
+#      1 s at 100 Hz), then silence (issue #14, test 7): its quiet instance misses its deadline
+#      about 20 times a second at the controller and the plant, counted apart; neither goes
+#      into safe mode for it (before the fix, each of those misses was a safe-mode episode).
 # Counts only, compared with the controller's own (no timing). Usage: secure_run_test.sh <bin>
 set -euo pipefail
 repo="$(cd "$(dirname "$0")/../.." && pwd)"
@@ -18,10 +27,12 @@ stranger_pid=""
 trap '[[ -n "$stranger_pid" ]] && kill "$stranger_pid" 2>/dev/null; rm -rf "$out"' EXIT
 domain=44
 
-run() {  # run NAME [hil options]: a 10 s realtime run beside the stranger; prints its folder
-  local name="$1"; shift
-  "$bin/pattern_publisher" --qos "$repo/deploy/qos/adcs_qos.xml" --domain "$domain" \
-    --satellite 1 --rate-hz 500 --seconds 60 --with-commands >"$out/$name-stranger.log" 2>&1 &
+run() {  # run NAME STRENGTH DELAY_S [hil options]: a 10 s realtime run beside the stranger,
+  # which starts DELAY_S after the launcher; prints the run folder
+  local name="$1" strength="$2" delay_s="$3"; shift 3
+  (sleep "$delay_s"; exec "$bin/pattern_publisher" --qos "$repo/deploy/qos/adcs_qos.xml" \
+    --domain "$domain" --satellite 1 --rate-hz 500 --seconds 60 --with-commands \
+    --ownership-strength "$strength") >"$out/$name-stranger.log" 2>&1 &
   stranger_pid=$!
   "$repo/deploy/hil" run --clock realtime --duration 10 --domain "$domain" --build-dir "$bin" \
     --out "$out/$name" --priority 0 --plant-priority 0 "$@" >"$out/$name-hil.log" 2>&1 ||
@@ -30,9 +41,17 @@ run() {  # run NAME [hil options]: a 10 s realtime run beside the stranger; prin
   ls -d "$out/$name"/*/ | head -n 1
 }
 
-open_run="$(run open)"
-secure_run="$(run secure --secure --monitor)"
-python3 - "$open_run" "$secure_run" <<'PY'
+open_run="$(run open 1000 0)"
+secure_run="$(run secure 1000 0 --secure --monitor)"
+# 3 s: the launcher's start-up and discovery take about 1 s here; a slower start only makes
+# the weaker writer arrive earlier, which exclusive ownership also ignores once the
+# controller's first command is in (the handover check below allows that one).
+(sleep 3; exec "$bin/pattern_publisher" --qos "$repo/deploy/qos/adcs_qos.xml" --domain "$domain" \
+  --satellite 2 --rate-hz 100 --seconds 1 --with-commands) >"$out/burst.log" 2>&1 &
+burst_pid=$!
+owned_run="$(run owned 1 3)"
+wait "$burst_pid" || { cat "$out/burst.log" >&2; echo "FAIL: the satellite-2 burst failed" >&2; exit 1; }
+python3 - "$open_run" "$secure_run" "$owned_run" <<'PY'
 import json, os, sys
 def load(run, name): return json.load(open(os.path.join(run, name)))
 def counts(run):
@@ -65,5 +84,27 @@ assert f"--security-dir {sec}" in manifest["commands"]["monitor"], manifest["com
 seen = load(sys.argv[2], "monitor/monitor_summary.json")["topics"]["attitude"]["received"]
 assert seen >= 500, f"the secure monitor received {seen} attitude samples"
 print(f"with --secure the monitor received {seen} attitude samples")
+plant = load(sys.argv[3], "plant_stats.json")
+used, rejected, sent, ctrl_rejected = counts(sys.argv[3])
+print(f"a weaker second writer: plant used {used} commands, the controller sent {sent}; "
+      f"{plant['command_writers_matched']} command writers matched, "
+      f"{plant['command_handovers']} handover(s)")
+assert plant["command_writers_matched"] >= 2, "the second writer never matched: nothing was tested"
+assert used <= sent, f"the plant used {used} commands, more than the controller's {sent}"
+# The controller owns the stream from its first command on; the weaker writer never takes it
+# (at most one handover: the stranger's samples before the controller's first, on a start
+# slower than the 3 s delay).
+assert plant["command_handovers"] <= 1, plant["command_handovers"]
+assert plant["completed"], "the run with a second writer did not complete"
+ctrl = load(sys.argv[3], "controller_stats.json")
+print(f"after satellite 2's burst: foreign deadline misses {ctrl['foreign_deadline_misses']} at the "
+      f"controller, {plant['command_foreign_deadline_misses']} at the plant; safe-mode episodes "
+      f"{ctrl['safe_mode_episodes']}, zero-torque episodes {plant['zero_torque_episodes']}")
+# ~6 s of silence after the burst at ~20 misses a second; 30 leaves room for a late burst.
+assert ctrl["foreign_deadline_misses"] >= 30, "satellite 2's instance never went quiet at the controller"
+assert plant["command_foreign_deadline_misses"] >= 30, "satellite 2's commands never went quiet at the plant"
+# Ours only: a loaded host may stall the rig into a few episodes of its own, never one per miss.
+assert ctrl["safe_mode_episodes"] <= 10, ctrl["safe_mode_episodes"]
+assert plant["zero_torque_episodes"] <= 10, plant["zero_torque_episodes"]
 PY
-echo "hil --secure: the stranger's commands reached the open rig, not the secure one"
+echo "hil --secure: the stranger's commands reached the open rig, not the secure one; a weaker second writer was ignored"

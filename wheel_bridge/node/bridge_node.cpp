@@ -232,7 +232,7 @@ dds::Outcome BridgeNode::Run() {
   supervision.duration_s = options_.duration_s;
   supervision.tick = std::chrono::milliseconds(50);
   supervision.drain = [this] { DrainLatencies(); };
-  supervision.report = [this] { commands_->faults().ReportChanges(); };
+  supervision.report = [this] { commands_->ReportChanges(); };
   if (Lockstep(options_)) {
     spdlog::info("wheel_bridge: lockstep: one telemetry sample per command, once the wheels "
                  "answered it (answer timeout {:.1f} s)", options_.answer_timeout_s);
@@ -323,6 +323,8 @@ nlohmann::json BridgeNode::Stats() const {
               {"tx_errors", c.tx_errors}, {"rx_frames", c.received}};
   j["rejected_commands"] = commands_->faults().total();
   j["command_foreign_deadline_misses"] = commands_->foreign_deadline_misses();
+  j["command_handovers"] = commands_->handovers();
+  j["command_writers_matched"] = commands_->writers_matched_total();
   auto a = command_to_frame_ns_;
   auto b = frame_to_sample_ns_;
   j["latency_ns"] = {{"command_to_frame", PercentileJson(a)},

@@ -111,12 +111,14 @@ fdds::Topic* Participant::TopicFor(const fdds::TypeSupport& type, const std::str
 
 fdds::DataWriter* Participant::CreateWriter(const fdds::TypeSupport& type, const std::string& topic,
                                             const std::string& profile,
-                                            fdds::DataWriterListener* listener) {
+                                            fdds::DataWriterListener* listener,
+                                            std::optional<std::uint32_t> ownership_strength) {
   fdds::DataWriterQos qos;
   if (publisher_->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
     throw std::runtime_error("data_writer profile '" + profile +
                              "' not found in the loaded QoS file");
   }
+  if (ownership_strength) qos.ownership_strength().value = *ownership_strength;
   fdds::DataWriter* writer =
       publisher_->create_datawriter(TopicFor(type, topic), qos, listener, fdds::StatusMask::all());
   if (writer == nullptr) {

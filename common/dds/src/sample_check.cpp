@@ -45,12 +45,22 @@ std::string_view Describe(SampleFault fault) {
 SampleFault SequenceGate::Accept(std::uint64_t seq,
                                  const eprosima::fastdds::dds::InstanceHandle_t& writer) noexcept {
   if (seq == 0) return SampleFault::kStaleSequence;
-  if (writer != writer_) {  // a new (or restarted) writer starts its own sequence
-    writer_ = writer;
-    last_seq_ = seq;
-    return SampleFault::kNone;
+  Entry* entry = nullptr;
+  Entry* oldest = &entries_[0];
+  for (Entry& e : entries_) {
+    if (e.used != 0 && e.writer == writer) {
+      entry = &e;
+      break;
+    }
+    if (e.used < oldest->used) oldest = &e;
   }
-  if (seq <= last_seq_) return SampleFault::kStaleSequence;
+  if (entry != nullptr && seq <= entry->last_seq) return SampleFault::kStaleSequence;
+  if (entry == nullptr) {  // a writer not remembered starts its own sequence
+    entry = oldest;        // a free entry, else the longest unused
+    entry->writer = writer;
+  }
+  entry->last_seq = seq;
+  entry->used = ++uses_;
   last_seq_ = seq;
   return SampleFault::kNone;
 }

@@ -70,6 +70,11 @@ inline constexpr std::array<const char*, 6> kControlLoopProfiles{
     kRtSensorWriter, kRtSensorReader, kRtCommandWriter, kRtCommandReader, kLockstepWriter,
     kLockstepReader};
 
+/// Exclusive ownership of the real-time streams (deploy/qos/adcs_qos.xml): the profiles' writers
+/// offer strength 10; a standby controller (controller --standby) offers less, so its commands
+/// are used only while the primary's are missing.
+inline constexpr std::uint32_t kStandbyOwnershipStrength = 5;
+
 /// The monitor's own readers, in monitor/qos/monitor_qos.xml: the four sample streams in
 /// realtime or lockstep (each deadline at least two periods, like the loop's), and loop timing.
 inline constexpr const char* kMonitorRealtimeReader = "monitor_realtime_reader";

@@ -9,6 +9,8 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
+#include <string>
 
 #include "adcs/dds/endpoints.h"
 #include "adcs/idl/topics.h"
@@ -28,6 +30,8 @@ struct PatternOptions {
   /// Writer profile of the sensor topics (and commands).
   std::string sensor_profile{adcs::idl::qos::kRtSensorWriter};
   std::string command_profile{adcs::idl::qos::kRtCommandWriter};
+  /// Ownership strength of every writer on the EXCLUSIVE topics (unset: the profiles' own).
+  std::optional<std::uint32_t> ownership_strength;
 };
 
 class PatternSource {

@@ -1,13 +1,15 @@
 #pragma once
 /// @file
 /// Typed writer and reader with small counting listeners (matches, deadline misses — of the
-/// followed satellite only, when the reader follows one — liveliness). The reader's listener thread takes each sample and hands it to a callback
-/// that validates it and writes it into a LatestSlot; it never blocks the RT loop.
+/// followed satellite only, when the reader follows one — liveliness, writer changes). The
+/// reader's listener thread takes each sample and hands it to a callback that validates it and
+/// writes it into a LatestSlot; it never blocks the RT loop.
 
 #include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -39,10 +41,13 @@ class Writer {
  public:
   using Sample = typename PubSubT::type;
 
-  Writer(Participant& participant, const std::string& topic, const std::string& profile)
+  /// @param ownership_strength  the writer's strength on an EXCLUSIVE topic, when not the
+  ///                             profile's (the standby controller's is lower).
+  Writer(Participant& participant, const std::string& topic, const std::string& profile,
+         std::optional<std::uint32_t> ownership_strength = std::nullopt)
       : participant_(participant),
         writer_(participant.CreateWriter(fdds::TypeSupport(new PubSubT()), topic, profile,
-                                         &listener_)) {}
+                                         &listener_, ownership_strength)) {}
   ~Writer() { participant_.DeleteWriter(writer_); }
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
@@ -141,6 +146,16 @@ class Reader {
   }
   /// Writers currently alive (liveliness).
   int alive_writers() const noexcept { return listener_.alive.load(std::memory_order_relaxed); }
+  /// Writers matched since the reader exists (a second one on an EXCLUSIVE topic is ignored
+  /// while the owner lives).
+  int matched_total() const noexcept {
+    return listener_.matched_total.load(std::memory_order_relaxed);
+  }
+  /// How often the writer of the delivered samples changed: on an EXCLUSIVE topic, each one
+  /// an ownership handover (the owner missed its deadline or left, or a stronger one came).
+  std::uint64_t writer_changes() const noexcept {
+    return listener_.writer_changes.load(std::memory_order_relaxed);
+  }
   /// The requested deadline from the profile [ns]: data older than this is stale.
   std::int64_t deadline_ns() const {
     return DurationNs(reader_->get_qos().deadline().period);
@@ -153,6 +168,14 @@ class Reader {
       fdds::SampleInfo info;
       while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
         if (info.valid_data && info.instance_state == fdds::ALIVE_INSTANCE_STATE) {
+          // Writer changes of the followed instance only (another satellite has its own owner).
+          if ((!follows_one || info.instance_handle == followed) &&
+              info.publication_handle != last_writer) {
+            if (last_writer != fdds::InstanceHandle_t{}) {
+              writer_changes.fetch_add(1, std::memory_order_relaxed);
+            }
+            last_writer = info.publication_handle;
+          }
           on_sample(sample, info, rt::NowNs());
         }
       }
@@ -160,6 +183,7 @@ class Reader {
     void on_subscription_matched(fdds::DataReader*,
                                  const fdds::SubscriptionMatchedStatus& status) override {
       matched.store(status.current_count, std::memory_order_relaxed);
+      matched_total.store(status.total_count, std::memory_order_relaxed);
     }
     void on_requested_deadline_missed(fdds::DataReader*,
                                       const fdds::RequestedDeadlineMissedStatus& status) override {
@@ -185,6 +209,9 @@ class Reader {
     std::atomic<std::uint64_t> unmatched_misses{0};
     std::atomic<std::uint64_t> foreign_misses{0};
     std::atomic<int> alive{0};
+    std::atomic<int> matched_total{0};
+    std::atomic<std::uint64_t> writer_changes{0};
+    fdds::InstanceHandle_t last_writer;  // the listener thread's own
     // Set before the reader exists, read-only after.
     bool follows_one{false};
     fdds::InstanceHandle_t followed;

@@ -13,6 +13,8 @@
 #include <type_traits>
 #include <utility>
 
+#include <spdlog/spdlog.h>
+
 #include "adcs/dds/endpoints.h"
 #include "adcs/dds/handover_slot.h"
 #include "adcs/dds/latest_slot.h"
@@ -92,6 +94,30 @@ class Input {
   std::int64_t deadline_ns() const { return reader_.deadline_ns(); }
   FaultCounters& faults() { return faults_; }
   const FaultCounters& faults() const { return faults_; }
+  /// Ownership handovers seen: the writer of our satellite's admitted stream changed (the
+  /// owner missed its deadline or left and another took over, or a stronger one came).
+  std::uint64_t handovers() const { return reader_.writer_changes(); }
+  /// Writers matched since the start; on an EXCLUSIVE topic all but the owner are ignored.
+  int writers_matched_total() const { return reader_.matched_total(); }
+
+  /// Logs what changed since the previous call: rejections (FaultCounters::ReportChanges),
+  /// handovers, and writers beyond the first. Call from one non-RT thread, at most once a
+  /// second (the rate limit).
+  void ReportChanges() {
+    faults_.ReportChanges();
+    if (const std::uint64_t h = handovers(); h != reported_handovers_) {
+      spdlog::warn("{}: the samples used now come from another writer (ownership handover {}; "
+                   "{} writer(s) matched so far)", faults_.topic(), h, writers_matched_total());
+      reported_handovers_ = h;
+    }
+    if (const int w = writers_matched_total(); w > reported_writers_) {
+      if (w > 1) {
+        spdlog::warn("{}: {} writers matched so far; exclusive ownership: only the strongest "
+                     "alive writer's samples are used, the others are ignored", faults_.topic(), w);
+      }
+      reported_writers_ = w;
+    }
+  }
 
  private:
   std::uint32_t satellite_id_;
@@ -99,6 +125,8 @@ class Input {
   Slot slot_;
   FaultCounters faults_;
   SequenceGate gate_;
+  std::uint64_t reported_handovers_{0};  // ReportChanges' thread only
+  int reported_writers_{0};
   // Last: its listener uses everything above, and it is destroyed (stopping the listener) first.
   Reader<PubSubT> reader_;
 };

@@ -17,6 +17,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 
 #include "adcs/dds/security_files.h"
@@ -58,10 +59,12 @@ class Participant {
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
 
-  /// A writer on `topic` with the data_writer profile `profile`. Throws on failure (with
-  /// security on, also when the permissions do not grant publishing `topic`).
+  /// A writer on `topic` with the data_writer profile `profile`, and its ownership strength
+  /// when `ownership_strength` is set (else the profile's). Throws on failure (with security
+  /// on, also when the permissions do not grant publishing `topic`).
   fdds::DataWriter* CreateWriter(const fdds::TypeSupport& type, const std::string& topic,
-                                 const std::string& profile, fdds::DataWriterListener* listener);
+                                 const std::string& profile, fdds::DataWriterListener* listener,
+                                 std::optional<std::uint32_t> ownership_strength = std::nullopt);
   /// A reader on `topic` with the data_reader profile `profile`. Throws on failure (with
   /// security on, also when the permissions do not grant subscribing to `topic`).
   fdds::DataReader* CreateReader(const fdds::TypeSupport& type, const std::string& topic,

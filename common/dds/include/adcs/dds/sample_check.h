@@ -34,18 +34,30 @@ std::string_view Describe(SampleFault fault);
 /// within 1e-12; 1e-3 still flags a corrupted one).
 inline constexpr double kUnitQuaternionTolerance = 1e-3;
 
-/// Accepts strictly increasing sequence numbers per writer. A sample from a different writer
-/// than the last accepted one (a restarted peer) re-arms the gate. seq 0 is never valid.
+/// Accepts strictly increasing sequence numbers per writer, remembering the last kWriters
+/// writers: a writer seen before must go on from its own last seq, however many samples of
+/// other writers came between (a stale or repeated seq interleaved with the owner's is
+/// rejected); a writer not remembered (a restarted peer, a standby taking over) starts its own
+/// sequence. seq 0 is never valid. Fixed size, no allocation.
 class SequenceGate {
  public:
-  /// kNone and remembers seq when it is newer; kStaleSequence otherwise. Call it last, after
-  /// the other checks passed, so a rejected sample never advances the gate.
+  static constexpr std::size_t kWriters = 4;
+  /// kNone and remembers seq when it is newer than this writer's last; kStaleSequence
+  /// otherwise. Call it last, after the other checks passed, so a rejected sample never
+  /// advances the gate.
   SampleFault Accept(std::uint64_t seq, const eprosima::fastdds::dds::InstanceHandle_t& writer) noexcept;
+  /// The last accepted seq (of whichever writer).
   std::uint64_t last() const noexcept { return last_seq_; }
 
  private:
+  struct Entry {
+    eprosima::fastdds::dds::InstanceHandle_t writer{};
+    std::uint64_t last_seq{0};
+    std::uint64_t used{0};  // when it last accepted (uses_), 0 = free
+  };
+  std::array<Entry, kWriters> entries_{};
+  std::uint64_t uses_{0};
   std::uint64_t last_seq_{0};
-  eprosima::fastdds::dds::InstanceHandle_t writer_{};
 };
 
 /// The content checks of each topic (satellite, finiteness, unit norm); no sequence check.
