@@ -25,3 +25,7 @@ place:
   wheel_emulator: wheels
 clocks:
   synchronised: false           # no chrony/linuxptp: one-way hops across hosts are not comparable
+# Plain: Fast DDS 2.9.1's Discovery Server cannot authenticate its clients, so a server rig
+# cannot be secure (security: on is refused). For DDS Security across hosts use static peers
+# (three_hosts_static.yaml: on by default). deploy/security/README.md, "Across hosts".
+security: off

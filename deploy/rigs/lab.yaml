@@ -18,3 +18,7 @@ place:
   monitor: ground
 clocks:
   synchronised: true            # chrony on every host (the monitor then uses CLOCK_REALTIME ages)
+# Plain: Fast DDS 2.9.1's Discovery Server cannot authenticate its clients, so a server rig
+# cannot be secure (security: on is refused). For DDS Security across hosts use static peers
+# (three_hosts_static.yaml: on by default). deploy/security/README.md, "Across hosts".
+security: off

@@ -1,7 +1,11 @@
 #!/usr/bin/env python3
 """deploy/rigs/rig.py — the rig file: which host each process runs on (deploy/rigs/README.md).
 
-  rig.py check FILE                      validate; print the placement
+  rig.py check FILE                      validate; print the placement and the security
+  rig.py pki FILE PKI HOST OUT           copy into OUT what HOST's processes need of the PKI
+                                         make-pki.sh made in PKI: the CA certificate, the
+                                         governance, and only the roles placed on HOST (no
+                                         other role's private key, not the CA's)
   rig.py shell FILE                      bash assignments for deploy/hil (namespaces, profiles)
   rig.py qos FILE BASE_QOS OUT           BASE_QOS plus one participant profile per rig process
   rig.py up FILE --owner PID             create the test network (namespaces, veth, bridge)
@@ -73,7 +77,7 @@ def load(path):
         raise RigError(f"rig file '{path}': not YAML: {e}")
     if not isinstance(doc, dict):
         fail(path, "(top level)", "expected a mapping")
-    known = {"name", "network", "hosts", "discovery", "place", "clocks"}
+    known = {"name", "network", "hosts", "discovery", "place", "clocks", "security"}
     for key in doc:
         if key not in known:
             fail(path, key, f"unknown key (known: {', '.join(sorted(known))})")
@@ -188,10 +192,47 @@ def load(path):
              "in step on every host) or false")
 
     check_guest_placement(path, hosts, servers, place)
+    security = check_security(path, doc, mode, place, servers)
     return {"file": path, "name": name, "subnet": str(subnet) if subnet else None,
             "switch_namespace": switch_ns if namespaced else None, "hosts": hosts,
             "discovery": {"mode": mode, "servers": servers}, "place": place,
-            "clocks": {"synchronised": sync}}
+            "clocks": {"synchronised": sync}, "security": security}
+
+
+# Why a Discovery Server rig cannot be secure (deploy/security/README.md, "Across hosts"): in
+# Fast DDS 2.9.1 only PDPSimple hands a discovered participant to the SecurityManager
+# (discovered_participant, which starts the PKI-DH handshake); PDPClient and PDPServer never do
+# (their security code is commented out), so no client is ever authenticated and no protected
+# endpoint matches. Secure Discovery Server came with Fast DDS 2.10.0 (eProsima/Fast-DDS#3283).
+DS_INSECURE = ("Fast DDS 2.9.1's Discovery Server cannot authenticate its clients (secure "
+               "Discovery Server came with Fast DDS 2.10; deploy/security/README.md, \"Across "
+               "hosts\")")
+
+
+def check_security(path, doc, mode, place, servers):
+    """security: {on, why}. The key is on or off; without it, on when the rig places processes
+    (or servers) on more than one host and discovers by static peers. A Discovery Server rig
+    cannot be secure (DS_INSECURE): security: on is refused, and its default is off."""
+    value = doc.get("security")
+    hosts_used = set(place.values()) | {s["host"] for s in servers}
+    if value is None:
+        if len(hosts_used) <= 1:
+            return {"on": False, "why": "default: the rig's processes share one host"}
+        if mode == "server":
+            return {"on": False, "warn": True,
+                    "why": "default across hosts, but off: " + DS_INSECURE +
+                    "; for a secure rig use discovery: {mode: static}"}
+        return {"on": True, "why": f"default: the rig spans {len(hosts_used)} hosts"}
+    # YAML 1.1 reads a bare on/off as true/false.
+    if value in (True, "on"):
+        if mode == "server":
+            fail(path, "security", "on with discovery mode server: " + DS_INSECURE +
+                 ": use discovery: {mode: static} for a secure rig, or security: off")
+        return {"on": True, "why": "security: on in the rig file"}
+    if value in (False, "off"):
+        return {"on": False, "why": "security: off in the rig file"}
+    fail(path, "security", f"{value!r}: on (DDS Security: each process with its role's identity "
+         "and permissions) or off")
 
 
 def check_guest(path, key, h, iface, ns):
@@ -269,6 +310,37 @@ def guest_link(rig, h):
         ip("-n", ns, "link", "set", dev, "master", GUEST_BRIDGE)
         ip("-n", ns, "link", "set", dev, "up")
     ip("-n", ns, "link", "set", GUEST_BRIDGE, "up")
+
+
+# The rig processes that are DDS participants, each with the role of its own name
+# (deploy/security/make-pki.sh); wheel_emulator speaks CAN only.
+SECURE_PROCESSES = ("plant_sim", "controller", "monitor", "wheel_bridge")
+
+
+def host_pki(rig, pki, hname, out):
+    """Copies into OUT the files of make-pki.sh's layout that HOST's processes read:
+    ca/cert.pem, governance.p7s and ROLE/{cert.pem,key.pem,permissions.p7s} for each role placed
+    on HOST. Nothing else: the CA's key and the other roles' keys stay off the host. Returns
+    what it copied, one file a line."""
+    host(rig, hname)
+    roles = [p for p in SECURE_PROCESSES if rig["place"].get(p) == hname]
+    files = ["ca/cert.pem", "governance.p7s"] + [f"{r}/{f}" for r in roles
+                                                  for f in ("cert.pem", "key.pem", "permissions.p7s")]
+    for f in files:
+        if not os.path.isfile(os.path.join(pki, f)):
+            raise RigError(f"PKI '{pki}': {f}: missing (deploy/security/make-pki.sh {pki} makes it)")
+    copied = []
+    for f in files:
+        dst = os.path.join(out, f)
+        os.makedirs(os.path.dirname(dst), mode=0o755, exist_ok=True)
+        with open(os.path.join(pki, f), "rb") as src:
+            data = src.read()
+        # Private keys readable by their owner only, as make-pki.sh leaves them.
+        fd = os.open(dst, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o600 if f.endswith("key.pem") else 0o644)
+        with os.fdopen(fd, "wb") as d:
+            d.write(data)
+        copied.append(dst)
+    return copied
 
 
 def placement(rig, proc):
@@ -375,6 +447,11 @@ def shell(rig):
              f"rig_switch_ns={q(rig['switch_namespace'] or '')}",
              f"rig_namespaced={1 if rig['switch_namespace'] else 0}",
              f"rig_clock_sync={1 if rig['clocks']['synchronised'] else 0}",
+             f"rig_security={'on' if rig['security']['on'] else 'off'}",
+             f"rig_security_why={q(rig['security']['why'])}",
+             f"rig_security_warn={1 if rig['security'].get('warn') else 0}",
+             f"rig_discovery_mode={q(rig['discovery']['mode'])}",
+             f"rig_ds_insecure={q(DS_INSECURE)}",
              "declare -gA rig_ns=() rig_profile=() rig_host=()"]
     for proc, hname in rig["place"].items():
         lines.append(f"rig_ns[{proc}]={q(rig['hosts'][hname]['namespace'] or '')}")
@@ -726,6 +803,12 @@ def main(argv):
         if cmd == "check":
             for proc, hname in rig["place"].items():
                 print(f"{proc:14s} on {placement(rig, proc)}")
+            sec = rig["security"]
+            print(f"{'security':14s} {'on' if sec['on'] else 'off'} ({sec['why']})")
+            return 0
+        if cmd == "pki":
+            for line in host_pki(rig, args[1], args[2], args[3]):
+                print(line)
             return 0
         if cmd == "shell":
             print(shell(rig))

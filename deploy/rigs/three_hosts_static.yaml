@@ -1,6 +1,8 @@
 # The rig of three_hosts.yaml with static unicast peers instead of a discovery server, for labs
 # that want no server (deploy/rigs/README.md): each process listens for discovery on a fixed
 # port of its host's address, and every other process is one of its initial peers. No multicast.
+# DDS Security on (the default of a rig across hosts with static peers): each process
+# authenticates with its role's identity from a PKI made for the run (<run>/security).
 #   deploy/hil run --rig deploy/rigs/three_hosts_static.yaml --clock lockstep
 name: three_static
 network:

@@ -6,9 +6,10 @@ if(NOT ADCS_BUILD_RIG)
   return()
 endif()
 adcs_add_gtest(adcs_netns_tests LABEL netns TIMEOUT 300
-  SOURCES netns_rig_test.cpp link_emulator_test.cpp
+  SOURCES netns_rig_test.cpp link_emulator_test.cpp secure_rig_test.cpp
   LIBS adcs_rig_test_support adcs_linkemu)
-add_dependencies(adcs_netns_tests plant_sim controller monitor adcs_sim adcs_link_emulator)
+add_dependencies(adcs_netns_tests plant_sim controller monitor adcs_sim adcs_link_emulator
+                 pattern_publisher)
 
 # tests/rig/realtime_test.cpp across the three hosts of deploy/rigs/three_hosts.yaml: the same
 # run and checks (converges; no deadline miss unless a loop stalled past the slack), each
@@ -23,6 +24,9 @@ set_tests_properties(netns.realtime_three_hosts PROPERTIES LABELS netns TIMEOUT 
 # every process under user-mode Linux, minutes for its 1000 lockstep steps on a loaded 2-core
 # machine: its own timeout, set after discovery (as adcs_add_gtest's LABELS). Not in the ASan
 # run (label no_asan): user-mode Linux cannot run ASan's binaries (deploy/vcan/with-vcan.sh).
+# The secure runs (secure_rig_test.cpp's stranger, the static-peers lockstep run: on by default
+# across hosts) are no_tsan, as rig.hil_secure: Fast DDS 2.9.1's SecurityManager takes its locks
+# in orders TSan reports in every secure process (deploy/sanitizers/test_labels.cmake).
 target_sources(adcs_netns_tests PRIVATE wheel_host_test.cpp)
 if(TARGET wheel_bridge AND TARGET wheel_emulator)
   add_dependencies(adcs_netns_tests wheel_bridge wheel_emulator)
@@ -31,6 +35,9 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/adcs_netns_wheel_host_timeout.cmake
      "foreach(t IN LISTS adcs_netns_tests_TESTS)\n"
      "  if(t MATCHES \"^WheelHostTest\\\\.Lockstep\")\n"
      "    set_tests_properties(\${t} PROPERTIES TIMEOUT 1500 LABELS \"netns;no_asan\")\n"
+     "  endif()\n"
+     "  if(t MATCHES \"^SecureRigTest\\\\.StrangerOnARigHost|/static_peers$\")\n"
+     "    set_tests_properties(\${t} PROPERTIES LABELS \"netns;no_tsan\")\n"
      "  endif()\n"
      "endforeach()\n")
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES

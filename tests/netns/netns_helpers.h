@@ -45,7 +45,8 @@ inline std::set<std::string> Namespaces() {
   return names;
 }
 
-// A three-host test rig (one discovery server) whose namespaces start with `adcs-<tag>-`.
+// A three-host test rig (one discovery server) whose namespaces start with `adcs-<tag>-`. Plain
+// (security: off): a Discovery Server rig cannot be secure with Fast DDS 2.9.1, and says so.
 inline std::string WriteRig(const std::string& dir, const std::string& name,
                             const std::string& tag, int subnet) {
   const std::string net = "10.77." + std::to_string(subnet) + ".";
@@ -57,7 +58,8 @@ inline std::string WriteRig(const std::string& dir, const std::string& name,
                       << "  flight: {address: " << net << "12, namespace: adcs-" << tag << "-flight}\n"
                       << "  ground: {address: " << net << "13, namespace: adcs-" << tag << "-ground}\n"
                       << "discovery: {servers: [{host: ground, port: 11811}]}\n"
-                      << "place: {plant_sim: sim, controller: flight, monitor: ground}\n";
+                      << "place: {plant_sim: sim, controller: flight, monitor: ground}\n"
+                      << "security: off\n";
   return path;
 }
 

@@ -88,6 +88,7 @@ struct RigCase {
   const char* file;
   const char* label;
   const char* namespace_prefix;
+  bool secure;  // the rig file's security (static peers across hosts: on by default)
 };
 void PrintTo(const RigCase& c, std::ostream* os) { *os << c.label; }
 
@@ -104,8 +105,16 @@ TEST_P(LockstepAcrossHostsTest, EqualsAdcsSimByteForByte) {
   const std::string run = ExpectLockstepEqualsAdcsSim(
       dir, {"--rig", SourcePath(std::string("deploy/rigs/") + c.file), "--monitor"});
   ASSERT_FALSE(run.empty());
-  // and each process ran in its host's namespace
+  // and with the rig's security: the static rig's default (on across hosts), each process with
+  // its own role of the run's PKI; the Discovery Server rig plain (security: off, Fast DDS 2.9.1)
   const auto manifest = Json(run + "/manifest.json");
+  EXPECT_EQ(manifest["security"]["on"].get<bool>(), c.secure) << manifest["security"].dump();
+  for (const char* process : {"plant_sim", "controller", "monitor"}) {
+    const std::string command = manifest["commands"][process];
+    EXPECT_EQ(command.find("--security-dir " + run + "/security") != std::string::npos, c.secure)
+        << process << ": " << command;
+  }
+  // and each process ran in its host's namespace
   for (const auto& [process, ns] :
        {std::pair{"plant_sim", "-sim "}, {"controller", "-flight "}, {"monitor", "-ground "}}) {
     const std::string command = manifest["commands"][process];
@@ -133,8 +142,8 @@ TEST_P(LockstepAcrossHostsTest, EqualsAdcsSimByteForByte) {
 
 INSTANTIATE_TEST_SUITE_P(Discovery, LockstepAcrossHostsTest,
                          ::testing::Values(
-                             RigCase{"three_hosts.yaml", "discovery_server", "adcs-3h-"},
-                             RigCase{"three_hosts_static.yaml", "static_peers", "adcs-3s-"}),
+                             RigCase{"three_hosts.yaml", "discovery_server", "adcs-3h-", false},
+                             RigCase{"three_hosts_static.yaml", "static_peers", "adcs-3s-", true}),
                          [](const auto& info) { return std::string(info.param.label); });
 
 // A bad rig file: exit 1 (usage) with the file and the key named, and no namespace created.
