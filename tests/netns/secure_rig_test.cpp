@@ -129,8 +129,8 @@ StrangerCounts RunBesideStrangers(const std::string& dir, const std::string& rig
   counts.plant_used = plant["commands_used"].get<long>();
   counts.plant_rejected = plant["rejected_commands"].get<long>();
   counts.controller_sent = controller["commands"].get<long>();
-  for (const auto& [topic, reasons] : controller["rejected"].items()) {
-    for (const auto& [reason, n] : reasons.items()) counts.controller_rejected += n.get<long>();
+  for (const auto& by_reason : controller["rejected"]) {  // topic → reason → count
+    for (const auto& n : by_reason) counts.controller_rejected += n.get<long>();
   }
   counts.stranger_monitor_attitude =
       Json(dir + "/stranger_monitor/monitor_summary.json")["topics"]["attitude"]["received"]
@@ -234,8 +234,9 @@ TEST(SecureRigTest, UnitsOfEachHostGetOnlyTheirOwnRolesFiles) {
       }
     }
     std::sort(files.begin(), files.end());
-    const std::vector<std::string> expected{"ca/cert.pem", "governance.p7s", role + "/cert.pem",
-                                            role + "/key.pem", role + "/permissions.p7s"};
+    std::vector<std::string> expected{"ca/cert.pem", "governance.p7s", role + "/cert.pem",
+                                      role + "/key.pem", role + "/permissions.p7s"};
+    std::sort(expected.begin(), expected.end());
     EXPECT_EQ(files, expected);
     struct stat key {};
     ASSERT_EQ(stat((out + "/security/" + role + "/key.pem").c_str(), &key), 0);
@@ -250,6 +251,7 @@ TEST(SecureRigTest, UnitsOfEachHostGetOnlyTheirOwnRolesFiles) {
   EXPECT_EQ(refused.Wait(seconds(30)), 1) << refused.Log();
   EXPECT_NE(refused.Log().find("units: rig file '" + rig + "' has security on"), std::string::npos)
       << refused.Log();
+  EXPECT_FALSE(std::filesystem::exists(dir + "/nopki")) << "refused, yet it wrote a folder";
 }
 
 }  // namespace
