@@ -111,11 +111,11 @@ StrangerCounts RunBesideStrangers(const std::string& dir, const std::string& rig
   EXPECT_TRUE(WaitFor(run + "/plant_sim.log", "plant_sim: loop thread", seconds(60))) << hil.Log();
   const std::string qos = WriteStrangerQos(run + "/config/qos.xml", dir + "/stranger_qos.xml");
   EXPECT_FALSE(qos.empty());
-  ChildProcess publisher({"ip", "netns", "exec", ground, BinPath("pattern_publisher"), "--qos", qos,
+  ChildProcess publisher({"/usr/sbin/ip", "netns", "exec", ground, BinPath("pattern_publisher"), "--qos", qos,
                           "--transport", "adcs_rig_monitor", "--domain", "52", "--satellite", "1",
                           "--rate-hz", "500", "--seconds", "60", "--with-commands"},
                          dir + "/stranger_publisher.log");
-  ChildProcess monitor({"ip", "netns", "exec", ground, BinPath("monitor"), "--qos", qos,
+  ChildProcess monitor({"/usr/sbin/ip", "netns", "exec", ground, BinPath("monitor"), "--qos", qos,
                         "--transport", "adcs_rig_stranger", "--domain", "52", "--clock",
                         "realtime", "--duration", "6", "--out", dir + "/stranger_monitor",
                         "--quiet"},
@@ -199,7 +199,9 @@ TEST(SecureRigTest, DiscoveryServerRigsAreRefusedWithSecurity) {
             std::string::npos)
       << plain.Log();
   const std::string run = RunFolderOf(plain.Log());
-  if (!run.empty()) EXPECT_FALSE(Json(run + "/manifest.json")["security"]["on"].get<bool>());
+  if (!run.empty()) {
+    EXPECT_FALSE(Json(run + "/manifest.json")["security"]["on"].get<bool>());
+  }
   for (const auto& n : Namespaces()) EXPECT_NE(n.rfind("adcs-sec-d-", 0), 0u) << n;
 }
 
