@@ -36,7 +36,7 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/adcs_netns_wheel_host_timeout.cmake
      "  if(t MATCHES \"^WheelHostTest\\\\.Lockstep\")\n"
      "    set_tests_properties(\${t} PROPERTIES TIMEOUT 1500 LABELS \"netns;no_asan\")\n"
      "  endif()\n"
-     "  if(t MATCHES \"^SecureRigTest\\\\.StrangerOnARigHost|/static_peers$\")\n"
+     "  if(t MATCHES \"^SecureRigTest\\\\.StrangerOnARigHost|/static_peers\")\n"
      "    set_tests_properties(\${t} PROPERTIES LABELS \"netns;no_tsan\")\n"
      "  endif()\n"
      "endforeach()\n")

@@ -111,8 +111,8 @@ StrangerCounts RunBesideStrangers(const std::string& dir, const std::string& rig
   EXPECT_TRUE(WaitFor(run + "/plant_sim.log", "plant_sim: loop thread", seconds(60))) << hil.Log();
   const std::string qos = WriteStrangerQos(run + "/config/qos.xml", dir + "/stranger_qos.xml");
   EXPECT_FALSE(qos.empty());
-  ChildProcess publisher({"/usr/sbin/ip", "netns", "exec", ground, BinPath("pattern_publisher"), "--qos", qos,
-                          "--transport", "adcs_rig_monitor", "--domain", "52", "--satellite", "1",
+  ChildProcess publisher({"/usr/sbin/ip", "netns", "exec", ground, BinPath("pattern_publisher"),
+                          "--qos", qos, "--transport", "adcs_rig_monitor", "--domain", "52", "--satellite", "1",
                           "--rate-hz", "500", "--seconds", "60", "--with-commands"},
                          dir + "/stranger_publisher.log");
   ChildProcess monitor({"/usr/sbin/ip", "netns", "exec", ground, BinPath("monitor"), "--qos", qos,
@@ -152,7 +152,8 @@ TEST(SecureRigTest, StrangerOnARigHostGetsNothingInOrOut) {
   const auto plain = RunBesideStrangers(dir + "/plain", rig, "adcs-sec-s-ground", {});
   EXPECT_GT(plain.plant_used, plain.controller_sent)
       << "without security the stranger's commands did not reach the plant";
-  EXPECT_GT(plain.stranger_monitor_attitude, 0) << "the plain rig's attitude did not reach the stranger";
+  EXPECT_GT(plain.stranger_monitor_attitude, 0)
+      << "the plain rig's attitude did not reach the stranger";
   const auto secure = RunBesideStrangers(dir + "/secure", rig, "adcs-sec-s-ground", {"--secure"});
   EXPECT_GT(secure.controller_sent, 0) << "the secure rig did not close its loop";
   EXPECT_GT(secure.plant_used, 0) << "the secure rig did not close its loop";
