@@ -80,12 +80,18 @@ rt_table="| path, two namespaced hosts | p50 / p99 [µs] | rate [1/s] | p50 rati
 # ---- 2. Launch → closed loop across three hosts.
 launch_table="| discovery | launch → loop closed [s], median of $repeat (min–max) | target |
 |---|---|---|"
+# Both plain: the static rig is secure by default across hosts, and the cost of security is
+# deploy/security/bench.sh's; here its copy says security: off.
+sed 's/^# DDS Security on .*//' "$REPO/deploy/rigs/three_hosts_static.yaml" >"$work/three_hosts_static.yaml"
+echo "security: off" >>"$work/three_hosts_static.yaml"
 for rig in three_hosts three_hosts_static; do
   echo "rig-hosts: launch to closed loop, $rig ($repeat runs)" >&2
+  rig_file="$REPO/deploy/rigs/$rig.yaml"
+  [[ $rig == three_hosts_static ]] && rig_file="$work/three_hosts_static.yaml"
   times=()
   for ((i = 1; i <= repeat; i++)); do
     t0=$EPOCHREALTIME
-    "$REPO/deploy/hil" run --rig "$REPO/deploy/rigs/$rig.yaml" --clock lockstep --duration 1 \
+    "$REPO/deploy/hil" run --rig "$rig_file" --clock lockstep --duration 1 \
       --build-dir "$build_dir" --out "$work/launch" >"$work/l.out" 2>&1 ||
       { echo "rig-hosts: hil failed:" >&2; cat "$work/l.out" >&2; exit 1; }
     run="$(sed -n 's/^hil: run folder: //p' "$work/l.out" | tail -1)"
@@ -102,7 +108,7 @@ PY
   done
   summary="$(printf '%s\n' "${times[@]}" | sort -n | awk '{v[NR]=$1} END {printf "%.2f (%.2f–%.2f)", v[int((NR+1)/2)], v[1], v[NR]}')"
   launch_table+="
-| $([[ $rig == three_hosts ]] && echo "discovery server (three_hosts.yaml)" || echo "static peers (three_hosts_static.yaml)") | $summary | ≤ 2 s |"
+| $([[ $rig == three_hosts ]] && echo "discovery server (three_hosts.yaml)" || echo "static peers (three_hosts_static.yaml, security off)") | $summary | ≤ 2 s |"
 done
 
 report="Printed by \`deploy/bench/rig-hosts.sh --repeat $repeat\` at commit $(git -C "$REPO" rev-parse --short HEAD)$(git -C "$REPO" status --porcelain --untracked-files=no | grep -q . && echo ' (with uncommitted changes)').
