@@ -95,7 +95,8 @@ struct StrangerCounts {
 // A 10 s realtime run of `rig` (with `extra` options) on domain 52 beside two strangers on the
 // ground station without the rig's identity: pattern_publisher, which writes satellite 1's
 // torque commands at 500 Hz and sensor samples (the monitor's profile: its discovery port and
-// peers), and a plain monitor (adcs_rig_stranger) that reads every topic for 6 s.
+// peers) with ownership strength 1000, above the rig's 10 (exclusive ownership is arbitration,
+// not protection: a stranger picks its strength), and a plain monitor (adcs_rig_stranger) that reads every topic for 6 s.
 StrangerCounts RunBesideStrangers(const std::string& dir, const std::string& rig,
                                   const std::string& ground, std::vector<std::string> extra) {
   StrangerCounts counts;
@@ -113,7 +114,8 @@ StrangerCounts RunBesideStrangers(const std::string& dir, const std::string& rig
   EXPECT_FALSE(qos.empty());
   ChildProcess publisher({"/usr/sbin/ip", "netns", "exec", ground, BinPath("pattern_publisher"),
                           "--qos", qos, "--transport", "adcs_rig_monitor", "--domain", "52", "--satellite", "1",
-                          "--rate-hz", "500", "--seconds", "60", "--with-commands"},
+                          "--rate-hz", "500", "--seconds", "60", "--with-commands",
+                          "--ownership-strength", "1000"},
                          dir + "/stranger_publisher.log");
   ChildProcess monitor({"/usr/sbin/ip", "netns", "exec", ground, BinPath("monitor"), "--qos", qos,
                         "--transport", "adcs_rig_stranger", "--domain", "52", "--clock",
