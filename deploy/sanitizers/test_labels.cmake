@@ -25,6 +25,10 @@ set_tests_properties(soak.rig_2min PROPERTIES LABELS "rig;sanitizer_timing")
 # guest (vcan0), where the sanitized wheel_emulator aborts at start ("Shadow memory range
 # interleaves with an existing memory mapping").
 set_tests_properties(faults.campaign_ci PROPERTIES LABELS "rig;sanitizer_timing")
+# The standby handover: its longest zero-torque stretch must stay under 0.5 s of wall time (the
+# 50 ms deadline plus a period, with room for stalls); the ownership logic itself runs under
+# both sanitizers in InputTest.OnlyTheStrongestWritersCommandsAreUsedAndTheNextTakesOverAtItsDeadline.
+set_tests_properties(rig.hil_standby PROPERTIES LABELS "rig;sanitizer_timing")
 
 # The RT-thread allocation counter (tests/support/allocation_counter.cpp) replaces every form of
 # operator new and delete, but under ASan not malloc and free, which stay ASan's. Under ASan,
