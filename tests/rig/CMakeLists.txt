@@ -1,5 +1,5 @@
 # The distributed rig with real processes and real Fast DDS (label rig). Each test uses its own
-# DDS domain (100..128, 201..216, 229; input_test.cpp: 125) on UDPv4 loopback, so ctest -j
+# DDS domain (100..128, 201..216, 229; input_test.cpp: 125, 58, 59, 60) on UDPv4 loopback, so ctest -j
 # does not mix them.
 if(NOT ADCS_BUILD_RIG)
   return()

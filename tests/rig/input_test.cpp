@@ -1,5 +1,5 @@
-// dds::Input, the one input of every rig process, over real Fast DDS on UDPv4 loopback (domain
-// 125): a reliable writer sends valid and bad samples; only the valid, newer ones reach the
+// dds::Input, the one input of every rig process, over real Fast DDS on UDPv4 loopback (domains
+// 125, 58, 59, 60, one per test): a reliable writer sends valid and bad samples; only the valid, newer ones reach the
 // slot, each rejection is counted under its reason, and a WakingSlot wakes its loop once per
 // admitted sample. Counts are compared with what the writer sent (reliable, so none is lost).
 #include <gtest/gtest.h>
@@ -10,6 +10,7 @@
 #include <functional>
 #include <limits>
 #include <mutex>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -24,7 +25,25 @@
 namespace adcs {
 namespace {
 
+// ctest runs each test of this file as a process of its own, two at a time: each test has a
+// domain of its own (sharing one, a test's writers were the other's strangers: they count
+// rejections, deadline misses and writers of satellite 1's commands).
 constexpr std::uint32_t kDomain = 125;
+constexpr std::uint32_t kWakingDomain = 58;
+constexpr std::uint32_t kForeignInstanceDomain = 59;
+constexpr std::uint32_t kOwnershipDomain = 60;
+
+std::uint32_t DomainOfThisTest() {
+  const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  if (name == "TheCommandInputKeepsTheNewestAndWakesTheLoopOncePerAdmittedCommand") {
+    return kWakingDomain;
+  }
+  if (name == "AnotherSatellitesQuietInstanceIsNoDeadlineMissOfOurs") return kForeignInstanceDomain;
+  if (name == "OnlyTheStrongestWritersCommandsAreUsedAndTheNextTakesOverAtItsDeadline") {
+    return kOwnershipDomain;
+  }
+  return kDomain;
+}
 constexpr std::uint32_t kSatellite = 1;
 using rigtest::SourcePath;
 
@@ -40,7 +59,7 @@ class InputTest : public ::testing::Test {
   void SetUp() override {
     dds::LoadQosFile(SourcePath("deploy/qos/adcs_qos.xml"));
     participant_ = std::make_unique<dds::Participant>(
-        dds::ParticipantOptions{kDomain, adcs::idl::qos::kUdpLoopback, "input_test"});
+        dds::ParticipantOptions{DomainOfThisTest(), adcs::idl::qos::kUdpLoopback, "input_test"});
   }
 
   /// Sends: seq 1 valid, 2 NaN, 3 another satellite, 1 again (stale), 4 valid, 4 again.
