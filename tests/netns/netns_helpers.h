@@ -11,7 +11,9 @@
 #include <cstdio>
 #include <fstream>
 #include <set>
+#include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "child_process.h"
@@ -45,10 +47,11 @@ inline std::set<std::string> Namespaces() {
   return names;
 }
 
-// A three-host test rig (one discovery server) whose namespaces start with `adcs-<tag>-`. Plain
-// (security: off): a Discovery Server rig cannot be secure with Fast DDS 2.9.1, and says so.
-inline std::string WriteRig(const std::string& dir, const std::string& name,
-                            const std::string& tag, int subnet) {
+// A three-host test rig whose namespaces start with `adcs-<tag>-`, with the rig file's
+// `discovery` line and its `security` line ("" for none: the default).
+inline std::string WriteThreeHostRig(const std::string& dir, const std::string& name,
+                                     const std::string& tag, int subnet,
+                                     const std::string& discovery, const std::string& security) {
   const std::string net = "10.77." + std::to_string(subnet) + ".";
   const std::string path = dir + "/" + name + ".yaml";
   std::ofstream(path) << "name: " << name << "\n"
@@ -57,10 +60,19 @@ inline std::string WriteRig(const std::string& dir, const std::string& name,
                       << "  sim:    {address: " << net << "11, namespace: adcs-" << tag << "-sim}\n"
                       << "  flight: {address: " << net << "12, namespace: adcs-" << tag << "-flight}\n"
                       << "  ground: {address: " << net << "13, namespace: adcs-" << tag << "-ground}\n"
-                      << "discovery: {servers: [{host: ground, port: 11811}]}\n"
+                      << discovery
                       << "place: {plant_sim: sim, controller: flight, monitor: ground}\n"
-                      << "security: off\n";
+                      << security;
   return path;
+}
+
+// The same with one discovery server. Plain (security: off): a Discovery Server rig cannot be
+// secure with Fast DDS 2.9.1, and says so.
+inline std::string WriteRig(const std::string& dir, const std::string& name,
+                            const std::string& tag, int subnet) {
+  return WriteThreeHostRig(dir, name, tag, subnet,
+                           "discovery: {servers: [{host: ground, port: 11811}]}\n",
+                           "security: off\n");
 }
 
 inline std::vector<std::string> Hil(std::vector<std::string> args, const std::string& out) {
@@ -68,6 +80,19 @@ inline std::vector<std::string> Hil(std::vector<std::string> args, const std::st
                                 ADCS_BIN_DIR};
   argv.insert(argv.end(), args.begin(), args.end());
   return argv;
+}
+
+// Waits until `path` holds `text` (a log line); false after `timeout`.
+inline bool WaitFor(const std::string& path, const std::string& text, seconds timeout) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < until) {
+    try {
+      if (ReadFile(path).find(text) != std::string::npos) return true;
+    } catch (const std::runtime_error&) {
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return false;
 }
 
 inline nlohmann::json Json(const std::string& path) { return nlohmann::json::parse(ReadFile(path)); }

@@ -27,19 +27,6 @@ namespace {
 
 constexpr int kServerToControllerKill_s = 5;
 
-// Waits until `path` holds `text` (a log line); false after `timeout`.
-bool WaitFor(const std::string& path, const std::string& text, seconds timeout) {
-  const auto until = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < until) {
-    try {
-      if (ReadFile(path).find(text) != std::string::npos) return true;
-    } catch (const std::runtime_error&) {
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
-  return false;
-}
-
 // The pid the launcher recorded for `name` in <run>/pids, or -1.
 int PidOf(const std::string& run, const std::string& name) {
   std::ifstream in(run + "/pids");

@@ -29,30 +29,7 @@ namespace {
 // `security` is the rig file's line for it ("" for none: the default).
 std::string WriteStaticRig(const std::string& dir, const std::string& name, const std::string& tag,
                            int subnet, const std::string& security) {
-  const std::string net = "10.77." + std::to_string(subnet) + ".";
-  const std::string path = dir + "/" + name + ".yaml";
-  std::ofstream(path) << "name: " << name << "\n"
-                      << "network: {subnet: " << net << "0/24}\n"
-                      << "hosts:\n"
-                      << "  sim:    {address: " << net << "11, namespace: adcs-" << tag << "-sim}\n"
-                      << "  flight: {address: " << net << "12, namespace: adcs-" << tag << "-flight}\n"
-                      << "  ground: {address: " << net << "13, namespace: adcs-" << tag << "-ground}\n"
-                      << "discovery: {mode: static}\n"
-                      << "place: {plant_sim: sim, controller: flight, monitor: ground}\n"
-                      << security;
-  return path;
-}
-
-bool WaitFor(const std::string& path, const std::string& text, seconds timeout) {
-  const auto until = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < until) {
-    try {
-      if (ReadFile(path).find(text) != std::string::npos) return true;
-    } catch (const std::runtime_error&) {
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
-  return false;
+  return WriteThreeHostRig(dir, name, tag, subnet, "discovery: {mode: static}\n", security);
 }
 
 std::string OnlyRunIn(const std::string& out) {
