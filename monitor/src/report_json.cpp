@@ -91,6 +91,7 @@ nlohmann::json SummaryJson(const MonitorStats& stats, const ReaderCounters& read
     j["topics"][TopicLabel(t)] = {
         {"received", q.received()},
         {"lost", q.lost()},
+        {"before_first", q.before_first()},
         {"lost_fraction", q.loss_fraction()},
         {"duplicate_or_old", q.duplicates_or_old()},
         {"writer_restarts", q.restarts()},

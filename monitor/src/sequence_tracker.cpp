@@ -8,6 +8,7 @@ SequenceTracker::Verdict SequenceTracker::Observe(std::uint64_t seq) noexcept {
     return Verdict::kInvalid;
   }
   if (last_ == 0) {
+    before_first_ = seq - 1;
     last_ = seq;
     ++received_;
     return Verdict::kFirst;
@@ -35,6 +36,7 @@ void SequenceTracker::AddCounts(const SequenceTracker& other) noexcept {
   old_ += other.old_;
   restarts_ += other.restarts_;
   invalid_ += other.invalid_;
+  before_first_ += other.before_first_;
 }
 
 double SequenceTracker::loss_fraction() const noexcept {

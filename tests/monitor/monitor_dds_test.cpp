@@ -132,6 +132,8 @@ TEST_F(MonitorDdsTest, EveryTenthSampleDroppedIsTenPercentLost) {
     // each seq the sender used was received, counted lost (a gap between two received seqs),
     // or lies outside the span the monitor saw (before its first or after its last sample);
     EXPECT_EQ(q.received() + q.lost() + outside, source.seq()) << TopicLabel(t);
+    // and the monitor counted those before its first itself
+    EXPECT_EQ(q.before_first(), first - 1) << TopicLabel(t);
     // no seq dropped by design was received, so all 50 are lost or outside, and each multiple
     // of 10 inside the span is counted lost (all 50 when the span is the whole stream), so at
     // least 9 % of the span (n / 10 - 1 of n seqs, n > 100);

@@ -42,6 +42,11 @@ TEST(SequenceTrackerTest, FirstSampleMayStartAnywhere) {
   EXPECT_EQ(t.Observe(500), SequenceTracker::Verdict::kFirst);
   EXPECT_EQ(t.Observe(503), SequenceTracker::Verdict::kGap);
   EXPECT_EQ(t.lost(), 2U);
+  // and they are counted apart: the writer's 499 before the first one received
+  EXPECT_EQ(t.before_first(), 499U);
+  // and a restart (seq 1) adds none
+  EXPECT_EQ(t.Observe(1), SequenceTracker::Verdict::kRestart);
+  EXPECT_EQ(t.before_first(), 499U);
 }
 
 }  // namespace

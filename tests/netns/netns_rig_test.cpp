@@ -61,14 +61,17 @@ std::string RunOnceLoopRuns(const std::string& out) {
 }
 
 // The monitor's count of the controller's commands against the controller's own: each one
-// received or counted lost (a gap in seq), but for losses before its first or after its last
-// received command, which no gap shows: at most kUnseenEdgeLosses of them (5 % loss: 5 in a
-// row at one edge has a probability of 3e-7).
-constexpr long kUnseenEdgeLosses = 10;
+// received, counted lost (a gap in seq) or sent before the monitor's first (before_first: the
+// monitor's reader of the commands can match after the loop started, later with security's
+// handshake), but for losses after its last received command, which no gap shows: at most
+// kUnseenTailLosses of them. The monitor's losses come mostly in the first seconds (about half
+// of them under ASan, 5 % or less by the end of the run), so the tail bound has a margin.
+constexpr long kUnseenTailLosses = 10;
 void ExpectMonitorAccountsForEveryCommand(const nlohmann::json& torque, long commands) {
-  const long seen = torque["received"].get<long>() + torque["lost"].get<long>();
+  const long seen = torque["received"].get<long>() + torque["lost"].get<long>() +
+                    torque["before_first"].get<long>();
   EXPECT_LE(seen, commands) << torque.dump(2);
-  EXPECT_GE(seen, commands - kUnseenEdgeLosses) << torque.dump(2);
+  EXPECT_GE(seen, commands - kUnseenTailLosses) << torque.dump(2);
 }
 
 struct RigCase {
