@@ -24,6 +24,9 @@ set_tests_properties(netns.realtime_three_hosts PROPERTIES LABELS netns TIMEOUT 
 # every process under user-mode Linux, minutes for its 1000 lockstep steps on a loaded 2-core
 # machine: its own timeout, set after discovery (as adcs_add_gtest's LABELS). Not in the ASan
 # run (label no_asan): user-mode Linux cannot run ASan's binaries (deploy/vcan/with-vcan.sh).
+# RESOURCE_LOCK vcan0, as the vcan tests: its one-host chain uses the host's vcan0 where there
+# is one, and two guests' lockstep chains side by side on a loaded 2-core machine slowed a step
+# past the plant's answer timeout (vcan.hil_wheel_chain beside stress-ng at c99d8dd).
 # The secure runs (secure_rig_test.cpp's stranger, the static-peers lockstep run: on by default
 # across hosts) are no_tsan, as rig.hil_secure: Fast DDS 2.9.1's SecurityManager takes its locks
 # in orders TSan reports in every secure process (deploy/sanitizers/test_labels.cmake).
@@ -34,7 +37,8 @@ endif()
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/adcs_netns_wheel_host_timeout.cmake
      "foreach(t IN LISTS adcs_netns_tests_TESTS)\n"
      "  if(t MATCHES \"^WheelHostTest\\\\.Lockstep\")\n"
-     "    set_tests_properties(\${t} PROPERTIES TIMEOUT 1500 LABELS \"netns;no_asan\")\n"
+     "    set_tests_properties(\${t} PROPERTIES TIMEOUT 1500 LABELS \"netns;no_asan\"\n"
+     "                         RESOURCE_LOCK vcan0)\n"
      "  endif()\n"
      "  if(t MATCHES \"^SecureRigTest\\\\.StrangerOnARigHost|/static_peers\")\n"
      "    set_tests_properties(\${t} PROPERTIES LABELS \"netns;no_tsan\")\n"

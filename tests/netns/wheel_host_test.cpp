@@ -56,12 +56,13 @@ std::string WriteWheelRig(const std::string& dir, const std::string& ns = kNames
 // The options both runs share: the wheel chain in lockstep, every control step in the CSV.
 // --discovery-timeout 60: inside user-mode Linux on a loaded machine each process takes
 // seconds to start and discover (as in the vcan wheel-chain test); not a figure under test.
+// --answer-timeout 60 likewise: how long one lockstep step may take before the plant gives up.
 std::vector<std::string> ChainRun(const std::string& out) {
   return {SourcePath("deploy/hil"), "run", "--out", out, "--build-dir", ADCS_BIN_DIR,
           "--wheels", "emulator", "--clock", "lockstep", "--rate-hz", std::to_string(kRateHz),
           "--duration", std::to_string(kDurationS), "--controller",
           SourcePath("deploy/controllers/pd_smc_modified.yaml"), "--csv-every", "0.01",
-          "--discovery-timeout", "60"};
+          "--discovery-timeout", "60", "--answer-timeout", "60"};
 }
 
 // In lockstep across four hosts, the wheel host a user-mode Linux guest linked to the rig's

@@ -26,12 +26,14 @@ readonly RATE_HZ=50
 readonly CONTROLLER="$(cd "$(dirname "$0")/../.." && pwd)/deploy/controllers/pd_smc_modified.yaml"
 # --discovery-timeout 60: how long each process waits for its peers, not a figure under test;
 # inside user-mode Linux on a loaded host each process takes seconds to start and discover.
+# --answer-timeout 60 likewise: how long a lockstep step may take before the plant gives up;
+# beside stress-ng and another guest one step took more than the default 5 s (c99d8dd).
 out_dir="$(mktemp -d /tmp/adcs-hil-chain-test.XXXXXX)"
 trap 'rm -rf "$out_dir"' EXIT
 
 ADCS_VCAN_TIMEOUT_S=1150 "$WRAPPER" "$HIL" run --wheels emulator --can vcan0 --clock lockstep --rate-hz "$RATE_HZ" \
   --duration "$DURATION_S" --controller "$CONTROLLER" --priority 0 --plant-priority 0 \
-  --build-dir "$BIN" --out "$out_dir" --monitor --discovery-timeout 60
+  --build-dir "$BIN" --out "$out_dir" --monitor --discovery-timeout 60 --answer-timeout 60
 rc=$?
 run_dir="$(ls -d "$out_dir"/*/ 2>/dev/null | head -1)"
 if [[ $rc -ne 0 || -z "$run_dir" ]]; then
