@@ -57,4 +57,4 @@ set_tests_properties(rig.loop_syscalls PROPERTIES LABELS "rig;no_asan;no_tsan")
 # against WriterHistory::add_change_, MessageReceiver::associateEndpoint, ...). Every lock site is
 # in libfastrtps, none is this project's; they are not yet analysed one by one for tsan.supp, so
 # the test runs in the default and ASan builds only. The plain rig runs under TSan as before.
-set_tests_properties(rig.hil_secure PROPERTIES LABELS "rig;no_tsan")
+set_tests_properties(rig.hil_secure rig.hil_secure_lockstep PROPERTIES LABELS "rig;no_tsan")

@@ -61,6 +61,11 @@ set_tests_properties(rig.hil_monitor_report PROPERTIES LABELS rig TIMEOUT 120)
 add_test(NAME rig.hil_secure
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/secure_run_test.sh ${PROJECT_BINARY_DIR}/bin)
 set_tests_properties(rig.hil_secure PROPERTIES LABELS rig TIMEOUT 240)
+# The same by the trajectory: a stranger racing the controller's lockstep answers steers the
+# open rig's 200 s case, and the secure rig's is adcs_sim's byte for byte (DDS domain 73).
+add_test(NAME rig.hil_secure_lockstep
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/secure_lockstep_test.sh ${PROJECT_BINARY_DIR}/bin)
+set_tests_properties(rig.hil_secure_lockstep PROPERTIES LABELS rig TIMEOUT 300)
 
 # The launcher with --standby: the primary controller killed, the standby takes the command
 # stream; and with --restart controller, the primary takes it back (two 40 s runs).

@@ -156,6 +156,11 @@ class Reader {
   std::uint64_t writer_changes() const noexcept {
     return listener_.writer_changes.load(std::memory_order_relaxed);
   }
+  /// Whether the profile's ownership is EXCLUSIVE (one writer's samples per instance) rather
+  /// than SHARED (every writer's, as the lockstep topics).
+  bool exclusive() const {
+    return reader_->get_qos().ownership().kind == fdds::EXCLUSIVE_OWNERSHIP_QOS;
+  }
   /// The requested deadline from the profile [ns]: data older than this is stale.
   std::int64_t deadline_ns() const {
     return DurationNs(reader_->get_qos().deadline().period);

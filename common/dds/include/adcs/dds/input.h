@@ -111,9 +111,12 @@ class Input {
       reported_handovers_ = h;
     }
     if (const int w = writers_matched_total(); w > reported_writers_) {
-      if (w > 1) {
+      if (w > 1 && reader_.exclusive()) {
         spdlog::warn("{}: {} writers matched so far; exclusive ownership: only the strongest "
                      "alive writer's samples are used, the others are ignored", faults_.topic(), w);
+      } else if (w > 1) {  // lockstep: several satellites' writers on one domain
+        spdlog::info("{}: {} writers matched so far; shared ownership: each sample is used "
+                     "once it passes the checks (satellite, seq)", faults_.topic(), w);
       }
       reported_writers_ = w;
     }
