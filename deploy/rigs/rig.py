@@ -41,7 +41,8 @@ import time
 import yaml
 
 STATE_DIR = "/run/adcs-hil/rigs"
-PROCESSES = ("plant_sim", "controller", "monitor", "wheel_bridge", "wheel_emulator")
+PROCESSES = ("plant_sim", "controller", "controller_standby", "monitor", "wheel_bridge",
+             "wheel_emulator")
 # The GUID prefix `fastdds discovery -i N` gives its server (Fast DDS 2.9: "DS" 0x00+N "_EPROSIMA").
 SERVER_PREFIX = "44.53.{:02x}.5f.45.50.52.4f.53.49.4d.41"
 # Static peers: process i of the rig listens for discovery on this port + i.
@@ -314,7 +315,7 @@ def guest_link(rig, h):
 
 # The rig processes that are DDS participants, each with the role of its own name
 # (deploy/security/make-pki.sh); wheel_emulator speaks CAN only.
-SECURE_PROCESSES = ("plant_sim", "controller", "monitor", "wheel_bridge")
+SECURE_PROCESSES = ("plant_sim", "controller", "controller_standby", "monitor", "wheel_bridge")
 
 
 def host_pki(rig, pki, hname, out):

@@ -1,7 +1,7 @@
 // DDS Security with real participants and Fast DDS's builtin plugins (PKI-DH, Access-Permissions,
 // AES-GCM-GMAC), on PKIs that deploy/security/make-pki.sh makes in a temporary folder: who gets
 // in, what each role may do, and the refusals of bad security files before a participant exists.
-// DDS domains 40..43 (no other test uses them), on UDPv4 loopback. Fast DDS's intraprocess
+// DDS domains 40..43 and 74 (no other test uses them), on UDPv4 loopback. Fast DDS's intraprocess
 // delivery is off in this binary, so samples between participants of this one process go through
 // UDP and the crypto plugin as between processes.
 #include <fastrtps/xmlparser/XMLProfileManager.h>
@@ -42,6 +42,7 @@ constexpr std::uint32_t kDeliveryDomain = 40;
 constexpr std::uint32_t kOtherCaDomain = 41;
 constexpr std::uint32_t kPermissionsDomain = 42;
 constexpr std::uint32_t kRefusalDomain = 43;
+constexpr std::uint32_t kFollowDomain = 74;
 // The samples of these tests carry their own satellite id, so that another run on the same domain
 // cannot be counted as theirs.
 constexpr std::uint32_t kSatellite = 190190;
@@ -243,6 +244,39 @@ TEST_F(SecurityTest, AnIdentityFromAnotherCaIsNotAdmitted) {
   EXPECT_EQ(intruder_reader.matched(), 0);
   EXPECT_EQ(at_intruder.secure.load(), 0u);
   EXPECT_EQ(at_controller.secure.load(), kSamples);
+}
+
+TEST_F(SecurityTest, OnTheEncryptedCommandTopicOurSatellitesSilenceIsOurDeadlineMiss) {
+  // GIVEN the controller's identity writing satellite kSatellite's torque commands and
+  // plant_sim's reading them, following that satellite (the command topic is encrypted: Fast DDS
+  // then makes the instance handle the key's MD5, not the key)
+  Participant controller(Secure(kFollowDomain, pki_, "controller"));
+  Participant plant(Secure(kFollowDomain, pki_, "plant_sim"));
+  using Command = adcs::msg::WheelTorqueCommand;
+  std::atomic<std::uint64_t> taken{0};
+  Writer<adcs::msg::WheelTorqueCommandPubSubType> writer(
+      controller, idl::kWheelTorqueCommandTopic, idl::qos::kRtCommandWriter);
+  Reader<adcs::msg::WheelTorqueCommandPubSubType> reader(
+      plant, idl::kWheelTorqueCommandTopic, idl::qos::kRtCommandReader, kSatellite,
+      [&](const Command& c, const fdds::SampleInfo&, std::int64_t) {
+        if (c.satellite_id() == kSatellite) taken.fetch_add(1);
+      });
+  ASSERT_TRUE(Eventually([&] { return writer.matched() >= 1 && reader.matched() >= 1; },
+                         kDiscovery));
+  // WHEN it writes a few commands, each waited for at the reader, then goes quiet
+  constexpr std::uint64_t kCommands = 5;
+  for (std::uint64_t i = 1; i <= kCommands; ++i) {
+    Command c;
+    c.satellite_id(kSatellite);
+    c.stamp().seq(i);
+    ASSERT_TRUE(writer.Write(c));
+    ASSERT_TRUE(Eventually([&] { return taken.load() >= i; }, kDiscovery));
+  }
+  // THEN the silence is a deadline miss of the followed satellite, and none is another's (the
+  // reader once compared the handle with the plain key and counted its own misses as foreign)
+  ASSERT_TRUE(Eventually([&] { return reader.deadline_misses() >= 1; }, kDiscovery))
+      << "foreign misses: " << reader.foreign_misses();
+  EXPECT_EQ(reader.foreign_misses(), 0u);
 }
 
 TEST_F(SecurityTest, EachRoleCreatesOnlyTheEndpointsItsPermissionsGrant) {

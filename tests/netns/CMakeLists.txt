@@ -27,9 +27,10 @@ set_tests_properties(netns.realtime_three_hosts PROPERTIES LABELS netns TIMEOUT 
 # RESOURCE_LOCK vcan0, as the vcan tests: its one-host chain uses the host's vcan0 where there
 # is one, and two guests' lockstep chains side by side on a loaded 2-core machine slowed a step
 # past the plant's answer timeout (vcan.hil_wheel_chain beside stress-ng at c99d8dd).
-# The secure runs (secure_rig_test.cpp's stranger, the static-peers lockstep run: on by default
-# across hosts) are no_tsan, as rig.hil_secure: Fast DDS 2.9.1's SecurityManager takes its locks
-# in orders TSan reports in every secure process (deploy/sanitizers/test_labels.cmake).
+# The secure runs (secure_rig_test.cpp's stranger, the static-peers lockstep run, the standby
+# across hosts: security is on by default across hosts) are no_tsan, as rig.hil_secure: Fast
+# DDS 2.9.1's SecurityManager takes its locks in orders TSan reports in every secure process
+# (deploy/sanitizers/test_labels.cmake).
 target_sources(adcs_netns_tests PRIVATE wheel_host_test.cpp)
 if(TARGET wheel_bridge AND TARGET wheel_emulator)
   add_dependencies(adcs_netns_tests wheel_bridge wheel_emulator)
@@ -40,7 +41,7 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/adcs_netns_wheel_host_timeout.cmake
      "    set_tests_properties(\${t} PROPERTIES TIMEOUT 1500 LABELS \"netns;no_asan\"\n"
      "                         RESOURCE_LOCK vcan0)\n"
      "  endif()\n"
-     "  if(t MATCHES \"^SecureRigTest\\\\.StrangerOnARigHost|/static_peers\")\n"
+     "  if(t MATCHES \"^SecureRigTest\\\\.StrangerOnARigHost|/static_peers|^StandbyAcrossHostsTest\")\n"
      "    set_tests_properties(\${t} PROPERTIES LABELS \"netns;no_tsan\")\n"
      "  endif()\n"
      "endforeach()\n")

@@ -307,6 +307,49 @@ TEST(DiscoveryServerTest, KilledAndRestartedMidRunTheLoopRunsOnAndNewcomersFindP
       << plant.dump(2);
 }
 
+// deploy/rigs/three_hosts_standby.yaml: the primary controller on flight, the hot standby on a
+// host of its own (spare), secure (static peers across hosts). The primary killed mid-run.
+TEST(StandbyAcrossHostsTest, PrimaryKilledTheStandbyOnItsOwnHostTakesTheCommandStream) {
+  const std::string dir = FreshDir("netns_standby");
+  ChildProcess hil(Hil({"--rig", SourcePath("deploy/rigs/three_hosts_standby.yaml"), "--clock",
+                        "realtime", "--duration", "40", "--standby", "--controller",
+                        SourcePath("deploy/controllers/pd_smc_modified.yaml")},
+                       dir),
+                   dir + "/hil.log");
+  const std::string run = RunOnceLoopRuns(dir);
+  ASSERT_FALSE(run.empty()) << hil.Log();
+  std::this_thread::sleep_for(seconds(5));
+  // WHEN the primary controller is killed
+  const int controller = PidOf(run, "controller");
+  ASSERT_GT(controller, 0);
+  kill(controller, SIGKILL);
+  // THEN the run completes on the standby's commands
+  ASSERT_EQ(hil.Wait(seconds(120)), 0) << hil.Log();
+  const std::string events = ReadFile(run + "/events.log");
+  EXPECT_NE(events.find("controller_standby's commands are used now"), std::string::npos) << events;
+  const auto manifest = Json(run + "/manifest.json");
+  const std::string standby = manifest["commands"]["controller_standby"];
+  EXPECT_EQ(standby.rfind("ip netns exec adcs-sb-spare ", 0), 0u) << standby;
+  for (const char* arg : {"--standby", "--phase-lock arrival", "--security-dir "}) {
+    EXPECT_NE(standby.find(arg), std::string::npos) << arg << ": " << standby;
+  }
+  EXPECT_TRUE(manifest["security"]["on"].get<bool>()) << manifest["security"].dump();
+  // and the plant counted the handover, and the primary's silence as its own satellite's
+  // deadline miss, not another's: on a protected topic Fast DDS hashes the key (MD5) for the
+  // instance handle, which the reader once took for a stranger's
+  const auto plant = Json(run + "/plant_stats.json");
+  EXPECT_GE(plant["command_handovers"].get<int>(), 1) << plant.dump(2);
+  EXPECT_EQ(plant["command_foreign_deadline_misses"].get<int>(), 0) << plant.dump(2);
+  EXPECT_GE(plant["command_writers_matched"].get<int>(), 2) << plant.dump(2);
+  // and the standby's commands were used: without them the plant would have had zero torque
+  // for the 30 s after the kill (30 000 steps at 1 kHz); allow 5 s of a stalled machine
+  EXPECT_LT(plant["zero_torque_steps"].get<int>(), 5000) << plant.dump(2);
+  EXPECT_GT(Json(run + "/controller_standby_stats.json")["commands"].get<long>(), 0);
+  // and the satellite converged: the clean 40 s run ends at ~0.01 deg; 2 deg is the 2 % band
+  EXPECT_LT(Json(run + "/metrics.json")["values"]["final_attitude_error_deg"].get<double>(), 2.0);
+  for (const auto& n : Namespaces()) EXPECT_NE(n.rfind("adcs-sb-", 0), 0u) << n;
+}
+
 // 5 % of the packets lost each way on the flight computer's link, discovery included:
 // reliable lockstep QoS sends each lost one again (the first sample too: TRANSIENT_LOCAL), and
 // the run is still adcs_sim's, byte for byte.

@@ -24,14 +24,15 @@ inline std::int64_t DurationNs(const eprosima::fastrtps::Duration_t& d) noexcept
 }
 
 /// The instance handle Fast DDS gives the samples of one satellite on a topic keyed by
-/// satellite_id alone (their key hash, as the writer computes it).
+/// satellite_id alone: their key hash, the key itself (`md5` false) or, on a topic whose data
+/// DDS Security protects, its MD5 (Fast DDS then forces it, so as not to show the key).
 template <typename PubSubT>
-fdds::InstanceHandle_t SatelliteInstance(std::uint32_t satellite_id) {
+fdds::InstanceHandle_t SatelliteInstance(std::uint32_t satellite_id, bool md5) {
   typename PubSubT::type sample;
   sample.satellite_id(satellite_id);
   PubSubT type;
   fdds::InstanceHandle_t handle;
-  type.getKey(&sample, &handle, false);
+  type.getKey(&sample, &handle, md5);
   return handle;
 }
 
@@ -121,7 +122,8 @@ class Reader {
   Reader(Participant& participant, const std::string& topic, const std::string& profile,
          std::uint32_t followed_satellite, OnSample on_sample)
       : participant_(participant), listener_(std::move(on_sample)) {
-    listener_.followed = SatelliteInstance<PubSubT>(followed_satellite);
+    listener_.followed = SatelliteInstance<PubSubT>(followed_satellite, false);
+    listener_.followed_protected = SatelliteInstance<PubSubT>(followed_satellite, true);
     listener_.follows_one = true;
     reader_ = participant.CreateReader(fdds::TypeSupport(new PubSubT()), topic, profile,
                                        &listener_);
@@ -174,7 +176,7 @@ class Reader {
       while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
         if (info.valid_data && info.instance_state == fdds::ALIVE_INSTANCE_STATE) {
           // Writer changes of the followed instance only (another satellite has its own owner).
-          if ((!follows_one || info.instance_handle == followed) &&
+          if ((!follows_one || Followed(info.instance_handle)) &&
               info.publication_handle != last_writer) {
             if (last_writer != fdds::InstanceHandle_t{}) {
               writer_changes.fetch_add(1, std::memory_order_relaxed);
@@ -192,7 +194,7 @@ class Reader {
     }
     void on_requested_deadline_missed(fdds::DataReader*,
                                       const fdds::RequestedDeadlineMissedStatus& status) override {
-      if (follows_one && status.last_instance_handle != followed) {
+      if (follows_one && !Followed(status.last_instance_handle)) {
         foreign_misses.fetch_add(1, std::memory_order_relaxed);
         return;
       }
@@ -219,7 +221,12 @@ class Reader {
     fdds::InstanceHandle_t last_writer;  // the listener thread's own
     // Set before the reader exists, read-only after.
     bool follows_one{false};
+    // Ours: the followed satellite's handle, plain or as on a protected topic.
+    bool Followed(const fdds::InstanceHandle_t& h) const noexcept {
+      return h == followed || h == followed_protected;
+    }
     fdds::InstanceHandle_t followed;
+    fdds::InstanceHandle_t followed_protected;
   };
 
   Participant& participant_;
