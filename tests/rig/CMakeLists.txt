@@ -68,6 +68,12 @@ add_test(NAME rig.hil_standby
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_standby_test.sh ${PROJECT_BINARY_DIR}/bin)
 set_tests_properties(rig.hil_standby PROPERTIES LABELS rig TIMEOUT 240)
 
+# The launcher with --satellites 4 in lockstep: each pair's CSV is adcs_sim's of its own
+# scenario; bad --satellites values exit 1 (one 20 s lockstep run, a few seconds).
+add_test(NAME rig.hil_satellites
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_satellites_test.sh ${PROJECT_BINARY_DIR}/bin)
+set_tests_properties(rig.hil_satellites PROPERTIES LABELS rig TIMEOUT 180)
+
 # The launcher's supervision: a killed controller, with and without --restart (two 40 s runs).
 add_test(NAME rig.hil_supervision
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_supervision_test.sh ${PROJECT_BINARY_DIR}/bin)
