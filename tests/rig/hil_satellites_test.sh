@@ -7,7 +7,11 @@
 #      adcs_sim's of its own scenario (the pairs are deterministic whatever N), satellites 1
 #      and 2 differ (the list is used), every controller sent 2000 commands (20 s x 100 Hz),
 #      satellites.csv has one completed row per satellite and the manifest each one's commands.
-# Bytes and counts, no wall-time bound. DDS domain 70. Usage: hil_satellites_test.sh <bin dir>
+#   3. realtime, 3 satellites, 20 s, satellite 2's controller SIGKILLed 5 s into its plant's
+#      loop: only satellite 2 is hit. The launcher exits 2 naming satellite 2, events.log has
+#      the kill as satellite 2's event, satellite 2's plant runs to its end in its fail-safe
+#      (at least one zero-torque episode), satellites 1 and 3 have none and complete.
+# Bytes and counts, no wall-time bound. DDS domains 70 and 71. Usage: hil_satellites_test.sh <bin dir>
 set -uo pipefail
 repo="$(cd "$(dirname "$0")/../.." && pwd)"
 bin="$1"
@@ -84,5 +88,54 @@ for m in fail: print("FAIL(lockstep):", m)
 sys.exit(1 if fail else 0)
 PY
 
-[[ $fail -eq 0 ]] && echo "PASS: $N satellites in lockstep each ran adcs_sim's trajectory of its own scenario; bad --satellites values exit 1"
+# 3. Realtime, 3 satellites, satellite 2's controller killed. Default priorities: SCHED_FIFO
+# where allowed, so a loaded host's other work does not starve satellites 1 and 3 past their
+# plants' 50 ms command deadline.
+readonly KILL_AFTER_S=5
+"$repo/deploy/hil" run --satellites 3 --clock realtime --duration "$DURATION_S" --domain 71 \
+  --controller "$controller" --build-dir "$bin" --out "$out/realtime" >"$out/realtime.log" 2>&1 &
+hil=$!
+rt_run=""
+for _ in $(seq 600); do  # satellite 2's plant loop is up: at most 60 s of start-up and discovery
+  rt_run="$(ls -d "$out/realtime"/*/ 2>/dev/null | head -1)"
+  [[ -n "$rt_run" ]] && grep -q "plant_sim: loop thread" "$rt_run/satellite-2/plant_sim.log" 2>/dev/null && break
+  sleep 0.1
+done
+sleep "$KILL_AFTER_S"
+pid="$(awk '$1 == "controller_2" {print $2}' "$rt_run/pids" 2>/dev/null)"
+if [[ -n "$pid" ]]; then kill -KILL "$pid"; else echo "FAIL(realtime): no controller_2 pid in $rt_run/pids"; fail=1; fi
+wait "$hil"; rc=$?
+cat "$out/realtime.log"
+[[ $rc -eq 2 ]] || { echo "FAIL(realtime): deploy/hil exited $rc, expected 2 (satellite 2 failed)"; fail=1; }
+grep -q "hil: FAILED: satellite 2: controller ended by signal 9" "$out/realtime.log" ||
+  { echo "FAIL(realtime): the failure does not name satellite 2's controller"; fail=1; }
+python3 - "$rt_run" <<'PY' || fail=1
+import csv, json, os, sys
+run = sys.argv[1]
+fail = []
+events = open(os.path.join(run, "events.log")).read()
+if "satellite 2: controller ended by signal 9" not in events: fail.append(f"events.log lacks satellite 2's kill: {events!r}")
+for k in (1, 3):
+    if f"satellite {k}: controller" in events: fail.append(f"events.log has an event of satellite {k}'s controller")
+rows = {r["id"]: r for r in csv.DictReader(open(os.path.join(run, "satellites.csv")))}
+failure = json.load(open(os.path.join(run, "manifest.json")))["failure"] or ""
+if "satellite 1" in failure or "satellite 3" in failure: fail.append(f"failure: {failure}")
+report = []
+for k in (1, 2, 3):
+    plant = json.load(open(os.path.join(run, f"satellite-{k}", "plant_stats.json")))
+    episodes, result = plant["zero_torque_episodes"], rows[str(k)]["result"]
+    report.append(f"{k}: {result}, {episodes} zero-torque episode(s)")
+    if not plant["completed"]: fail.append(f"satellite {k}: plant_sim did not run to its end")
+    if k == 2:
+        if episodes < 1: fail.append("satellite 2: no zero-torque episode after its controller's kill")
+        if result != "failed": fail.append(f"satellites.csv: satellite 2 {result}")
+    else:
+        if episodes != 0: fail.append(f"satellite {k}: {episodes} zero-torque episode(s); its controller was not killed")
+        if result != "completed": fail.append(f"satellites.csv: satellite {k} {result}")
+print("realtime: " + "; ".join(report))
+for m in fail: print("FAIL(realtime):", m)
+sys.exit(1 if fail else 0)
+PY
+
+[[ $fail -eq 0 ]] && echo "PASS: $N satellites in lockstep each ran adcs_sim's trajectory of its own scenario; killing satellite 2's controller hit satellite 2 only; bad --satellites values exit 1"
 exit $fail
