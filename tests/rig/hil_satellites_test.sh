@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # deploy/hil run --satellites N (issue #15): N pairs of plant_sim and controller on one domain.
 #   1. usage: --satellites 0, 65 and abc exit 1 naming the option and the value, and start
-#      nothing (no run folder); a combination not built yet (--standby) exits 1 "not yet".
+#      nothing (no run folder, no process); a combination not built yet (--standby) exits 1 "not yet".
 #   2. lockstep, 4 satellites, 20 s at 100 Hz, two scenarios in the list (satellites 1 and 3
 #      nominal, 2 and 4 inertia40_t0): every satellite's trajectory.csv is byte-identical to
 #      adcs_sim's of its own scenario (the pairs are deterministic whatever N), satellites 1
@@ -30,6 +30,7 @@ for bad in 0 65 abc; do
   grep -q -- "--satellites must be an integer 1..64, not '$bad'" "$out/bad.log" ||
     { echo "FAIL: --satellites $bad: no usage message:"; cat "$out/bad.log"; fail=1; }
   [[ -z "$(ls -A "$out/bad" 2>/dev/null)" ]] || { echo "FAIL: --satellites $bad made a run folder"; fail=1; }
+  ! pgrep -f -- "$out/bad" >/dev/null || { echo "FAIL: --satellites $bad left processes running"; fail=1; }
 done
 "$repo/deploy/hil" run --satellites 2 --standby --build-dir "$bin" --out "$out/bad" >"$out/bad.log" 2>&1; rc=$?
 [[ $rc -eq 1 ]] && grep -q -- "--satellites 2 with --standby: not yet" "$out/bad.log" ||
