@@ -69,8 +69,8 @@ add_test(NAME rig.hil_standby
 set_tests_properties(rig.hil_standby PROPERTIES LABELS rig TIMEOUT 240)
 
 # The launcher with --satellites N: 4 in lockstep, each pair's CSV adcs_sim's of its own
-# scenario; 3 in realtime, killing satellite 2's controller hits satellite 2 only; bad
-# --satellites values exit 1 (a 20 s lockstep run, a few seconds, and a 20 s realtime run).
+# scenario, and 8 that all find their peers; 3 in realtime, killing satellite 2's controller
+# hits satellite 2 only; bad --satellites values exit 1 (about 35 s: the realtime run is 20 s).
 add_test(NAME rig.hil_satellites
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_satellites_test.sh ${PROJECT_BINARY_DIR}/bin)
 set_tests_properties(rig.hil_satellites PROPERTIES LABELS rig TIMEOUT 180)

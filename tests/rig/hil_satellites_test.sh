@@ -7,6 +7,8 @@
 #      adcs_sim's of its own scenario (the pairs are deterministic whatever N), satellites 1
 #      and 2 differ (the list is used), every controller sent 2000 commands (20 s x 100 Hz),
 #      satellites.csv has one completed row per satellite and the manifest each one's commands.
+#      Then 8 satellites, 2 s: every pair finds its peer (the launcher widens Fast DDS's
+#      initial-peer range, deploy/RIG.md).
 #   3. realtime, 3 satellites, 20 s, satellite 2's controller SIGKILLed 5 s into its plant's
 #      loop: only satellite 2 is hit. The launcher exits 2 naming satellite 2, events.log has
 #      the kill as satellite 2's event, satellite 2's plant runs to its end in its fail-safe
@@ -88,6 +90,17 @@ print(f"lockstep: {len(rows)} rows in satellites.csv; " + ", ".join(
 for m in fail: print("FAIL(lockstep):", m)
 sys.exit(1 if fail else 0)
 PY
+
+# 2b. 8 satellites (16 participants), 2 s lockstep: every pair finds its peer. Fast DDS tries
+# only participant ids 0..4 of an initial peer without a port unless the launcher widens it:
+# satellites 5..8 ended without their peer then.
+"$repo/deploy/hil" run --satellites 8 --clock lockstep --duration 2 --priority 0 --plant-priority 0 \
+  --domain 70 --build-dir "$bin" --out "$out/eight" >"$out/eight.log" 2>&1; rc=$?
+eight="$(ls -d "$out/eight"/*/ 2>/dev/null | head -1)"
+completed="$(grep -c ',completed,' "$eight/satellites.csv" 2>/dev/null)"
+[[ $rc -eq 0 && "$completed" == 8 ]] ||
+  { echo "FAIL(eight): deploy/hil --satellites 8 exited $rc, $completed of 8 completed:"; cat "$out/eight.log"; fail=1; }
+echo "eight: $completed of 8 satellites completed"
 
 # 3. Realtime, 3 satellites, satellite 2's controller killed. Default priorities: SCHED_FIFO
 # where allowed, so a loaded host's other work does not starve satellites 1 and 3 past their
