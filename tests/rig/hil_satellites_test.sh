@@ -1,0 +1,159 @@
+#!/usr/bin/env bash
+# deploy/hil run --satellites N (issue #15): N pairs of plant_sim and controller on one domain.
+#   1. usage: --satellites 0, 65 and abc exit 1 naming the option and the value, and start
+#      nothing (no run folder, no process); a combination not built yet (--standby) exits 1 "not yet".
+#   2. lockstep, 4 satellites, 20 s at 100 Hz, two scenarios in the list (satellites 1 and 3
+#      nominal, 2 and 4 inertia40_t0): every satellite's trajectory.csv is byte-identical to
+#      adcs_sim's of its own scenario (the pairs are deterministic whatever N), satellites 1
+#      and 2 differ (the list is used), every controller sent 2000 commands (20 s x 100 Hz),
+#      satellites.csv has one completed row per satellite and the manifest each one's commands.
+#      Then 8 satellites, 2 s: every pair finds its peer (the launcher widens Fast DDS's
+#      initial-peer range, deploy/RIG.md).
+#   3. realtime, 3 satellites, 20 s, satellite 2's controller SIGKILLed 5 s into its plant's
+#      loop: only satellite 2 is hit. The launcher exits 2 naming satellite 2, events.log has
+#      the kill as satellite 2's event, satellite 2's plant runs to its end in its fail-safe
+#      (zero torque for at least 10 of the 15 s after the kill), satellites 1 and 3 for less
+#      than 2 s in all, and they complete.
+# Bytes and counts, no wall-time bound. DDS domains 70 and 71. Usage: hil_satellites_test.sh <bin dir>
+set -uo pipefail
+repo="$(cd "$(dirname "$0")/../.." && pwd)"
+bin="$1"
+out="$(mktemp -d /tmp/adcs-hil-satellites.XXXXXX)"
+trap 'rm -rf "$out"' EXIT
+readonly DURATION_S=20 RATE_HZ=100 CSV_EVERY_S=0.1 N=4
+scenarios=("$repo/deploy/scenarios/nominal.yaml" "$repo/deploy/scenarios/inertia40_t0.yaml")
+controller="$repo/deploy/controllers/pd_smc.yaml"
+fail=0
+
+# 1. Usage errors: exit 1, the message names --satellites and the value, no run folder.
+for bad in 0 65 abc; do
+  "$repo/deploy/hil" run --satellites "$bad" --clock lockstep --domain 70 --build-dir "$bin" \
+    --out "$out/bad" >"$out/bad.log" 2>&1; rc=$?
+  [[ $rc -eq 1 ]] || { echo "FAIL: --satellites $bad exited $rc, expected 1"; fail=1; }
+  grep -q -- "--satellites must be an integer 1..64, not '$bad'" "$out/bad.log" ||
+    { echo "FAIL: --satellites $bad: no usage message:"; cat "$out/bad.log"; fail=1; }
+  [[ -z "$(ls -A "$out/bad" 2>/dev/null)" ]] || { echo "FAIL: --satellites $bad made a run folder"; fail=1; }
+  ! pgrep -f -- "$out/bad" >/dev/null || { echo "FAIL: --satellites $bad left processes running"; fail=1; }
+done
+"$repo/deploy/hil" run --satellites 2 --standby --build-dir "$bin" --out "$out/bad" >"$out/bad.log" 2>&1; rc=$?
+[[ $rc -eq 1 ]] && grep -q -- "--satellites 2 with --standby: not yet" "$out/bad.log" ||
+  { echo "FAIL: --satellites 2 --standby exited $rc:"; cat "$out/bad.log"; fail=1; }
+[[ -z "$(ls -A "$out/bad" 2>/dev/null)" ]] || { echo "FAIL: a refused run made a run folder"; fail=1; }
+
+# 2. Lockstep, 4 satellites, and the reference: adcs_sim of each scenario with the options
+# deploy/hil passes plant_sim (--rate-hz, --duration, --csv-every).
+for s in "${scenarios[@]}"; do
+  "$bin/adcs_sim" --scenario "$s" --controller "$controller" --rate-hz "$RATE_HZ" \
+    --duration "$DURATION_S" --csv "$out/$(basename "$s" .yaml).csv" --csv-every "$CSV_EVERY_S" \
+    >"$out/adcs_sim.log" 2>&1 || { echo "FAIL: adcs_sim $s:"; cat "$out/adcs_sim.log"; fail=1; }
+done
+list="$(IFS=,; echo "${scenarios[*]}")"
+"$repo/deploy/hil" run --satellites "$N" --scenario "$list" --controller "$controller" \
+  --clock lockstep --rate-hz "$RATE_HZ" --duration "$DURATION_S" --csv-every "$CSV_EVERY_S" \
+  --priority 0 --plant-priority 0 --domain 70 --build-dir "$bin" --out "$out/lockstep" \
+  >"$out/lockstep.log" 2>&1; rc=$?
+cat "$out/lockstep.log"
+[[ $rc -eq 0 ]] || { echo "FAIL: deploy/hil --satellites $N exited $rc, expected 0"; fail=1; }
+run="$(ls -d "$out/lockstep"/*/ 2>/dev/null | head -1)"
+for ((k = 1; k <= N; k++)); do
+  s="${scenarios[(k - 1) % ${#scenarios[@]}]}"
+  cmp "$out/$(basename "$s" .yaml).csv" "$run/satellite-$k/trajectory.csv" ||
+    { echo "FAIL: satellite $k's trajectory.csv differs from adcs_sim's of $(basename "$s")"; fail=1; }
+done
+cmp -s "$run/satellite-1/trajectory.csv" "$run/satellite-2/trajectory.csv" &&
+  { echo "FAIL: satellites 1 and 2 ran the same trajectory (the scenario list was not used)"; fail=1; }
+python3 - "$run" "$N" "$((DURATION_S * RATE_HZ))" "${scenarios[@]}" <<'PY' || fail=1
+import csv, json, os, sys
+run, n, commands = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+scenarios = sys.argv[4:]
+fail = []
+rows = list(csv.DictReader(open(os.path.join(run, "satellites.csv"))))
+if [r["id"] for r in rows] != [str(k) for k in range(1, n + 1)]: fail.append(f"satellites.csv ids {[r['id'] for r in rows]}")
+manifest = json.load(open(os.path.join(run, "manifest.json")))
+if manifest["result"] != "completed": fail.append(f"result {manifest['result']}: {manifest['failure']}")
+sats = manifest.get("satellites", [])
+if len(sats) != n: fail.append(f"{len(sats)} satellites in the manifest")
+for k in range(1, n + 1):
+    d = os.path.join(run, f"satellite-{k}")
+    scenario = scenarios[(k - 1) % len(scenarios)]
+    stats = json.load(open(os.path.join(d, "controller_stats.json")))
+    if stats["commands"] != commands: fail.append(f"satellite {k}: controller sent {stats['commands']} commands, expected {commands}")
+    if not json.load(open(os.path.join(d, "plant_stats.json")))["completed"]: fail.append(f"satellite {k}: plant_sim did not complete")
+    row = rows[k - 1] if k <= len(rows) else {}
+    if row.get("result") != "completed" or row.get("scenario") != os.path.basename(scenario): fail.append(f"satellites.csv row {k}: {row}")
+    if not row.get("final_attitude_error_deg"): fail.append(f"satellites.csv row {k} has no final attitude error")
+    s = sats[k - 1] if k <= len(sats) else {}
+    for proc in ("plant_sim", "controller"):
+        if f"--satellite {k} " not in s.get("commands", {}).get(proc, ""): fail.append(f"manifest: satellite {k}'s {proc} command lacks --satellite {k}")
+    if s.get("scenario", {}).get("file") != scenario: fail.append(f"manifest: satellite {k}'s scenario {s.get('scenario')}")
+print(f"lockstep: {len(rows)} rows in satellites.csv; " + ", ".join(
+    f"{r['id']}: {r['scenario']} {r['result']} {r['controller_commands']} commands, error {r['final_attitude_error_deg']} deg" for r in rows))
+for m in fail: print("FAIL(lockstep):", m)
+sys.exit(1 if fail else 0)
+PY
+
+# 2b. 8 satellites (16 participants), 2 s lockstep: every pair finds its peer. Fast DDS tries
+# only participant ids 0..4 of an initial peer without a port unless the launcher widens it:
+# satellites 5..8 ended without their peer then.
+"$repo/deploy/hil" run --satellites 8 --clock lockstep --duration 2 --priority 0 --plant-priority 0 \
+  --domain 70 --build-dir "$bin" --out "$out/eight" >"$out/eight.log" 2>&1; rc=$?
+eight="$(ls -d "$out/eight"/*/ 2>/dev/null | head -1)"
+completed="$(grep -c ',completed,' "$eight/satellites.csv" 2>/dev/null)"
+[[ $rc -eq 0 && "$completed" == 8 ]] ||
+  { echo "FAIL(eight): deploy/hil --satellites 8 exited $rc, $completed of 8 completed:"; cat "$out/eight.log"; fail=1; }
+echo "eight: $completed of 8 satellites completed"
+
+# 3. Realtime, 3 satellites, satellite 2's controller killed. Default priorities: SCHED_FIFO
+# where allowed. Compared by zero-torque steps (1 ms plant steps), not episodes: satellite 2's
+# plant holds zero torque for the rest of the run (about 15 s, at least 10 s); a loaded host's
+# stall can cost satellites 1 and 3 an episode of a few steps, never seconds.
+readonly KILL_AFTER_S=5
+"$repo/deploy/hil" run --satellites 3 --clock realtime --duration "$DURATION_S" --domain 71 \
+  --controller "$controller" --build-dir "$bin" --out "$out/realtime" >"$out/realtime.log" 2>&1 &
+hil=$!
+rt_run=""
+for _ in $(seq 600); do  # satellite 2's plant loop is up: at most 60 s of start-up and discovery
+  rt_run="$(ls -d "$out/realtime"/*/ 2>/dev/null | head -1)"
+  [[ -n "$rt_run" ]] && grep -q "plant_sim: loop thread" "$rt_run/satellite-2/plant_sim.log" 2>/dev/null && break
+  sleep 0.1
+done
+sleep "$KILL_AFTER_S"
+pid="$(awk '$1 == "controller_2" {print $2}' "$rt_run/pids" 2>/dev/null)"
+if [[ -n "$pid" ]]; then kill -KILL "$pid"; else echo "FAIL(realtime): no controller_2 pid in $rt_run/pids"; fail=1; fi
+wait "$hil"; rc=$?
+cat "$out/realtime.log"
+[[ $rc -eq 2 ]] || { echo "FAIL(realtime): deploy/hil exited $rc, expected 2 (satellite 2 failed)"; fail=1; }
+grep -q "hil: FAILED: satellite 2: controller ended by signal 9" "$out/realtime.log" ||
+  { echo "FAIL(realtime): the failure does not name satellite 2's controller"; fail=1; }
+python3 - "$rt_run" "$((DURATION_S - KILL_AFTER_S))" <<'PY' || fail=1
+import csv, json, os, sys
+run, after_kill_s = sys.argv[1], int(sys.argv[2])
+fail = []
+events = open(os.path.join(run, "events.log")).read()
+if "satellite 2: controller ended by signal 9" not in events: fail.append(f"events.log lacks satellite 2's kill: {events!r}")
+for k in (1, 3):
+    if f"satellite {k}: controller" in events: fail.append(f"events.log has an event of satellite {k}'s controller")
+rows = {r["id"]: r for r in csv.DictReader(open(os.path.join(run, "satellites.csv")))}
+failure = json.load(open(os.path.join(run, "manifest.json")))["failure"] or ""
+if "satellite 1" in failure or "satellite 3" in failure: fail.append(f"failure: {failure}")
+report = []
+for k in (1, 2, 3):
+    plant = json.load(open(os.path.join(run, f"satellite-{k}", "plant_stats.json")))
+    episodes, result = plant["zero_torque_episodes"], rows[str(k)]["result"]
+    steps = plant["zero_torque_steps"]
+    report.append(f"{k}: {result}, {episodes} zero-torque episode(s), {steps} step(s)")
+    if not plant["completed"]: fail.append(f"satellite {k}: plant_sim did not run to its end")
+    if k == 2:
+        if episodes < 1: fail.append("satellite 2: no zero-torque episode after its controller's kill")
+        if steps < (after_kill_s - 5) * 1000: fail.append(f"satellite 2: only {steps} zero-torque steps after its controller's kill")
+        if result != "failed": fail.append(f"satellites.csv: satellite 2 {result}")
+    else:
+        if steps >= 2000: fail.append(f"satellite {k}: {steps} zero-torque steps; its controller was not killed")
+        if result != "completed": fail.append(f"satellites.csv: satellite {k} {result}")
+print("realtime: " + "; ".join(report))
+for m in fail: print("FAIL(realtime):", m)
+sys.exit(1 if fail else 0)
+PY
+
+[[ $fail -eq 0 ]] && echo "PASS: $N satellites in lockstep each ran adcs_sim's trajectory of its own scenario; killing satellite 2's controller hit satellite 2 only; bad --satellites values exit 1"
+exit $fail
