@@ -46,8 +46,11 @@ secure_run="$(run secure 1000 0 --secure --monitor)"
 # 3 s: the launcher's start-up and discovery take about 1 s here; a slower start only makes
 # the weaker writer arrive earlier, which exclusive ownership also ignores once the
 # controller's first command is in (the handover check below allows that one).
+# The burst starts once its writers have matched the rig's readers (--wait-readers 1: the
+# controller's sensor readers, the plant's command reader): a burst sent before that reaches
+# nobody, as under ASan and beside stress-ng at f51e029, where the plant or both saw none.
 (sleep 3; exec "$bin/pattern_publisher" --qos "$repo/deploy/qos/adcs_qos.xml" --domain "$domain" \
-  --satellite 2 --rate-hz 100 --seconds 1 --with-commands) >"$out/burst.log" 2>&1 &
+  --satellite 2 --rate-hz 100 --seconds 1 --with-commands --wait-readers 1) >"$out/burst.log" 2>&1 &
 burst_pid=$!
 owned_run="$(run owned 1 3)"
 wait "$burst_pid" || { cat "$out/burst.log" >&2; echo "FAIL: the satellite-2 burst failed" >&2; exit 1; }
