@@ -58,3 +58,7 @@ set_tests_properties(rig.loop_syscalls PROPERTIES LABELS "rig;no_asan;no_tsan")
 # in libfastrtps, none is this project's; they are not yet analysed one by one for tsan.supp, so
 # the test runs in the default and ASan builds only. The plain rig runs under TSan as before.
 set_tests_properties(rig.hil_secure rig.hil_secure_lockstep PROPERTIES LABELS "rig;no_tsan")
+# rig.hil_satellites starts up to 8 pairs at once (16 processes) and a realtime run whose
+# satellites 1 and 3 may hold zero torque for under 2 s: budgets for uninstrumented or ASan
+# speed (it passed under ASan at f51e029), not for TSan's on 2 cores. Not run under TSan yet.
+set_tests_properties(rig.hil_satellites PROPERTIES LABELS "rig;no_tsan")
