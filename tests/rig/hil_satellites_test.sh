@@ -17,6 +17,7 @@
 # Bytes and counts, no wall-time bound. DDS domains 70 and 71. Usage: hil_satellites_test.sh <bin dir>
 set -uo pipefail
 repo="$(cd "$(dirname "$0")/../.." && pwd)"
+source "$repo/tests/rig/kill_mid_run.sh"
 bin="$1"
 out="$(mktemp -d /tmp/adcs-hil-satellites.XXXXXX)"
 trap 'rm -rf "$out"' EXIT
@@ -111,15 +112,9 @@ readonly KILL_AFTER_S=5
 "$repo/deploy/hil" run --satellites 3 --clock realtime --duration "$DURATION_S" --domain 71 \
   --controller "$controller" --build-dir "$bin" --out "$out/realtime" >"$out/realtime.log" 2>&1 &
 hil=$!
-rt_run=""
-for _ in $(seq 600); do  # satellite 2's plant loop is up: at most 60 s of start-up and discovery
-  rt_run="$(ls -d "$out/realtime"/*/ 2>/dev/null | head -1)"
-  [[ -n "$rt_run" ]] && grep -q "plant_sim: loop thread" "$rt_run/satellite-2/plant_sim.log" 2>/dev/null && break
-  sleep 0.1
-done
-sleep "$KILL_AFTER_S"
-pid="$(awk '$1 == "controller_2" {print $2}' "$rt_run/pids" 2>/dev/null)"
-if [[ -n "$pid" ]]; then kill -KILL "$pid"; else echo "FAIL(realtime): no controller_2 pid in $rt_run/pids"; fail=1; fi
+kill_mid_run "$out/realtime" satellite-2/plant_sim.log controller_2 "$KILL_AFTER_S" ||
+  { echo "FAIL(realtime): no controller_2 pid in $run/pids"; fail=1; }
+rt_run="$run"
 wait "$hil"; rc=$?
 cat "$out/realtime.log"
 [[ $rc -eq 2 ]] || { echo "FAIL(realtime): deploy/hil exited $rc, expected 2 (satellite 2 failed)"; fail=1; }

@@ -18,6 +18,7 @@
 # latency. Usage: hil_standby_test.sh <build bin dir>
 set -uo pipefail
 repo="$(cd "$(dirname "$0")/../.." && pwd)"
+source "$repo/tests/rig/kill_mid_run.sh"
 bin="$1"
 out="$(mktemp -d /tmp/adcs-hil-standby.XXXXXX)"
 trap 'rm -rf "$out"' EXIT
@@ -29,16 +30,9 @@ run_with_kill() {  # case domain [launcher options...]; sets rc and run
   "$repo/deploy/hil" run --clock realtime --duration "$DURATION_S" --domain "$domain" --standby \
     --controller "$repo/deploy/controllers/pd_smc_modified.yaml" --priority 0 --plant-priority 0 \
     --build-dir "$bin" --out "$out/$name" "$@" >"$out/$name.log" 2>&1 &
-  local hil=$! pid=""
-  for _ in $(seq 600); do  # the plant's loop is up: at most 60 s of start-up and discovery
-    run="$(ls -d "$out/$name"/*/ 2>/dev/null | head -1)"
-    [[ -n "$run" ]] && grep -q "plant_sim: loop thread" "$run/plant_sim.log" 2>/dev/null && break
-    sleep 0.1
-  done
-  sleep "$KILL_AFTER_S"
-  pid="$(awk '$1 == "controller" {print $2}' "$run/pids" 2>/dev/null)"
-  kill_epoch="$(date +%s.%N)"
-  if [[ -n "$pid" ]]; then kill -KILL "$pid"; else echo "FAIL($name): no controller pid in $run/pids"; fail=1; fi
+  local hil=$!
+  kill_mid_run "$out/$name" plant_sim.log controller "$KILL_AFTER_S" ||
+    { echo "FAIL($name): no controller pid in $run/pids"; fail=1; }
   wait "$hil"; rc=$?
   cat "$out/$name.log"
 }
