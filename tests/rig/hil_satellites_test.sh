@@ -9,6 +9,8 @@
 #      satellites.csv has one completed row per satellite and the manifest each one's commands.
 #      Then 8 satellites, 2 s: every pair finds its peer (the launcher widens Fast DDS's
 #      initial-peer range, deploy/RIG.md).
+#      Then --vary (section 2c): per-satellite seeds and attitudes, each pair identical to
+#      adcs_sim of its own varied copy.
 #   3. realtime, 3 satellites, 20 s, satellite 2's controller SIGKILLed 5 s into its plant's
 #      loop: only satellite 2 is hit. The launcher exits 2 naming satellite 2, events.log has
 #      the kill as satellite 2's event, satellite 2's plant runs to its end in its fail-safe
@@ -103,6 +105,63 @@ completed="$(grep -c ',completed,' "$eight/satellites.csv" 2>/dev/null)"
 [[ $rc -eq 0 && "$completed" == 8 ]] ||
   { echo "FAIL(eight): deploy/hil --satellites 8 exited $rc, $completed of 8 completed:"; cat "$out/eight.log"; fail=1; }
 echo "eight: $completed of 8 satellites completed"
+
+# 2c. --vary: each satellite its own disturbance seed and initial attitude, in its own copy
+# of the scenario (3 s with the disturbance on from 0.5 to 2.5 s). Every satellite's
+# trajectory.csv is byte-identical to adcs_sim's of its folder's copy, no two are alike, the
+# copies hold seeds 1, 2, 3 and satellite 1 the file's attitude; --vary seed alone (2
+# satellites) changes only the seed. Refused: --vary seed on a scenario with no disturbance,
+# --vary without --satellites N > 1, an unknown WHAT; no run folder then.
+sed -e 's/^duration_s: .*/duration_s: 3.0/' -e 's/^  start_s: .*/  start_s: 0.5/' \
+  -e 's/^  end_s: .*/  end_s: 2.5/' "$repo/deploy/scenarios/disturbance.yaml" >"$out/short.yaml"
+for what in seed,attitude seed; do
+  n=3; [[ "$what" == seed ]] && n=2
+  "$repo/deploy/hil" run --satellites "$n" --vary "$what" --scenario "$out/short.yaml" \
+    --controller "$controller" --clock lockstep --rate-hz "$RATE_HZ" --csv-every "$CSV_EVERY_S" \
+    --priority 0 --plant-priority 0 --domain 70 --build-dir "$bin" --out "$out/vary-$what" \
+    >"$out/vary.log" 2>&1; rc=$?
+  [[ $rc -eq 0 ]] || { echo "FAIL(vary $what): deploy/hil exited $rc:"; cat "$out/vary.log"; fail=1; }
+  varied="$(ls -d "$out/vary-$what"/*/ 2>/dev/null | head -1)"
+  for ((k = 1; k <= n; k++)); do
+    "$bin/adcs_sim" --scenario "$varied/satellite-$k/scenario.yaml" --controller "$controller" \
+      --rate-hz "$RATE_HZ" --csv "$out/vary-$k.csv" --csv-every "$CSV_EVERY_S" >"$out/adcs_sim.log" 2>&1 ||
+      { echo "FAIL(vary $what): adcs_sim of satellite $k's copy:"; cat "$out/adcs_sim.log"; fail=1; }
+    cmp "$out/vary-$k.csv" "$varied/satellite-$k/trajectory.csv" ||
+      { echo "FAIL(vary $what): satellite $k's trajectory.csv differs from adcs_sim's of its copy"; fail=1; }
+  done
+  python3 - "$varied" "$n" "$what" <<'PY' || fail=1
+import filecmp, itertools, json, os, sys, yaml
+run, n, what = sys.argv[1], int(sys.argv[2]), sys.argv[3]
+fail = []
+sats = json.load(open(os.path.join(run, "manifest.json")))["satellites"]
+copies = [yaml.safe_load(open(os.path.join(run, f"satellite-{k}", "scenario.yaml"))) for k in range(1, n + 1)]
+seeds = [c["disturbance"]["seed"] for c in copies]
+attitudes = [c["initial"]["q_IB"] for c in copies]
+if seeds != list(range(1, n + 1)): fail.append(f"seeds {seeds}")
+if [s["varied"]["seed"] for s in sats] != seeds: fail.append(f"manifest seeds {[s['varied'] for s in sats]}")
+if attitudes[0] != [0.5, 0.5, 0.5, 0.5]: fail.append(f"satellite 1's attitude {attitudes[0]}")
+if what == "seed" and any(a != attitudes[0] for a in attitudes): fail.append(f"--vary seed changed an attitude: {attitudes}")
+if what != "seed":
+    if len({tuple(a) for a in attitudes}) != n: fail.append(f"attitudes not all different: {attitudes}")
+    if any(abs(sum(c * c for c in a) - 1) > 1e-12 for a in attitudes): fail.append(f"not unit: {attitudes}")
+for a, b in itertools.combinations(range(1, n + 1), 2):
+    if filecmp.cmp(*(os.path.join(run, f"satellite-{k}", "trajectory.csv") for k in (a, b)), shallow=False):
+        fail.append(f"satellites {a} and {b} ran the same trajectory")
+print(f"vary {what}: seeds {seeds}, attitudes {attitudes}")
+for m in fail: print(f"FAIL(vary {what}):", m)
+sys.exit(1 if fail else 0)
+PY
+done
+for bad in "--satellites 2 --vary seed --scenario $repo/deploy/scenarios/nominal.yaml|no disturbance switched on" \
+           "--satellites 1 --vary seed --scenario $out/short.yaml|--vary needs --satellites N with N > 1" \
+           "--satellites 2 --vary spin --scenario $out/short.yaml|--vary 'spin': a comma-separated list"; do
+  # shellcheck disable=SC2086  # the options are words
+  "$repo/deploy/hil" run ${bad%%|*} --clock lockstep --domain 70 --build-dir "$bin" --out "$out/bad" \
+    >"$out/bad.log" 2>&1; rc=$?
+  [[ $rc -eq 1 ]] && grep -qF -- "${bad#*|}" "$out/bad.log" ||
+    { echo "FAIL: ${bad%%|*} exited $rc, expected 1 with '${bad#*|}':"; cat "$out/bad.log"; fail=1; }
+  [[ -z "$(ls -A "$out/bad" 2>/dev/null)" ]] || { echo "FAIL: ${bad%%|*} made a run folder"; fail=1; }
+done
 
 # 3. Realtime, 3 satellites, satellite 2's controller killed. Default priorities: SCHED_FIFO
 # where allowed. Compared by zero-torque steps (1 ms plant steps), not episodes: satellite 2's
