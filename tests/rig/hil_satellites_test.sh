@@ -110,13 +110,14 @@ echo "eight: $completed of 8 satellites completed"
 # of the scenario (3 s with the disturbance on from 0.5 to 2.5 s). Every satellite's
 # trajectory.csv is byte-identical to adcs_sim's of its folder's copy, no two are alike, the
 # copies hold seeds 1, 2, 3 and satellite 1 the file's attitude; --vary seed alone (2
-# satellites) changes only the seed. Refused: --vary seed on a scenario with no disturbance,
-# --vary without --satellites N > 1, an unknown WHAT; no run folder then.
+# satellites, with --secure: every process authenticates) changes only the seed. Refused:
+# --vary seed on a scenario with no disturbance, --vary without --satellites N > 1, an
+# unknown WHAT; no run folder then.
 sed -e 's/^duration_s: .*/duration_s: 3.0/' -e 's/^  start_s: .*/  start_s: 0.5/' \
   -e 's/^  end_s: .*/  end_s: 2.5/' "$repo/deploy/scenarios/disturbance.yaml" >"$out/short.yaml"
 for what in seed,attitude seed; do
-  n=3; [[ "$what" == seed ]] && n=2
-  "$repo/deploy/hil" run --satellites "$n" --vary "$what" --scenario "$out/short.yaml" \
+  n=3 secure=(); [[ "$what" == seed ]] && n=2 secure=(--secure)
+  "$repo/deploy/hil" run --satellites "$n" --vary "$what" "${secure[@]}" --scenario "$out/short.yaml" \
     --controller "$controller" --clock lockstep --rate-hz "$RATE_HZ" --csv-every "$CSV_EVERY_S" \
     --priority 0 --plant-priority 0 --domain 70 --build-dir "$bin" --out "$out/vary-$what" \
     >"$out/vary.log" 2>&1; rc=$?
@@ -133,7 +134,11 @@ for what in seed,attitude seed; do
 import filecmp, itertools, json, os, sys, yaml
 run, n, what = sys.argv[1], int(sys.argv[2]), sys.argv[3]
 fail = []
-sats = json.load(open(os.path.join(run, "manifest.json")))["satellites"]
+manifest = json.load(open(os.path.join(run, "manifest.json")))
+sats = manifest["satellites"]
+if manifest["security"]["on"] != (what == "seed"): fail.append(f"security {manifest['security']}")
+if what == "seed" and any("--security-dir" not in s["commands"][p] for s in sats for p in ("plant_sim", "controller")):
+    fail.append("a pair of the secure run ran without --security-dir")
 copies = [yaml.safe_load(open(os.path.join(run, f"satellite-{k}", "scenario.yaml"))) for k in range(1, n + 1)]
 seeds = [c["disturbance"]["seed"] for c in copies]
 attitudes = [c["initial"]["q_IB"] for c in copies]
