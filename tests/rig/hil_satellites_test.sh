@@ -15,7 +15,8 @@
 #      loop: only satellite 2 is hit. The launcher exits 2 naming satellite 2, events.log has
 #      the kill as satellite 2's event, satellite 2's plant runs to its end in its fail-safe
 #      (zero torque for at least 10 of the 15 s after the kill), satellites 1 and 3 for less
-#      than 2 s in all, and they complete.
+#      than 2 s in all, and they complete. Then --restart controller (2 satellites, 12 s):
+#      satellite 2's killed controller is started again and the run completes.
 # Bytes and counts, no wall-time bound. DDS domains 70 and 71. Usage: hil_satellites_test.sh <bin dir>
 set -uo pipefail
 repo="$(cd "$(dirname "$0")/../.." && pwd)"
@@ -211,6 +212,40 @@ for k in (1, 2, 3):
         if result != "completed": fail.append(f"satellites.csv: satellite {k} {result}")
 print("realtime: " + "; ".join(report))
 for m in fail: print("FAIL(realtime):", m)
+sys.exit(1 if fail else 0)
+PY
+
+# 3b. Realtime, 2 satellites, --restart controller, satellite 2's controller SIGKILLed 3 s in:
+# the launcher starts it again and the run completes (exit 0); the restart is satellite 2's
+# event and in the manifest; the new controller sent commands (its stats file is the new
+# process's: the killed one never wrote one) that its plant used; satellite 1 is untouched.
+"$repo/deploy/hil" run --satellites 2 --clock realtime --duration 12 --domain 71 --restart controller \
+  --controller "$controller" --build-dir "$bin" --out "$out/restart" >"$out/restart.log" 2>&1 &
+hil=$!
+kill_mid_run "$out/restart" satellite-2/plant_sim.log controller_2 3 ||
+  { echo "FAIL(restart): no controller_2 pid in $run/pids"; fail=1; }
+wait "$hil"; rc=$?
+cat "$out/restart.log"
+[[ $rc -eq 0 ]] || { echo "FAIL(restart): deploy/hil exited $rc, expected 0 (satellite 2's controller restarted)"; fail=1; }
+python3 - "$run" <<'PY' || fail=1
+import json, os, sys
+run = sys.argv[1]
+fail = []
+events = open(os.path.join(run, "events.log")).read()
+manifest = json.load(open(os.path.join(run, "manifest.json")))
+if "satellite 2: controller restarted (restart 1 of at most 5)" not in events: fail.append(f"events.log: {events!r}")
+if "satellite 1: controller" in events: fail.append("events.log has an event of satellite 1's controller")
+if manifest["restarts"] != {"controller_2": 1}: fail.append(f"restarts {manifest['restarts']}")
+if manifest["result"] != "completed": fail.append(f"result {manifest['result']}: {manifest['failure']}")
+new = json.load(open(os.path.join(run, "satellite-2", "controller_stats.json")))
+plant2 = json.load(open(os.path.join(run, "satellite-2", "plant_stats.json")))
+plant1 = json.load(open(os.path.join(run, "satellite-1", "plant_stats.json")))
+if new["commands"] < 1: fail.append(f"the restarted controller sent {new['commands']} commands")
+if plant2["zero_torque_episodes"] < 1: fail.append("satellite 2: no zero-torque episode after the kill")
+if plant1["zero_torque_steps"] >= 2000: fail.append(f"satellite 1: {plant1['zero_torque_steps']} zero-torque steps")
+print(f"restart: the new controller sent {new['commands']} commands; satellite 2 {plant2['zero_torque_steps']} "
+      f"zero-torque steps, satellite 1 {plant1['zero_torque_steps']}")
+for m in fail: print("FAIL(restart):", m)
 sys.exit(1 if fail else 0)
 PY
 
