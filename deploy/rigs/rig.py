@@ -6,8 +6,14 @@
                                          make-pki.sh made in PKI: the CA certificate, the
                                          governance, and only the roles placed on HOST (no
                                          other role's private key, not the CA's)
-  rig.py shell FILE                      bash assignments for deploy/hil (namespaces, profiles)
-  rig.py qos FILE BASE_QOS OUT           BASE_QOS plus one participant profile per rig process
+  rig.py shell FILE [--satellites N]     bash assignments for deploy/hil (namespaces, profiles)
+  rig.py qos FILE BASE_QOS OUT [--satellites N]
+                                         BASE_QOS plus one participant profile per rig process
+  rig.py satellites FILE                 the rig file's `satellites:` (1 when absent)
+
+With N satellites (the rig file's `satellites:`, or --satellites N, which overrides it), every
+pair process placed (plant_sim, controller, controller_standby) is N processes NAME_1..NAME_N on
+its host, each with its own participant profile (and, with static peers, its own port).
   rig.py up FILE --owner PID             create the test network (namespaces, veth, bridge)
   rig.py counters FILE OUT [HOST=EMU ...] each host link's packet counters (and the link
                                          emulator's, from the file EMU it wrote), as JSON
@@ -78,7 +84,7 @@ def load(path):
         raise RigError(f"rig file '{path}': not YAML: {e}")
     if not isinstance(doc, dict):
         fail(path, "(top level)", "expected a mapping")
-    known = {"name", "network", "hosts", "discovery", "place", "clocks", "security"}
+    known = {"name", "network", "hosts", "discovery", "place", "clocks", "security", "satellites"}
     for key in doc:
         if key not in known:
             fail(path, key, f"unknown key (known: {', '.join(sorted(known))})")
@@ -192,9 +198,13 @@ def load(path):
         fail(path, "clocks.synchronised", "true (chrony or linuxptp keep CLOCK_REALTIME "
              "in step on every host) or false")
 
+    satellites = doc.get("satellites", 1)
+    if not isinstance(satellites, int) or isinstance(satellites, bool) or not 1 <= satellites <= 64:
+        fail(path, "satellites", f"{satellites!r}: an integer 1..64 (deploy/RIG.md, \"Many satellites\")")
+
     check_guest_placement(path, hosts, servers, place)
     security = check_security(path, doc, mode, place, servers)
-    return {"file": path, "name": name, "subnet": str(subnet) if subnet else None,
+    return {"satellites": satellites, "file": path, "name": name, "subnet": str(subnet) if subnet else None,
             "switch_namespace": switch_ns if namespaced else None, "hosts": hosts,
             "discovery": {"mode": mode, "servers": servers}, "place": place,
             "clocks": {"synchronised": sync}, "security": security}
@@ -355,10 +365,28 @@ def profile_name(proc):
     return f"adcs_rig_{proc}"
 
 
+# The processes of one satellite's pair: N of each with N satellites (NAME_K, on NAME's host).
+PAIR_PROCESSES = ("plant_sim", "controller", "controller_standby")
+
+
+def rig_processes(rig):
+    """(process, its placed name) of every process the rig runs, sorted: with N > 1 satellites
+    each pair process NAME is NAME_1..NAME_N."""
+    n = rig["satellites"]
+    out = []
+    for proc in sorted(rig["place"]):
+        if n > 1 and proc in PAIR_PROCESSES:
+            out += [(f"{proc}_{k}", proc) for k in range(1, n + 1)]
+        else:
+            out.append((proc, proc))
+    return out
+
+
 def participant_profiles(rig):
     """(transport descriptors, participant profiles) XML text: one profile per placed process."""
     descriptors, participants = [], []
-    procs = sorted(rig["place"])
+    procs = [name for name, _ in rig_processes(rig)]
+    placed = dict(rig_processes(rig))  # NAME_K -> NAME
     for hname, h in rig["hosts"].items():
         descriptors.append(f"""      <transport_descriptor>
         <transport_id>adcs_rig_udp_{hname}</transport_id>
@@ -367,7 +395,7 @@ def participant_profiles(rig):
         <non_blocking_send>true</non_blocking_send>
       </transport_descriptor>""")
     for i, proc in enumerate(procs):
-        h = rig["hosts"][rig["place"][proc]]
+        h = rig["hosts"][rig["place"][placed[proc]]]
         if rig["discovery"]["mode"] == "server":
             remotes = "\n".join(f"""              <RemoteServer prefix="{s['prefix']}">
                 <metatrafficUnicastLocatorList>
@@ -385,7 +413,7 @@ def participant_profiles(rig):
           </discovery_config>"""
         else:  # static: a fixed discovery port per process, every other one as initial peer
             peers = "\n".join(
-                f"            <locator><udpv4><address>{rig['hosts'][rig['place'][p]]['address']}"
+                f"            <locator><udpv4><address>{rig['hosts'][rig['place'][placed[p]]]['address']}"
                 f"</address><port>{STATIC_PORT_BASE + j}</port></udpv4></locator>"
                 for j, p in enumerate(procs) if p != proc)
             builtin = f"""          <metatrafficUnicastLocatorList>
@@ -399,7 +427,7 @@ def participant_profiles(rig):
         participants.append(f"""    <participant profile_name="{profile_name(proc)}">
       <rtps>
         <userTransports>
-          <transport_id>adcs_rig_udp_{rig['place'][proc]}</transport_id>
+          <transport_id>adcs_rig_udp_{rig['place'][placed[proc]]}</transport_id>
           <transport_id>adcs_shm_t</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
@@ -453,11 +481,16 @@ def shell(rig):
              f"rig_security_warn={1 if rig['security'].get('warn') else 0}",
              f"rig_discovery_mode={q(rig['discovery']['mode'])}",
              f"rig_ds_insecure={q(DS_INSECURE)}",
+             f"rig_satellites={rig['satellites']}",
              "declare -gA rig_ns=() rig_profile=() rig_host=()"]
-    for proc, hname in rig["place"].items():
-        lines.append(f"rig_ns[{proc}]={q(rig['hosts'][hname]['namespace'] or '')}")
-        lines.append(f"rig_profile[{proc}]={q(profile_name(proc))}")
-        lines.append(f"rig_host[{proc}]={q(hname)}")
+    # Each placed process; with N satellites also each pair's NAME_K (on NAME's host).
+    names = dict(rig_processes(rig))
+    names.update({proc: proc for proc in rig["place"]})
+    for name, proc in names.items():
+        hname = rig["place"][proc]
+        lines.append(f"rig_ns[{name}]={q(rig['hosts'][hname]['namespace'] or '')}")
+        lines.append(f"rig_profile[{name}]={q(profile_name(name))}")
+        lines.append(f"rig_host[{name}]={q(hname)}")
     lines.append("rig_servers=()")
     for s in rig["discovery"]["servers"]:
         h = rig["hosts"][s["host"]]
@@ -801,6 +834,16 @@ def main(argv):
         if not args:
             raise RigError(f"rig.py {cmd}: needs the rig file")
         rig = load(args[0])
+        if "--satellites" in args:  # overrides the rig file's
+            i = args.index("--satellites")
+            n = args[i + 1] if i + 1 < len(args) else ""
+            if not n.isdigit() or not 1 <= int(n) <= 64:
+                raise RigError(f"--satellites '{n}': an integer 1..64")
+            rig["satellites"] = int(n)
+            del args[i:i + 2]
+        if cmd == "satellites":
+            print(rig["satellites"])
+            return 0
         if cmd == "check":
             for proc, hname in rig["place"].items():
                 print(f"{proc:14s} on {placement(rig, proc)}")

@@ -47,3 +47,9 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/adcs_netns_wheel_host_timeout.cmake
      "endforeach()\n")
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
              ${CMAKE_CURRENT_BINARY_DIR}/adcs_netns_wheel_host_timeout.cmake)
+# deploy/hil run --satellites N --rig: N pairs across a two-host rig (its own namespaces
+# adcs-sr-*, 10.77.81.0/24), lockstep, each satellite byte-identical to adcs_sim of its own
+# scenario; with a Discovery Server (plain) and with static peers (secure: no_tsan, as above).
+add_test(NAME netns.hil_satellites_rig
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_satellites_rig_test.sh ${PROJECT_BINARY_DIR}/bin)
+set_tests_properties(netns.hil_satellites_rig PROPERTIES LABELS "netns;no_tsan" TIMEOUT 180)
