@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # deploy/hil run --satellites N (issue #15): N pairs of plant_sim and controller on one domain.
 #   1. usage: --satellites 0, 65 and abc exit 1 naming the option and the value, and start
-#      nothing (no run folder, no process); a combination not built yet (--standby) exits 1 "not yet".
+#      nothing (no run folder, no process); a combination not built yet (--wheels emulator)
+#      exits 1 "not yet".
 #   2. lockstep, 4 satellites, 20 s at 100 Hz, two scenarios in the list (satellites 1 and 3
 #      nominal, 2 and 4 inertia40_t0): every satellite's trajectory.csv is byte-identical to
 #      adcs_sim's of its own scenario (the pairs are deterministic whatever N), satellites 1
@@ -15,8 +16,9 @@
 #      loop: only satellite 2 is hit. The launcher exits 2 naming satellite 2, events.log has
 #      the kill as satellite 2's event, satellite 2's plant runs to its end in its fail-safe
 #      (zero torque for at least 10 of the 15 s after the kill), satellites 1 and 3 for less
-#      than 2 s in all, and they complete. Then --restart controller (2 satellites, 12 s):
-#      satellite 2's killed controller is started again and the run completes.
+#      than 2 s in all, and they complete. Then --standby --restart controller (2 satellites,
+#      12 s): satellite 2's plant hands over to its standby, its killed controller is started
+#      again and the run completes.
 # Bytes and counts, no wall-time bound. DDS domains 70 and 71. Usage: hil_satellites_test.sh <bin dir>
 set -uo pipefail
 repo="$(cd "$(dirname "$0")/../.." && pwd)"
@@ -39,9 +41,9 @@ for bad in 0 65 abc; do
   [[ -z "$(ls -A "$out/bad" 2>/dev/null)" ]] || { echo "FAIL: --satellites $bad made a run folder"; fail=1; }
   ! pgrep -f -- "$out/bad" >/dev/null || { echo "FAIL: --satellites $bad left processes running"; fail=1; }
 done
-"$repo/deploy/hil" run --satellites 2 --standby --build-dir "$bin" --out "$out/bad" >"$out/bad.log" 2>&1; rc=$?
-[[ $rc -eq 1 ]] && grep -q -- "--satellites 2 with --standby: not yet" "$out/bad.log" ||
-  { echo "FAIL: --satellites 2 --standby exited $rc:"; cat "$out/bad.log"; fail=1; }
+"$repo/deploy/hil" run --satellites 2 --wheels emulator --build-dir "$bin" --out "$out/bad" >"$out/bad.log" 2>&1; rc=$?
+[[ $rc -eq 1 ]] && grep -q -- "--satellites 2 with --wheels emulator: not yet" "$out/bad.log" ||
+  { echo "FAIL: --satellites 2 --wheels emulator exited $rc:"; cat "$out/bad.log"; fail=1; }
 [[ -z "$(ls -A "$out/bad" 2>/dev/null)" ]] || { echo "FAIL: a refused run made a run folder"; fail=1; }
 
 # 2. Lockstep, 4 satellites, and the reference: adcs_sim of each scenario with the options
@@ -215,11 +217,13 @@ for m in fail: print("FAIL(realtime):", m)
 sys.exit(1 if fail else 0)
 PY
 
-# 3b. Realtime, 2 satellites, --restart controller, satellite 2's controller SIGKILLed 3 s in:
-# the launcher starts it again and the run completes (exit 0); the restart is satellite 2's
-# event and in the manifest; the new controller sent commands (its stats file is the new
-# process's: the killed one never wrote one) that its plant used; satellite 1 is untouched.
-"$repo/deploy/hil" run --satellites 2 --clock realtime --duration 12 --domain 71 --restart controller \
+# 3b. Realtime, 2 satellites, each with a hot standby (--standby), --restart controller,
+# satellite 2's controller SIGKILLed 3 s in: satellite 2's plant hands its command stream to
+# its standby (a handover counted), the launcher starts the controller again and the run
+# completes (exit 0); the restart is satellite 2's event and in the manifest; the new
+# controller sent commands (its stats file is the new process's: the killed one never wrote
+# one); every standby ran; satellite 1 has no event.
+"$repo/deploy/hil" run --satellites 2 --standby --clock realtime --duration 12 --domain 71 --restart controller \
   --controller "$controller" --build-dir "$bin" --out "$out/restart" >"$out/restart.log" 2>&1 &
 hil=$!
 kill_mid_run "$out/restart" satellite-2/plant_sim.log controller_2 3 ||
@@ -241,9 +245,14 @@ new = json.load(open(os.path.join(run, "satellite-2", "controller_stats.json")))
 plant2 = json.load(open(os.path.join(run, "satellite-2", "plant_stats.json")))
 plant1 = json.load(open(os.path.join(run, "satellite-1", "plant_stats.json")))
 if new["commands"] < 1: fail.append(f"the restarted controller sent {new['commands']} commands")
+if plant2["command_handovers"] < 1: fail.append("satellite 2: its plant counted no handover to the standby")
+for k in (1, 2):
+    standby = json.load(open(os.path.join(run, f"satellite-{k}", "controller_standby_stats.json")))
+    if standby["commands"] < 1: fail.append(f"satellite {k}'s standby sent {standby['commands']} commands")
+    if "controller_standby" not in manifest["satellites"][k - 1]["commands"]: fail.append(f"manifest: no standby of satellite {k}")
 if plant2["zero_torque_episodes"] < 1: fail.append("satellite 2: no zero-torque episode after the kill")
 if plant1["zero_torque_steps"] >= 2000: fail.append(f"satellite 1: {plant1['zero_torque_steps']} zero-torque steps")
-print(f"restart: the new controller sent {new['commands']} commands; satellite 2 {plant2['zero_torque_steps']} "
+print(f"restart: the new controller sent {new['commands']} commands; satellite 2 {plant2['command_handovers']} handovers, {plant2['zero_torque_steps']} "
       f"zero-torque steps, satellite 1 {plant1['zero_torque_steps']}")
 for m in fail: print("FAIL(restart):", m)
 sys.exit(1 if fail else 0)
