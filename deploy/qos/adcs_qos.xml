@@ -109,6 +109,14 @@
     <data_reader profile_name="rt_sensor_reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <!-- Instances: one per satellite (and per process on loop timing), up to 256 (max_samples
+             = 256 x depth, as Fast DDS requires). Its default keeps 10 instances and drops every
+             sample of an 11th: with more than 10 satellites on a domain some pairs never met. -->
+        <resourceLimitsQos>
+          <max_instances>256</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+          <max_samples>256</max_samples>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
@@ -146,6 +154,14 @@
     <data_reader profile_name="rt_command_reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <!-- Instances: one per satellite (and per process on loop timing), up to 256 (max_samples
+             = 256 x depth, as Fast DDS requires). Its default keeps 10 instances and drops every
+             sample of an 11th: with more than 10 satellites on a domain some pairs never met. -->
+        <resourceLimitsQos>
+          <max_instances>256</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+          <max_samples>256</max_samples>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
@@ -189,6 +205,14 @@
     <data_reader profile_name="lockstep_reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <!-- Instances: one per satellite (and per process on loop timing), up to 256 (max_samples
+             = 256 x depth, as Fast DDS requires). Its default keeps 10 instances and drops every
+             sample of an 11th: with more than 10 satellites on a domain some pairs never met. -->
+        <resourceLimitsQos>
+          <max_instances>256</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+          <max_samples>256</max_samples>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -226,6 +250,14 @@
     <data_reader profile_name="timing_reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <!-- Instances: one per satellite (and per process on loop timing), up to 256 (max_samples
+             = 256 x depth, as Fast DDS requires). Its default keeps 10 instances and drops every
+             sample of an 11th: with more than 10 satellites on a domain some pairs never met. -->
+        <resourceLimitsQos>
+          <max_instances>256</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+          <max_samples>256</max_samples>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>

@@ -18,6 +18,14 @@
     <data_reader profile_name="monitor_realtime_reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
+        <!-- Instances: one per satellite (and per process on loop timing), up to 256 (max_samples
+             = 256 x depth, as Fast DDS requires). Its default keeps 10 instances and drops every
+             sample of an 11th: with more than 10 satellites on a domain some pairs never met. -->
+        <resourceLimitsQos>
+          <max_instances>256</max_instances>
+          <max_samples_per_instance>32</max_samples_per_instance>
+          <max_samples>8192</max_samples>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
@@ -34,6 +42,14 @@
     <data_reader profile_name="monitor_lockstep_reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
+        <!-- Instances: one per satellite (and per process on loop timing), up to 256 (max_samples
+             = 256 x depth, as Fast DDS requires). Its default keeps 10 instances and drops every
+             sample of an 11th: with more than 10 satellites on a domain some pairs never met. -->
+        <resourceLimitsQos>
+          <max_instances>256</max_instances>
+          <max_samples_per_instance>32</max_samples_per_instance>
+          <max_samples>8192</max_samples>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
@@ -49,6 +65,14 @@
     <data_reader profile_name="monitor_timing_reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
+        <!-- Instances: one per satellite (and per process on loop timing), up to 256 (max_samples
+             = 256 x depth, as Fast DDS requires). Its default keeps 10 instances and drops every
+             sample of an 11th: with more than 10 satellites on a domain some pairs never met. -->
+        <resourceLimitsQos>
+          <max_instances>256</max_instances>
+          <max_samples_per_instance>32</max_samples_per_instance>
+          <max_samples>8192</max_samples>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>

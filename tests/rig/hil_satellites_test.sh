@@ -8,7 +8,7 @@
 #      adcs_sim's of its own scenario (the pairs are deterministic whatever N), satellites 1
 #      and 2 differ (the list is used), every controller sent 2000 commands (20 s x 100 Hz),
 #      satellites.csv has one completed row per satellite and the manifest each one's commands.
-#      Then 8 satellites, 2 s: every pair finds its peer (the launcher widens Fast DDS's
+#      Then 12 satellites, 2 s: every pair finds its peer (the launcher widens Fast DDS's
 #      initial-peer range, deploy/RIG.md).
 #      Then --vary (section 2c): per-satellite seeds and attitudes, each pair identical to
 #      adcs_sim of its own varied copy.
@@ -98,16 +98,17 @@ for m in fail: print("FAIL(lockstep):", m)
 sys.exit(1 if fail else 0)
 PY
 
-# 2b. 8 satellites (16 participants), 2 s lockstep: every pair finds its peer. Fast DDS tries
-# only participant ids 0..4 of an initial peer without a port unless the launcher widens it:
-# satellites 5..8 ended without their peer then.
-"$repo/deploy/hil" run --satellites 8 --clock lockstep --duration 2 --priority 0 --plant-priority 0 \
-  --domain 70 --build-dir "$bin" --out "$out/eight" >"$out/eight.log" 2>&1; rc=$?
-eight="$(ls -d "$out/eight"/*/ 2>/dev/null | head -1)"
-completed="$(grep -c ',completed,' "$eight/satellites.csv" 2>/dev/null)"
-[[ $rc -eq 0 && "$completed" == 8 ]] ||
-  { echo "FAIL(eight): deploy/hil --satellites 8 exited $rc, $completed of 8 completed:"; cat "$out/eight.log"; fail=1; }
-echo "eight: $completed of 8 satellites completed"
+# 2b. 12 satellites (24 participants), 2 s lockstep: every pair finds its peer and uses its
+# samples. Fast DDS tries only participant ids 0..4 of an initial peer without a port unless
+# the launcher widens it (satellites 5..8 of 8 ended without their peer then), and a reader
+# keeps 10 instances unless its profile says more (with 14, several pairs failed then).
+"$repo/deploy/hil" run --satellites 12 --clock lockstep --duration 2 --priority 0 --plant-priority 0 \
+  --domain 70 --build-dir "$bin" --out "$out/twelve" >"$out/twelve.log" 2>&1; rc=$?
+twelve="$(ls -d "$out/twelve"/*/ 2>/dev/null | head -1)"
+completed="$(grep -c ',completed,' "$twelve/satellites.csv" 2>/dev/null)"
+[[ $rc -eq 0 && "$completed" == 12 ]] ||
+  { echo "FAIL(twelve): deploy/hil --satellites 12 exited $rc, $completed of 12 completed:"; cat "$out/twelve.log"; fail=1; }
+echo "twelve: $completed of 12 satellites completed"
 
 # 2c. --vary: each satellite its own disturbance seed and initial attitude, in its own copy
 # of the scenario (3 s with the disturbance on from 0.5 to 2.5 s). Every satellite's
