@@ -28,7 +28,24 @@ readonly PACKAGES=(
   python3-yaml nftables
   # systemd-analyze verify, over the units deploy/hil units writes (tests/netns)
   systemd
+  # zstd chunks of the MCAP recordings (common/mcap)
+  libzstd-dev
 )
+
+# The outside reader of the MCAP tests (tests/mcap/outside: @mcap/core, pinned by its
+# package-lock.json), when node is there and the packages are not yet installed.
+install_mcap_outside() {
+  local dir
+  dir="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/tests/mcap/outside"
+  [[ -d $dir/node_modules/@mcap/core ]] && return 0
+  if ! command -v npm >/dev/null; then
+    echo "install-deps: no npm; tests/mcap/outside not installed (its tests are skipped)"
+    return 0
+  fi
+  echo "install-deps: npm ci in tests/mcap/outside"
+  npm ci --prefix "$dir" --no-audit --no-fund --loglevel=error </dev/null >/dev/null ||
+    echo "install-deps: npm ci in tests/mcap/outside failed (its tests are skipped)" >&2
+}
 
 missing=()
 for pkg in "${PACKAGES[@]}"; do
@@ -36,7 +53,10 @@ for pkg in "${PACKAGES[@]}"; do
     missing+=("$pkg")
   fi
 done
-[[ ${#missing[@]} -eq 0 ]] && exit 0
+if [[ ${#missing[@]} -eq 0 ]]; then
+  install_mcap_outside
+  exit 0
+fi
 
 SUDO=""
 if [[ $(id -u) -ne 0 ]]; then
@@ -50,4 +70,5 @@ $SUDO apt-get update -qq
 $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}" |
   awk '/^Setting up / { n++; if (n % 25 == 0) { printf "install-deps: %d packages set up\n", n; fflush() } }
        END { printf "install-deps: %d packages set up\n", n }'
+install_mcap_outside
 echo "install-deps: done"
