@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Writes mcap_tool's self-test file and reads it with @mcap/core (check.mjs).
+# Usage: run_check.sh MCAP_TOOL zstd|none. Exit 77 (skipped) when node or node_modules is missing.
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+tool=$1
+compression=$2
+if ! command -v node >/dev/null || [[ ! -d $here/node_modules/@mcap/core ]]; then
+  echo "SKIP: $here/node_modules is not installed (deploy/install-deps.sh installs it)"
+  exit 77
+fi
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+"$tool" selftest-write "$dir/selftest.mcap" --compression "$compression" --expected "$dir/expected.json"
+"$tool" verify "$dir/selftest.mcap"
+node "$here/check.mjs" "$dir/selftest.mcap" "$dir/expected.json"
+# The other direction: a file the reference library wrote, read by ours.
+expected=$(node "$here/write.mjs" "$dir/theirs.mcap")
+"$tool" verify "$dir/theirs.mcap"
+"$tool" info "$dir/theirs.mcap" | grep -q "^messages: $expected " ||
+  { echo "mcap_tool info does not count $expected messages in theirs.mcap" >&2; exit 1; }
