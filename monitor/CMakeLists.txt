@@ -8,7 +8,7 @@ endif()
 # Statistics without DDS (histograms, sequence gaps, topic/process/end-to-end stats, reports).
 add_library(adcs_monitor_stats STATIC
   src/log_histogram.cpp src/sequence_tracker.cpp src/topic_stats.cpp src/end_to_end.cpp
-  src/bus_view.cpp src/clock_plan.cpp src/loop_clocks.cpp src/process_stats.cpp src/monitor_stats.cpp src/report_json.cpp src/summary_screen.cpp)
+  src/bus_view.cpp src/clock_plan.cpp src/loop_clocks.cpp src/process_stats.cpp src/monitor_stats.cpp src/constellation_stats.cpp src/report_json.cpp src/summary_screen.cpp)
 target_include_directories(adcs_monitor_stats PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(adcs_monitor_stats PUBLIC adcs_idl_names nlohmann_json::nlohmann_json
                       PRIVATE adcs_common adcs_warnings)

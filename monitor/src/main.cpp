@@ -34,7 +34,13 @@ int main(int argc, char** argv) {
   app.add_option("--wheel-telemetry-topic", node_options.wheel_telemetry_topic,
                  "wheel telemetry topic: adcs/wheel_telemetry, or adcs/wheel_telemetry_bus for the CAN wheels")
       ->capture_default_str();
-  app.add_option("--satellite", stats_options.satellite_id, "satellite id to watch")->capture_default_str();
+  CLI::Option* satellite_option =
+      app.add_option("--satellite", stats_options.satellite_id, "satellite id to watch")->capture_default_str();
+  std::uint32_t satellites = 0;
+  app.add_option("--satellites", satellites,
+                 "watch satellites 1..N (1..64) instead of one: one row per satellite plus the "
+                 "totals in monitor_satellites.csv, each satellite's files in satellite-K/")
+      ->check(CLI::Range(1, 64))->excludes(satellite_option);
   std::string security_dir;
   std::string security_role = "monitor";
   CLI::Option* security_dir_option = app.add_option(
@@ -78,6 +84,7 @@ int main(int argc, char** argv) {
     stats_options.clocks.host_of[h.substr(0, h.find('='))] = h.substr(h.find('=') + 1);
   }
   node_options.satellite_id = stats_options.satellite_id;
+  node_options.satellites = satellites;
   stats_options.bus_wheels = node_options.wheel_telemetry_topic == adcs::idl::kMeasuredWheelTelemetryTopic;
   node_options.stream_profile = clock == "lockstep" ? adcs::idl::qos::kMonitorLockstepReader
                                                      : adcs::idl::qos::kMonitorRealtimeReader;
@@ -96,6 +103,15 @@ int main(int argc, char** argv) {
     adcs::dds::CheckDeadlines(monitor_qos_file, adcs::idl::qos::kMonitorStreamProfiles, period_ns);
     adcs::rt::InstallStopHandlers();
     MonitorNode node(node_options);
+    if (satellites > 0) {
+      MonitorRunner monitor(node, stats_options, satellites, runner);
+      spdlog::info("monitor: domain {}, transport {}, satellites 1..{} ({} bytes of statistics), "
+                   "{} clock, age on {}", node_options.participant.domain_id,
+                   node_options.participant.profile, satellites,
+                   monitor.constellation()->MemoryBytes(), clock, Describe(stats_options.age_clock));
+      monitor.Run(adcs::rt::StopRequested());
+      return 0;
+    }
     MonitorRunner monitor(node, stats_options, runner);
     spdlog::info("monitor: domain {}, transport {}, satellite {}, {} clock, age on {}",
                  node_options.participant.domain_id, node_options.participant.profile,

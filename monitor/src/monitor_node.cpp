@@ -113,25 +113,42 @@ auto Push(MonitorNode::SampleRing& ring) {
 
 }  // namespace
 
+// A stream reader following one satellite (options.satellites 0) or satellites 1..N.
+template <typename PubSubT, typename OnSample>
+std::unique_ptr<dds::Reader<PubSubT>> StreamReader(dds::Participant& p, const std::string& topic,
+                                                   const std::string& profile,
+                                                   const MonitorNodeOptions& o,
+                                                   OnSample on_sample) {
+  if (o.satellites > 0) {
+    return std::make_unique<dds::Reader<PubSubT>>(p, topic, profile,
+                                                  dds::SatelliteRange{o.satellites}, on_sample);
+  }
+  return std::make_unique<dds::Reader<PubSubT>>(p, topic, profile, o.satellite_id, on_sample);
+}
+
 struct MonitorNode::Readers {
   template <typename PubSubT>
-  using R = dds::Reader<PubSubT>;
+  using R = std::unique_ptr<dds::Reader<PubSubT>>;
 
-  Readers(dds::Participant& p, const std::string& stream, const std::string& telemetry_topic,
-          std::uint32_t satellite, std::array<std::unique_ptr<SampleRing>, kStreamCount>& rings,
-          TimingRing& timing, ReceiptRing& receipts)
-      : attitude(p, TopicName(Topic::kAttitude), stream, satellite,
-                 Push<adcs::msg::Attitude>(*rings[Index(Topic::kAttitude)])),
-        body_rate(p, TopicName(Topic::kBodyRate), stream, satellite,
-                  Push<adcs::msg::BodyRate>(*rings[Index(Topic::kBodyRate)])),
-        command(p, TopicName(Topic::kTorqueCommand), stream, satellite,
-                Push<adcs::msg::WheelTorqueCommand>(*rings[Index(Topic::kTorqueCommand)])),
-        telemetry(p, telemetry_topic, stream, satellite,
-                  Push<adcs::msg::WheelTelemetry>(*rings[Index(Topic::kWheelTelemetry)])),
+  Readers(dds::Participant& p, const MonitorNodeOptions& o,
+          std::array<std::unique_ptr<SampleRing>, kStreamCount>& rings, TimingRing& timing,
+          ReceiptRing& receipts)
+      : attitude(StreamReader<adcs::msg::AttitudePubSubType>(
+            p, TopicName(Topic::kAttitude), o.stream_profile, o,
+            Push<adcs::msg::Attitude>(*rings[Index(Topic::kAttitude)]))),
+        body_rate(StreamReader<adcs::msg::BodyRatePubSubType>(
+            p, TopicName(Topic::kBodyRate), o.stream_profile, o,
+            Push<adcs::msg::BodyRate>(*rings[Index(Topic::kBodyRate)]))),
+        command(StreamReader<adcs::msg::WheelTorqueCommandPubSubType>(
+            p, TopicName(Topic::kTorqueCommand), o.stream_profile, o,
+            Push<adcs::msg::WheelTorqueCommand>(*rings[Index(Topic::kTorqueCommand)]))),
+        telemetry(StreamReader<adcs::msg::WheelTelemetryPubSubType>(
+            p, o.wheel_telemetry_topic, o.stream_profile, o,
+            Push<adcs::msg::WheelTelemetry>(*rings[Index(Topic::kWheelTelemetry)]))),
         timing_reader(p, TopicName(Topic::kLoopTiming), idl::qos::kMonitorTimingReader,
                       [&timing](const adcs::msg::LoopTiming& s, const fdds::SampleInfo&,
                                 std::int64_t rx) { timing.TryPush(ToTimingEvent(s, rx)); }),
-        receipt(p, idl::kCommandReceiptTopic, stream,
+        receipt(p, idl::kCommandReceiptTopic, o.stream_profile,
                 [&receipts](const adcs::msg::CommandReceipt& s, const fdds::SampleInfo&,
                             std::int64_t) { receipts.TryPush(ToReceiptEvent(s)); }) {}
 
@@ -139,8 +156,8 @@ struct MonitorNode::Readers {
   R<adcs::msg::BodyRatePubSubType> body_rate;
   R<adcs::msg::WheelTorqueCommandPubSubType> command;
   R<adcs::msg::WheelTelemetryPubSubType> telemetry;
-  R<adcs::msg::LoopTimingPubSubType> timing_reader;
-  R<adcs::msg::CommandReceiptPubSubType> receipt;
+  dds::Reader<adcs::msg::LoopTimingPubSubType> timing_reader;
+  dds::Reader<adcs::msg::CommandReceiptPubSubType> receipt;
 };
 
 namespace {
@@ -156,9 +173,8 @@ MonitorNode::MonitorNode(const MonitorNodeOptions& options)
       timing_ring_(std::make_unique<TimingRing>()),
       receipt_ring_(std::make_unique<ReceiptRing>()),
       participant_(options.participant),
-      readers_(std::make_unique<Readers>(participant_, options.stream_profile,
-                                       options.wheel_telemetry_topic, options.satellite_id, rings_,
-                                       *timing_ring_, *receipt_ring_)) {}
+      readers_(std::make_unique<Readers>(participant_, options, rings_, *timing_ring_,
+                                         *receipt_ring_)) {}
 
 MonitorNode::~MonitorNode() = default;
 
@@ -172,22 +188,34 @@ std::uint64_t AllMisses(const R& reader) noexcept {
 
 std::uint64_t MonitorNode::deadline_misses(Topic topic) const noexcept {
   switch (topic) {
-    case Topic::kAttitude: return AllMisses(readers_->attitude);
-    case Topic::kBodyRate: return AllMisses(readers_->body_rate);
-    case Topic::kTorqueCommand: return AllMisses(readers_->command);
-    case Topic::kWheelTelemetry: return AllMisses(readers_->telemetry);
+    case Topic::kAttitude: return AllMisses(*readers_->attitude);
+    case Topic::kBodyRate: return AllMisses(*readers_->body_rate);
+    case Topic::kTorqueCommand: return AllMisses(*readers_->command);
+    case Topic::kWheelTelemetry: return AllMisses(*readers_->telemetry);
     case Topic::kLoopTiming: return AllMisses(readers_->timing_reader);
     case Topic::kCount: break;
   }
   return 0;
 }
 
+std::uint64_t MonitorNode::satellite_deadline_misses(Topic topic,
+                                                     std::uint32_t id) const noexcept {
+  switch (topic) {
+    case Topic::kAttitude: return readers_->attitude->satellite_deadline_misses(id);
+    case Topic::kBodyRate: return readers_->body_rate->satellite_deadline_misses(id);
+    case Topic::kTorqueCommand: return readers_->command->satellite_deadline_misses(id);
+    case Topic::kWheelTelemetry: return readers_->telemetry->satellite_deadline_misses(id);
+    default: break;
+  }
+  return 0;
+}
+
 int MonitorNode::matched(Topic topic) const noexcept {
   switch (topic) {
-    case Topic::kAttitude: return readers_->attitude.matched();
-    case Topic::kBodyRate: return readers_->body_rate.matched();
-    case Topic::kTorqueCommand: return readers_->command.matched();
-    case Topic::kWheelTelemetry: return readers_->telemetry.matched();
+    case Topic::kAttitude: return readers_->attitude->matched();
+    case Topic::kBodyRate: return readers_->body_rate->matched();
+    case Topic::kTorqueCommand: return readers_->command->matched();
+    case Topic::kWheelTelemetry: return readers_->telemetry->matched();
     case Topic::kLoopTiming: return readers_->timing_reader.matched();
     case Topic::kCount: break;
   }

@@ -232,20 +232,26 @@ const char* TopicsCsvHeader() {
          "age_max_ns,jitter_p99_ns,jitter_max_ns";
 }
 
+void WriteTopicsCsvRow(std::FILE* f, double t_s, Topic t, std::uint64_t received,
+                       std::uint64_t lost, std::uint64_t deadline_misses, double window_rate_hz,
+                       const LogHistogram& age, const LogHistogram& jitter) {
+  std::fprintf(f, "%.3f,%s,%llu,%llu,%llu,%.2f,%lld,%lld,%lld,%lld,%lld\n", t_s, TopicLabel(t),
+               static_cast<unsigned long long>(received), static_cast<unsigned long long>(lost),
+               static_cast<unsigned long long>(deadline_misses), window_rate_hz,
+               static_cast<long long>(age.Percentile(0.5)),
+               static_cast<long long>(age.Percentile(0.99)), static_cast<long long>(age.max()),
+               static_cast<long long>(jitter.Percentile(0.99)),
+               static_cast<long long>(jitter.max()));
+}
+
 void WriteTopicsCsvRows(std::FILE* f, double t_s, const MonitorStats& stats,
                         const ReaderCounters& readers,
                         const std::array<double, kStreamCount>& window_rates_hz) {
   for (const Topic t : kStreams) {
     const TopicStats& s = stats.topic(t);
-    std::fprintf(f, "%.3f,%s,%llu,%llu,%llu,%.2f,%lld,%lld,%lld,%lld,%lld\n", t_s, TopicLabel(t),
-                 static_cast<unsigned long long>(s.sequence().received()),
-                 static_cast<unsigned long long>(s.sequence().lost()),
-                 static_cast<unsigned long long>(readers.deadline_misses[Index(t)]),
-                 window_rates_hz[Index(t)], static_cast<long long>(s.age().Percentile(0.5)),
-                 static_cast<long long>(s.age().Percentile(0.99)),
-                 static_cast<long long>(s.age().max()),
-                 static_cast<long long>(s.jitter().Percentile(0.99)),
-                 static_cast<long long>(s.jitter().max()));
+    WriteTopicsCsvRow(f, t_s, t, s.sequence().received(), s.sequence().lost(),
+                      readers.deadline_misses[Index(t)], window_rates_hz[Index(t)], s.age(),
+                      s.jitter());
   }
 }
 

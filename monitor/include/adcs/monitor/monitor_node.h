@@ -30,6 +30,9 @@ struct MonitorNodeOptions {
   /// The satellite watched: the periodic topics' deadline misses count only for its instance
   /// (another satellite's samples are still received, and counted as wrong_satellite).
   std::uint32_t satellite_id{1};
+  /// 0: watch satellite_id alone. N (1..64): watch satellites 1..N, each one's deadline misses
+  /// of the four periodic topics counted apart (satellite_deadline_misses).
+  std::uint32_t satellites{0};
 };
 
 class MonitorNode {
@@ -55,6 +58,9 @@ class MonitorNode {
   /// Requested-deadline misses so far on a topic's reader, with or without a writer matched
   /// (MatchedDeadlineMisses keeps those during which a writer stayed matched).
   std::uint64_t deadline_misses(Topic topic) const noexcept;
+  /// Requested-deadline misses of satellite `id` on one of the four streams, with or without a
+  /// writer matched (a node of options.satellites > 0; 0 otherwise).
+  std::uint64_t satellite_deadline_misses(Topic topic, std::uint32_t id) const noexcept;
   /// Writers matched on a topic's reader.
   int matched(Topic topic) const noexcept;
   /// Samples dropped because a ring was full (the consumer was behind).

@@ -3,12 +3,18 @@
 /// The monitor's statistics thread: drains the node's rings every few milliseconds into the
 /// statistics, refreshes the live summary and the per-second CSV rows once a second, and on
 /// stop writes monitor_summary.json, monitor_histograms.csv and (with a raw limit)
-/// monitor_raw.csv into the output folder.
+/// monitor_raw.csv into the output folder. Watching satellites 1..N, those go into
+/// satellite-K/ for each satellite K, and the top folder gets monitor_satellites.csv (one row
+/// per satellite plus the totals), a summary of the satellites and the totals-only
+/// monitor_topics.csv.
 
 #include <atomic>
 #include <cstdio>
+#include <memory>
 #include <string>
+#include <vector>
 
+#include "adcs/monitor/constellation_stats.h"
 #include "adcs/monitor/monitor_node.h"
 #include "adcs/monitor/monitor_stats.h"
 #include "adcs/monitor/report_json.h"
@@ -34,8 +40,17 @@ struct RunnerOptions {
 std::size_t Drain(MonitorNode& node, MonitorStats& stats, std::FILE* timing_csv,
                   std::int64_t start_mono_ns);
 
+/// The same for satellites 1..N: each event to its satellite's statistics; a LoopTiming event
+/// of satellite K also becomes a row of timing_csv[K - 1] when that is not null (timing_csv
+/// empty: none). Never allocates.
+std::size_t Drain(MonitorNode& node, ConstellationStats& stats,
+                  const std::vector<std::FILE*>& timing_csv, std::int64_t start_mono_ns);
+
 /// The reader counters of the node, for reports (deadline_misses = deadline_misses_total).
 ReaderCounters CountersOf(const MonitorNode& node);
+/// Satellite `id`'s: its own deadline misses on the four streams (a node of satellites 1..N);
+/// loop timing, matched writers and ring drops are the node's, for all satellites.
+ReaderCounters CountersOf(const MonitorNode& node, std::uint32_t id);
 
 /// Keeps the deadline misses that happened while a writer was matched: each tick adds the
 /// misses since the previous tick when the topic's reader still has a matched writer.
@@ -54,6 +69,10 @@ class MonitorRunner {
  public:
   /// Opens the CSV logs in out_dir. Throws std::runtime_error when a file cannot be opened.
   MonitorRunner(MonitorNode& node, const MonitorStatsOptions& stats, const RunnerOptions& options);
+  /// Watching satellites 1..satellites (the node's options.satellites, 1..64): also opens
+  /// satellite-K/monitor_loop_timing.csv for each K.
+  MonitorRunner(MonitorNode& node, const MonitorStatsOptions& stats, std::uint32_t satellites,
+                const RunnerOptions& options);
   ~MonitorRunner();
   MonitorRunner(const MonitorRunner&) = delete;
   MonitorRunner& operator=(const MonitorRunner&) = delete;
@@ -62,10 +81,16 @@ class MonitorRunner {
   /// the summary JSON written.
   nlohmann::json Run(const std::atomic<bool>& stop);
 
+  /// One satellite's statistics (the single-satellite runner's).
   const MonitorStats& stats() const noexcept { return stats_; }
+  /// Satellites 1..N (null for the single-satellite runner).
+  const ConstellationStats* constellation() const noexcept { return constellation_.get(); }
 
  private:
   void Tick(std::int64_t now_ns);
+  void TickSatellites(std::int64_t now_ns);
+  std::size_t DrainAll();
+  nlohmann::json WriteSatellites(double duration_s);
 
   MonitorNode& node_;
   MonitorStats stats_;
@@ -75,6 +100,12 @@ class MonitorRunner {
   std::FILE* timing_csv_{nullptr};
   std::int64_t start_ns_{0};
   MatchedDeadlineMisses misses_;
+  // Satellites 1..N: their statistics, loop-timing logs and matched-only misses; scratch
+  // histograms for the totals (allocated here, reused every tick).
+  std::unique_ptr<ConstellationStats> constellation_;
+  std::vector<std::FILE*> satellite_timing_csv_;
+  std::vector<MatchedDeadlineMisses> satellite_misses_;
+  std::unique_ptr<std::array<LogHistogram, 4>> scratch_;
 };
 
 }  // namespace adcs::monitor

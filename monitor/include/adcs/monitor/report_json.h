@@ -40,6 +40,10 @@ const char* TopicsCsvHeader();
 void WriteTopicsCsvRows(std::FILE* file, double t_s, const MonitorStats& stats,
                         const ReaderCounters& readers,
                         const std::array<double, kStreamCount>& window_rates_hz);
+/// One row of monitor_topics.csv (percentiles of `age` and `jitter`).
+void WriteTopicsCsvRow(std::FILE* file, double t_s, Topic topic, std::uint64_t received,
+                       std::uint64_t lost, std::uint64_t deadline_misses, double window_rate_hz,
+                       const LogHistogram& age, const LogHistogram& jitter);
 /// monitor_loop_timing.csv, one row per LoopTiming sample.
 const char* LoopTimingCsvHeader();
 void WriteLoopTimingCsvRow(std::FILE* file, double t_s, const LoopTimingEvent& e);

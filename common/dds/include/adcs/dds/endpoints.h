@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// Typed writer and reader with small counting listeners (matches, deadline misses — of the
-/// followed satellite only, when the reader follows one — liveliness, writer changes). The
+/// followed satellite only, when the reader follows one, or per satellite for a reader of
+/// satellites 1..N — liveliness, writer changes). The
 /// reader's listener thread takes each sample and hands it to a callback that validates it and
 /// writes it into a LatestSlot; it never blocks the RT loop.
 
@@ -9,6 +10,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <thread>
@@ -22,6 +24,11 @@ namespace adcs::dds {
 inline std::int64_t DurationNs(const eprosima::fastrtps::Duration_t& d) noexcept {
   return static_cast<std::int64_t>(d.seconds) * rt::kNsPerSecond + d.nanosec;
 }
+
+/// Satellites 1..count on one reader (the monitor of a constellation).
+struct SatelliteRange {
+  std::uint32_t count{0};
+};
 
 /// The instance handle Fast DDS gives the samples of one satellite on a topic keyed by
 /// satellite_id alone: their key hash, the key itself (`md5` false) or, on a topic whose data
@@ -128,6 +135,22 @@ class Reader {
     reader_ = participant.CreateReader(fdds::TypeSupport(new PubSubT()), topic, profile,
                                        &listener_);
   }
+  /// A reader of satellites 1..satellites.count: each one's requested-deadline misses (with
+  /// or without a writer matched) are counted apart, in satellite_deadline_misses(id), and
+  /// also in deadline_misses()/unmatched_misses(); a miss of any other instance goes to
+  /// foreign_misses(). Writer changes are not counted (every satellite has its own writer).
+  Reader(Participant& participant, const std::string& topic, const std::string& profile,
+         SatelliteRange satellites, OnSample on_sample)
+      : participant_(participant), listener_(std::move(on_sample)) {
+    listener_.satellite_count = satellites.count;
+    listener_.satellites = std::make_unique<typename Listener::Satellite[]>(satellites.count);
+    for (std::uint32_t i = 0; i < satellites.count; ++i) {
+      listener_.satellites[i].plain = SatelliteInstance<PubSubT>(i + 1, false);
+      listener_.satellites[i].protected_ = SatelliteInstance<PubSubT>(i + 1, true);
+    }
+    reader_ = participant.CreateReader(fdds::TypeSupport(new PubSubT()), topic, profile,
+                                       &listener_);
+  }
   ~Reader() { participant_.DeleteReader(reader_); }
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
@@ -145,6 +168,11 @@ class Reader {
   /// Misses of instances other than the followed satellite's (a following reader only).
   std::uint64_t foreign_misses() const noexcept {
     return listener_.foreign_misses.load(std::memory_order_relaxed);
+  }
+  /// Requested-deadline misses of satellite `id` (a reader of a SatelliteRange; 0 otherwise).
+  std::uint64_t satellite_deadline_misses(std::uint32_t id) const noexcept {
+    if (id < 1 || id > listener_.satellite_count) return 0;
+    return listener_.satellites[id - 1].misses.load(std::memory_order_relaxed);
   }
   /// Writers currently alive (liveliness).
   int alive_writers() const noexcept { return listener_.alive.load(std::memory_order_relaxed); }
@@ -176,7 +204,7 @@ class Reader {
       while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
         if (info.valid_data && info.instance_state == fdds::ALIVE_INSTANCE_STATE) {
           // Writer changes of the followed instance only (another satellite has its own owner).
-          if ((!follows_one || Followed(info.instance_handle)) &&
+          if (satellite_count == 0 && (!follows_one || Followed(info.instance_handle)) &&
               info.publication_handle != last_writer) {
             if (last_writer != fdds::InstanceHandle_t{}) {
               writer_changes.fetch_add(1, std::memory_order_relaxed);
@@ -197,6 +225,14 @@ class Reader {
       if (follows_one && !Followed(status.last_instance_handle)) {
         foreign_misses.fetch_add(1, std::memory_order_relaxed);
         return;
+      }
+      if (satellite_count > 0) {
+        Satellite* own = SatelliteOf(status.last_instance_handle);
+        if (own == nullptr) {
+          foreign_misses.fetch_add(1, std::memory_order_relaxed);
+          return;
+        }
+        own->misses.fetch_add(1, std::memory_order_relaxed);
       }
       // A miss with no matched writer means the peer is gone (or never came), not late.
       if (matched.load(std::memory_order_relaxed) > 0) {
@@ -227,6 +263,21 @@ class Reader {
     }
     fdds::InstanceHandle_t followed;
     fdds::InstanceHandle_t followed_protected;
+    // A reader of satellites 1..satellite_count: their handles (plain and protected), set
+    // before the reader exists, and each one's misses.
+    struct Satellite {
+      fdds::InstanceHandle_t plain;
+      fdds::InstanceHandle_t protected_;
+      std::atomic<std::uint64_t> misses{0};
+    };
+    std::uint32_t satellite_count{0};
+    std::unique_ptr<Satellite[]> satellites;
+    Satellite* SatelliteOf(const fdds::InstanceHandle_t& h) const noexcept {
+      for (std::uint32_t i = 0; i < satellite_count; ++i) {
+        if (h == satellites[i].plain || h == satellites[i].protected_) return &satellites[i];
+      }
+      return nullptr;
+    }
   };
 
   Participant& participant_;
