@@ -67,7 +67,10 @@ SatelliteRow RowOf(const ConstellationStats& stats, std::uint32_t id,
   }
   row.receipts = s.loop_clocks().receipts();
   row.round_trip = &s.loop_clocks().round_trip();
-  row.sensor_to_command = &s.end_to_end().sensor_to_command_made();
+  // Controller's stamp − plant's: withheld where their clocks do not compare (as in the JSON).
+  if (s.Comparable("plant_sim", "controller", false)) {
+    row.sensor_to_command = &s.end_to_end().sensor_to_command_made();
+  }
   return row;
 }
 

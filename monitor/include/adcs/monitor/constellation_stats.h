@@ -69,7 +69,8 @@ struct SatelliteRow {
   std::uint64_t loop_overruns{0};
   std::uint64_t loop_deadline_misses{0};
   std::uint64_t receipts{0};
-  /// Percentiles [ns]; empty when nothing was measured (`count` 0).
+  /// Percentiles [ns]; empty when nothing was measured (`count` 0) or, for
+  /// sensor_to_command, when plant_sim's and the controller's clocks do not compare (null).
   LogHistogram const* round_trip{nullptr};
   LogHistogram const* sensor_to_command{nullptr};
 };
