@@ -74,6 +74,9 @@ class Participant {
   void DeleteReader(fdds::DataReader* reader) noexcept;
 
   const ParticipantOptions& options() const { return options_; }
+  /// The Fast DDS participant itself, for what this class does not wrap (a benchmark's
+  /// ContentFilteredTopic). Entities created on it are deleted with it.
+  fdds::DomainParticipant* native() const noexcept { return participant_; }
 
  private:
   fdds::Topic* TopicFor(const fdds::TypeSupport& type, const std::string& topic);
