@@ -3,8 +3,9 @@
 // work"); deploy/bench/key-filter.sh runs it and prints the table.
 //   --role writer: publishes adcs::msg::Attitude for --ids at --rate-hz with the rig's
 //     rt_sensor_writer profile, one DataWriter per satellite (as one plant_sim each), until
-//     SIGTERM. --writer-lease infinite overrides the profile's liveliness lease (Fast DDS 2.9.1
-//     filters on the writer side only for a writer with an infinite lease).
+//     SIGTERM. --lease infinite overrides the profile's liveliness lease (Fast DDS 2.9.1
+//     filters on the writer side only for a writer with an infinite lease; the filtered reader
+//     then needs one too, or the writer's offer is incompatible with its 1 s request).
 //   --role reader: one reader for satellite 1 with the rig's rt_sensor_reader profile, in
 //     --mode plain (the rig's dds::Reader following satellite 1, every sample through Admit) or
 //     filter (a ContentFilteredTopic "satellite_id = %0" with %0 = 1, the same Admit). Waits for
@@ -79,7 +80,7 @@ struct Counts {
 // every sample, Admit it) and its deadline accounting (followed instance or another's).
 class FilteredReader {
  public:
-  FilteredReader(adcs::dds::Participant& participant, Counts& counts)
+  FilteredReader(adcs::dds::Participant& participant, Counts& counts, bool infinite_lease)
       : counts_(counts), followed_(adcs::dds::SatelliteInstance<adcs::msg::AttitudePubSubType>(kFollowed, false)),
         followed_protected_(adcs::dds::SatelliteInstance<adcs::msg::AttitudePubSubType>(kFollowed, true)) {
     fdds::DomainParticipant* dp = participant.native();
@@ -98,6 +99,7 @@ class FilteredReader {
         ReturnCode_t::RETCODE_OK) {
       throw std::runtime_error("data_reader profile rt_sensor_reader not found");
     }
+    if (infinite_lease) qos.liveliness().lease_duration = eprosima::fastrtps::c_TimeInfinite;
     reader_ = subscriber_->create_datareader(filtered_, qos, &listener_, fdds::StatusMask::all());
     if (reader_ == nullptr) throw std::runtime_error("could not create the filtered reader (permissions?)");
   }
@@ -152,13 +154,15 @@ struct ReaderResult {
 };
 
 int RunReader(adcs::dds::Participant& participant, const std::string& mode, int satellites,
-              double seconds, double warmup_s, double match_timeout_s) {
+              double seconds, double warmup_s, double match_timeout_s, bool infinite_lease) {
   Counts counts;
   adcs::dds::SequenceGate gate;
   adcs::dds::FaultCounters faults(adcs::idl::kAttitudeTopic);
   std::unique_ptr<adcs::dds::Reader<adcs::msg::AttitudePubSubType>> plain;
   std::unique_ptr<FilteredReader> filtered;
   if (mode == "plain") {
+    // The rig's reader, with the profile's lease as it is.
+    if (infinite_lease) throw std::runtime_error("--lease infinite needs --mode filter");
     plain = std::make_unique<adcs::dds::Reader<adcs::msg::AttitudePubSubType>>(
         participant, adcs::idl::kAttitudeTopic, adcs::idl::qos::kRtSensorReader, kFollowed,
         [&](const adcs::msg::Attitude& a, const fdds::SampleInfo& info, std::int64_t) {
@@ -168,7 +172,7 @@ int RunReader(adcs::dds::Participant& participant, const std::string& mode, int 
           }
         });
   } else {
-    filtered = std::make_unique<FilteredReader>(participant, counts);
+    filtered = std::make_unique<FilteredReader>(participant, counts, infinite_lease);
   }
   const auto matched = [&] { return plain ? plain->matched() : filtered->matched(); };
   const auto misses = [&] { return plain ? plain->deadline_misses() : filtered->deadline_misses(); };
@@ -286,7 +290,8 @@ int main(int argc, char** argv) {
   app.add_option("--match-timeout", match_timeout_s, "reader: how long to wait for the writers [s]")->capture_default_str();
   app.add_option("--ids", ids, "writer: the satellite ids it publishes")->delimiter(',');
   app.add_option("--rate-hz", rate_hz, "writer: samples per second per satellite")->capture_default_str();
-  app.add_option("--writer-lease", infinite_lease, "writer: infinite liveliness lease instead of the profile's")
+  app.add_option("--lease", infinite_lease,
+                 "writers and the filtered reader: infinite liveliness lease instead of the profile's")
       ->transform(CLI::CheckedTransformer(std::map<std::string, bool>{{"profile", false}, {"infinite", true}}));
   app.add_option("--quiet-id", quiet_id, "writer: a satellite that stops being written after --quiet-after");
   app.add_option("--quiet-after", quiet_after_s, "writer: [s] after the first write");
@@ -314,7 +319,7 @@ int main(int argc, char** argv) {
     if (role == "writer") {
       return RunWriter(participant, ids, rate_hz, infinite_lease, quiet_id, quiet_after_s);
     }
-    return RunReader(participant, mode, satellites, seconds, warmup_s, match_timeout_s);
+    return RunReader(participant, mode, satellites, seconds, warmup_s, match_timeout_s, infinite_lease);
   } catch (const std::exception& e) {
     spdlog::error("adcs_key_filter_bench: {}", e.what());
     return 1;

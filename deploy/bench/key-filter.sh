@@ -9,7 +9,8 @@
 # satellite 1 (common/rigbench/key_filter_bench.cpp). Satellite 2 goes silent half-way through
 # (its writer stays matched), so the foreign-deadline-miss column shows whether a silent
 # instance of another satellite reaches the reader. Rows "filter, infinite lease": the writers'
-# liveliness lease overridden to infinite — Fast DDS 2.9.1 filters on the writer side only then.
+# and the reader's liveliness lease overridden to infinite — Fast DDS 2.9.1 filters on the writer
+# side only then (the rig's profiles have a 1 s lease).
 # Rows with DDS Security: the secure set-up of deploy/security (make-pki.sh, a fresh PKI).
 # Median of --repeats runs per row. Prints a Markdown report (to --out too). Root (namespaces).
 #
@@ -49,12 +50,12 @@ trial() {
     w=$(( n < 4 ? n : 4 )) pids=()
     for ((p = 0; p < w; p++)); do
       ids=""; for ((k = p + 1; k <= n; k += w)); do ids+="${ids:+,}$k"; done
-      "$bench" --role writer --ids "$ids" --rate-hz 100 --writer-lease "$lease" --domain "$domain" \
+      "$bench" --role writer --ids "$ids" --rate-hz 100 --lease "$lease" --domain "$domain" \
         --transport "$transport" --quiet-id 2 --quiet-after "$(( 3 + seconds / 2 ))" "${secopt[@]}" \
         >/dev/null 2>&1 &
       pids+=($!)
     done
-    "$bench" --role reader --mode "$mode" --satellites "$n" --seconds "$seconds" --warmup 1 \
+    "$bench" --role reader --mode "$mode" --lease "$lease" --satellites "$n" --seconds "$seconds" --warmup 1 \
       --domain "$domain" --transport "$transport" "${secopt[@]}"
     rc=$?
     for pid in "${pids[@]}"; do kill -TERM "$pid" 2>/dev/null; done
