@@ -51,7 +51,7 @@ trial() {
     for ((p = 0; p < w; p++)); do
       ids=""; for ((k = p + 1; k <= n; k += w)); do ids+="${ids:+,}$k"; done
       "$bench" --role writer --ids "$ids" --rate-hz 100 --lease "$lease" --domain "$domain" \
-        --transport "$transport" --quiet-id 2 --quiet-after "$(( 3 + seconds / 2 ))" "${secopt[@]}" \
+        --transport "$transport" --quiet-id 2 --quiet-after "$(( 1 + seconds / 2 ))" "${secopt[@]}" \
         >/dev/null 2>&1 &
       pids+=($!)
     done
@@ -104,6 +104,7 @@ PY
   # DDS Security (the committed governance covers domains 0..232).
   if "$REPO/deploy/security/make-pki.sh" "$work/pki" >/dev/null 2>&1; then
     row "secure plain" plain 16 adcs_udp_loopback profile 0 "$work/pki"
+    row "secure filter" filter 16 adcs_udp_loopback profile 0 "$work/pki"
     row "secure filter, infinite lease" filter 16 adcs_udp_loopback infinite 0 "$work/pki"
   else
     echo "| secure | | | make-pki.sh failed | | | | | |"
