@@ -10,7 +10,8 @@
 # the controllers' wake-up latency next to cyclictest run alongside, CPU % and RSS of every
 # plant_sim and controller, launch to all loops closed; the knee. Lockstep: aggregate simulated
 # seconds per wall second against N, and the speed-up over N = 1 run N times. A run that fails
-# or times out is a row with the launcher's reason. Default ≈ 12 minutes. Run as root
+# or times out (realtime: after --seconds + 7 min) is a row with the launcher's reason. Default
+# ≈ 20 minutes on 2 CPUs (N = 32 and 64 take minutes to launch). Run as root
 # (SCHED_FIFO); for figures to keep, hold the build lock: flock /tmp/adcs-build.lock ...
 # Needs plant_sim and controller built, cyclictest (rt-tests). Uses domains D and D + 2 in turn
 # (D + 1 and D + 3 kept free: above ~60 satellites participant ids reach the next domain's ports).
@@ -52,9 +53,9 @@ trap 'cleanup; exit 130' INT TERM
 next_domain() { domain=$((domain_base + 2 * (runs % 2))); runs=$((runs + 1)); }
 
 # The launcher's reason for a failed run (its FAILED line, else its last line), one table cell.
-reason_of() {  # HIL_OUTPUT RC
+reason_of() {  # HIL_OUTPUT RC LIMIT_S
   local why
-  if [[ "$2" == 124 || "$2" == 137 ]]; then why="timed out (the benchmark stopped the launcher)"
+  if [[ "$2" == 124 || "$2" == 137 ]]; then why="timed out: the benchmark stopped the launcher after $3 s"
   else why="$(grep -m1 '^hil: FAILED' "$1" || grep '^hil: ' "$1" | grep -v '^hil: run folder' | tail -1)"
        [[ -z "$why" ]] && why="$(tail -1 "$1")"; why="${why#hil: }"; fi
   why="${why//|/\\|}"; why="${why//$work\//}"
@@ -87,7 +88,9 @@ for n in ${satellites//,/ }; do
   hil_out="$work/hil-rt-$n.out"
   echo "constellation: realtime N = $n (domain $domain)" >&2
   launch_s=$EPOCHREALTIME
-  timeout -k 30 $((seconds + 3 * discovery_timeout + 120)) "$REPO/deploy/hil" run --build-dir "$build_dir" \
+  # The limit: the run, and a launch of up to 7 minutes (N = 64 on 2 CPUs took minutes).
+  limit_s=$((seconds + 420))
+  timeout -k 30 "$limit_s" "$REPO/deploy/hil" run --build-dir "$build_dir" \
     --out "$work/runs" --domain "$domain" --satellites "$n" --clock realtime --rate-hz "$rate_hz" \
     --duration "$seconds" --priority "$priority" --phase-us "$phase_us" --csv-every "$csv_every" \
     --discovery-timeout "$discovery_timeout" >"$hil_out" 2>&1 &
@@ -99,7 +102,7 @@ for n in ${satellites//,/ }; do
   bg_pids+=("$cyclic_pid")
   "$BENCH/match_loop_thread.py" "$cyclic_pid" fifo
   run=""
-  for ((i = 0; i < 100; i++)); do  # the launcher names its run folder before it starts anything
+  for ((i = 0; i < 600; i++)); do  # the launcher names its run folder before it starts anything
     run="$(sed -n 's/^hil: run folder: //p' "$hil_out" | head -1)"
     [[ -n "$run" ]] && break
     kill -0 "$hil_pid" 2>/dev/null || break
@@ -115,12 +118,9 @@ for n in ${satellites//,/ }; do
   [[ -n "$sampler_pid" ]] && wait "$sampler_pid"
   bg_pids=()
   result=completed reason=""
-  if [[ "$rc" != 0 ]]; then result="failed (exit $rc)"; reason="$(reason_of "$hil_out" "$rc")"; fi
-  if [[ -n "$run" ]]; then
-    "$BENCH/constellation_stats.py" realtime "$run" "$n" "$rate_hz" "$launch_s" "$work/samples-$n.json" >"$work/rt-$n.json"
-  else
-    python3 "$BENCH/constellation_stats.py" realtime /nonexistent "$n" "$rate_hz" "$launch_s" /nonexistent >"$work/rt-$n.json"
-  fi
+  if [[ "$rc" != 0 ]]; then result="failed (exit $rc)"; reason="$(reason_of "$hil_out" "$rc" "$limit_s")"; fi
+  "$BENCH/constellation_stats.py" realtime "${run:-/nonexistent}" "$n" "$rate_hz" "$seconds" "$launch_s" \
+    "$work/samples-$n.json" >"$work/rt-$n.json"
   read -r _ c99 _ cmax _ < <("$BENCH/latency_stats.py" hist "$work/hist-$n" 2>/dev/null || echo "null null null null null")
   json_set "$work/rt-$n.json" n="$n" result="$result" reason="$reason" rate_hz="$rate_hz" seconds="$seconds" \
     cyclic_p99="${c99:-null}" cyclic_max="${cmax:-null}"
@@ -136,13 +136,14 @@ for n in ${lockstep_satellites//,/ }; do
   hil_out="$work/hil-ls-$n.out"
   echo "constellation: lockstep N = $n (domain $domain, $duration s)" >&2
   t0=$EPOCHREALTIME
-  timeout -k 30 $((n * 60 + 3 * discovery_timeout + 120)) "$REPO/deploy/hil" run --build-dir "$build_dir" \
+  limit_s=$((n * 60 + 3 * discovery_timeout + 120))
+  timeout -k 30 "$limit_s" "$REPO/deploy/hil" run --build-dir "$build_dir" \
     --out "$work/runs" --domain "$domain" --satellites "$n" --clock lockstep --rate-hz "$rate_hz" \
     --duration "$duration" --discovery-timeout "$discovery_timeout" >"$hil_out" 2>&1
   rc=$?
   wall="$(awk -v a="$t0" -v b="$EPOCHREALTIME" 'BEGIN{printf "%.3f", b - a}')"
   result=completed reason=""
-  if [[ "$rc" != 0 ]]; then result="failed (exit $rc)"; reason="$(reason_of "$hil_out" "$rc")"; fi
+  if [[ "$rc" != 0 ]]; then result="failed (exit $rc)"; reason="$(reason_of "$hil_out" "$rc" "$limit_s")"; fi
   json_set "$work/ls-$n.json" n="$n" result="$result" reason="$reason" rate_hz="$rate_hz" \
     duration_s="$duration" wall_s="$wall"
   run="$(sed -n 's/^hil: run folder: //p' "$hil_out" | head -1)"

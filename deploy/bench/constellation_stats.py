@@ -4,7 +4,7 @@
     constellation_stats.py sample RUN_DIR INTERVAL_S OUT_JSON WATCH_PID
         every INTERVAL_S while WATCH_PID (the launcher) lives: utime + stime and VmRSS of every
         plant_sim_K / controller_K pid in RUN_DIR/pids (re-read each time)
-    constellation_stats.py realtime RUN_DIR N RATE_HZ LAUNCH_EPOCH_S SAMPLES_JSON
+    constellation_stats.py realtime RUN_DIR N RATE_HZ SECONDS LAUNCH_EPOCH_S SAMPLES_JSON
         one JSON object of the run's figures; missing files give nulls
     constellation_stats.py tables WORK_DIR
         the Markdown tables of WORK_DIR/rt-N.json (realtime's object, with n, result, reason,
@@ -142,7 +142,7 @@ def first_command_t(csv_path):
             for row in csv.DictReader(f):
                 if any(float(row[c]) != 0.0 for c in ("tw_cmd_x_nm", "tw_cmd_y_nm", "tw_cmd_z_nm")):
                     return float(row["t_s"])
-    except (OSError, ValueError, KeyError):
+    except (OSError, ValueError, KeyError, TypeError):  # TypeError: a row cut short by a kill
         pass
     return None
 
@@ -167,7 +167,7 @@ def satellite_dir(run_dir, k):
     return d if os.path.isdir(d) or k != 1 else run_dir
 
 
-def realtime(run_dir, n, rate_hz, launch_epoch_s, samples_path):
+def realtime(run_dir, n, rate_hz, seconds, launch_epoch_s, samples_path):
     dirs = [satellite_dir(run_dir, k) for k in range(1, n + 1)]
     ctrl = [load(os.path.join(d, "controller_stats.json")) for d in dirs]
     plant = [load(os.path.join(d, "plant_stats.json")) for d in dirs]
@@ -192,9 +192,11 @@ def realtime(run_dir, n, rate_hz, launch_epoch_s, samples_path):
     for d, p in zip(dirs, plant):
         start, t = loop_start_epoch(os.path.join(d, "plant_sim.log")), first_command_t(os.path.join(d, "trajectory.csv"))
         closed.append(start + t - launch_epoch_s if start is not None and t is not None else None)
-        # The plant's loop ends its simulated time after it started (realtime); the controller's
-        # inputs then stop, and its deadlines fire 50 ms later: not the loop's misses.
-        end = start + get(p, "control_steps") / rate_hz + 0.04 if start is not None and get(p, "control_steps") else None
+        # The plant's loop ends its simulated time (stats; else the asked seconds: a stopped run)
+        # after it started; the controller's inputs then stop and its deadlines fire 50 ms
+        # later: not the loop's misses.
+        sim_s = get(p, "control_steps") / rate_hz if get(p, "control_steps") else seconds
+        end = start + sim_s + 0.04 if start is not None else None
         in_loop.append(in_loop_safe_mode(os.path.join(d, "controller.log"), end) if end is not None else (None, None))
     r["ctrl_deadline_in_loop"] = total_max([m for _, m in in_loop])
     r["safe_mode_in_loop"] = total_max([e for e, _ in in_loop])
@@ -328,7 +330,8 @@ if __name__ == "__main__":
     if sys.argv[1] == "sample":
         sample(sys.argv[2], float(sys.argv[3]), sys.argv[4], int(sys.argv[5]))
     elif sys.argv[1] == "realtime":
-        print(json.dumps(realtime(sys.argv[2], int(sys.argv[3]), float(sys.argv[4]), float(sys.argv[5]), sys.argv[6])))
+        print(json.dumps(realtime(sys.argv[2], int(sys.argv[3]), float(sys.argv[4]), float(sys.argv[5]),
+                                  float(sys.argv[6]), sys.argv[7])))
     elif sys.argv[1] == "tables":
         tables(sys.argv[2])
     else:
