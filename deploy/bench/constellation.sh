@@ -79,6 +79,8 @@ json.dump(d, open(path, "w"))
 PY
 }
 
+command_line="deploy/bench/constellation.sh${args[*]:+ ${args[*]}}"
+header="$(results_header "Many satellites in one rig (deploy/bench/constellation.sh)" "$command_line")"  # load: now
 kernel="$(uname -srm)"
 echo "constellation: $(nproc) CPUs, $kernel; realtime N = $satellites, ${seconds} s each; lockstep N = $lockstep_satellites; work dir $work" >&2
 
@@ -151,8 +153,7 @@ for n in ${lockstep_satellites//,/ }; do
 done
 
 # ---- 3. The report.
-command_line="deploy/bench/constellation.sh${args[*]:+ ${args[*]}}"
-report="$(results_header "Many satellites in one rig (deploy/bench/constellation.sh)" "$command_line")
+report="$header
 $(results_build_line "$(cd "$build_dir/.." && pwd)" 2>/dev/null)
 
 How measured:

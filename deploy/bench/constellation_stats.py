@@ -255,9 +255,26 @@ def explain(rt):
             f"Saturated by these figures: {'; '.join(what) if what else 'none of CPU (≥ 85 %), discovery (≥ 3× launch), receive threads (sample age p99 > 20 ms)'}.")
 
 
+FIGURES = ("ctrl_deadline", "ctrl_foreign_deadline", "plant_deadline", "ctrl_overruns", "plant_overruns",
+           "safe_mode", "zero_torque_episodes", "zero_torque_s", "wake_p99_us", "wake_max_us",
+           "sample_age_p99_ms", "ctrl_deadline_in_loop", "safe_mode_in_loop", "controller_cpu_pct",
+           "controller_rss_mib", "plant_sim_cpu_pct", "plant_sim_rss_mib")
+
+
+def with_defaults(r):
+    """A row whose figures are missing (its realtime step failed) as a row of dashes."""
+    for k in FIGURES:
+        r.setdefault(k, (None, None, 0))
+    for k in ("closed_first_s", "closed_last_s", "cyclic_p99", "cyclic_max"):
+        r.setdefault(k, None)
+    r.setdefault("closed_count", 0)
+    r.setdefault("stats_files", 0)
+    return r
+
+
 def tables(work):
-    rt = sorted((load(os.path.join(work, f)) for f in os.listdir(work) if f.startswith("rt-") and f.endswith(".json")),
-                key=lambda r: r["n"])
+    rt = sorted((with_defaults(load(os.path.join(work, f))) for f in os.listdir(work)
+                 if f.startswith("rt-") and f.endswith(".json")), key=lambda r: r["n"])
     ls = sorted((load(os.path.join(work, f)) for f in os.listdir(work) if f.startswith("ls-") and f.endswith(".json")),
                 key=lambda r: r["n"])
     out = []
