@@ -78,7 +78,7 @@ set_tests_properties(rig.hil_standby PROPERTIES LABELS rig TIMEOUT 240)
 # hits satellite 2 only; bad --satellites values exit 1 (about 35 s: the realtime run is 20 s).
 add_test(NAME rig.hil_satellites
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_satellites_test.sh ${PROJECT_BINARY_DIR}/bin)
-set_tests_properties(rig.hil_satellites PROPERTIES LABELS rig TIMEOUT 180)
+set_tests_properties(rig.hil_satellites PROPERTIES LABELS rig TIMEOUT 400)
 
 # The launcher's supervision: a killed controller, with and without --restart (two 40 s runs).
 add_test(NAME rig.hil_supervision

@@ -7,7 +7,8 @@
 #      nominal, 2 and 4 inertia40_t0): every satellite's trajectory.csv is byte-identical to
 #      adcs_sim's of its own scenario (the pairs are deterministic whatever N), satellites 1
 #      and 2 differ (the list is used), every controller sent 2000 commands (20 s x 100 Hz),
-#      satellites.csv has one completed row per satellite and the manifest each one's commands.
+#      satellites.csv has one completed row per satellite and the manifest each one's commands;
+#      one monitor (--monitor) accounts for every satellite's 2000 commands in its own row.
 #      Then 12 satellites, 2 s: every pair finds its peer (the launcher widens Fast DDS's
 #      initial-peer range, deploy/RIG.md).
 #      Then --vary (section 2c): per-satellite seeds and attitudes, each pair identical to
@@ -54,7 +55,7 @@ for s in "${scenarios[@]}"; do
     >"$out/adcs_sim.log" 2>&1 || { echo "FAIL: adcs_sim $s:"; cat "$out/adcs_sim.log"; fail=1; }
 done
 list="$(IFS=,; echo "${scenarios[*]}")"
-"$repo/deploy/hil" run --satellites "$N" --scenario "$list" --controller "$controller" \
+"$repo/deploy/hil" run --satellites "$N" --monitor --scenario "$list" --controller "$controller" \
   --clock lockstep --rate-hz "$RATE_HZ" --duration "$DURATION_S" --csv-every "$CSV_EVERY_S" \
   --priority 0 --plant-priority 0 --domain 70 --build-dir "$bin" --out "$out/lockstep" \
   >"$out/lockstep.log" 2>&1; rc=$?
@@ -92,6 +93,14 @@ for k in range(1, n + 1):
     for proc in ("plant_sim", "controller"):
         if f"--satellite {k} " not in s.get("commands", {}).get(proc, ""): fail.append(f"manifest: satellite {k}'s {proc} command lacks --satellite {k}")
     if s.get("scenario", {}).get("file") != scenario: fail.append(f"manifest: satellite {k}'s scenario {s.get('scenario')}")
+# The one monitor: a row per satellite and the total; every command of each controller is
+# accounted for at the monitor (received + lost + sent before it matched = the sender's count).
+mon = list(csv.DictReader(open(os.path.join(run, "monitor", "monitor_satellites.csv"))))
+if [r["satellite"] for r in mon] != [str(k) for k in range(1, n + 1)] + ["total"]: fail.append(f"monitor rows {[r['satellite'] for r in mon]}")
+for k, r in enumerate(mon[:n], 1):
+    seen = sum(int(r[f"torque_cmd_{c}"]) for c in ("received", "lost", "before_first"))
+    if seen != commands: fail.append(f"monitor: satellite {k}: {seen} commands accounted for, its controller sent {commands}")
+if mon and int(mon[-1]["torque_cmd_received"]) != sum(int(r["torque_cmd_received"]) for r in mon[:n]): fail.append("monitor: total is not the sum")
 print(f"lockstep: {len(rows)} rows in satellites.csv; " + ", ".join(
     f"{r['id']}: {r['scenario']} {r['result']} {r['controller_commands']} commands, error {r['final_attitude_error_deg']} deg" for r in rows))
 for m in fail: print("FAIL(lockstep):", m)
