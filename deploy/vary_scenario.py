@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Satellite K's copy of a scenario, varied (deploy/hil run --satellites N --vary WHAT).
 
-  vary.py SRC DST K WHAT     WHAT: seed, attitude or seed,attitude
+  vary_scenario.py SRC DST K WHAT     WHAT: seed, attitude or seed,attitude
 
   seed      disturbance.seed = the file's seed (1 when absent) + K - 1
   attitude  initial.q_IB: satellite 1 keeps the file's; satellite K >= 2 gets a uniformly
@@ -22,7 +22,7 @@ import yaml
 
 
 def fail(message):
-    print(f"vary: {message}", file=sys.stderr)
+    print(f"vary_scenario: {message}", file=sys.stderr)
     sys.exit(1)
 
 
@@ -64,7 +64,7 @@ def set_key(lines, section, key, value, comment):
 
 def main():
     if len(sys.argv) != 5:
-        fail("usage: vary.py SRC DST K seed|attitude|seed,attitude")
+        fail("usage: vary_scenario.py SRC DST K seed|attitude|seed,attitude")
     src, dst, k, what = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4].split(",")
     unknown = [w for w in what if w not in ("seed", "attitude")]
     if unknown or not what:
