@@ -15,6 +15,8 @@ set_target_properties(adcs_dds_pingpong adcs_udp_pingpong PROPERTIES
 # Fast DDS's DDS-SQL filter needs the type's TypeObject, which the rig's types (adcs_idl) are
 # generated without: the bench registers one for Attitude, made here with -typeobject (only the
 # TypeObject sources are compiled; the type itself is adcs_idl's).
+# common/ is configured before idl/, which finds fastddsgen: on a fresh configure this is the first.
+find_program(FASTDDSGEN fastddsgen REQUIRED)
 set(_typeobject_dir ${CMAKE_CURRENT_BINARY_DIR}/typeobject)
 set(_typeobject_sources)
 foreach(name stamp attitude)
