@@ -62,3 +62,6 @@ set_tests_properties(rig.hil_secure rig.hil_secure_lockstep PROPERTIES LABELS "r
 # satellites 1 and 3 may hold zero torque for under 2 s: budgets for uninstrumented or ASan
 # speed (it passed under ASan at f51e029), not for TSan's on 2 cores. Not run under TSan yet.
 set_tests_properties(rig.hil_satellites PROPERTIES LABELS "rig;no_tsan")
+# The outside MCAP check runs bin/mcap_tool, which the TSan build (only the listed targets) does
+# not build; it tests a file format, not threads (failed under TSan at 2da6c97).
+set_tests_properties(mcap.outside_zstd mcap.outside_none PROPERTIES LABELS "unit;no_tsan")
