@@ -62,6 +62,11 @@ set_tests_properties(rig.hil_secure rig.hil_secure_lockstep PROPERTIES LABELS "r
 # satellites 1 and 3 may hold zero torque for under 2 s: budgets for uninstrumented or ASan
 # speed (it passed under ASan at f51e029), not for TSan's on 2 cores. Not run under TSan yet.
 set_tests_properties(rig.hil_satellites PROPERTIES LABELS "rig;no_tsan")
+# Its scale part starts 12 pairs at once (24 processes), then --vary and a standby restart: no
+# process code path that the core part (4 pairs, a kill), rig.hil_secure, rig.hil_supervision
+# (--restart) and StandbyAcrossHostsTest (--standby) do not run under ASan already; left out
+# of both sanitizer runs for the suite's time.
+set_tests_properties(rig.hil_satellites_scale PROPERTIES LABELS "rig;no_asan;no_tsan")
 # The outside MCAP check runs bin/mcap_tool, which the TSan build (only the listed targets) does
 # not build; it tests a file format, not threads (failed under TSan at 2da6c97).
 set_tests_properties(mcap.outside_zstd mcap.outside_none PROPERTIES LABELS "unit;no_tsan")

@@ -17,8 +17,8 @@ adcs_add_gtest(adcs_rig_tests LABEL rig TIMEOUT 240
   LIBS adcs_rig_test_support adcs_offline adcs_test_eventually)
 add_dependencies(adcs_rig_tests plant_sim controller)
 
-# Lockstep == adcs_sim for each of the 8 presets at 100 Hz and 1 kHz, 200 s (16 cases, DDS
-# domains 201..216; label slow: about 5 min of CPU in all, so the sanitizer runs leave it out).
+# Lockstep == adcs_sim for each of the 8 presets at 100 Hz (200 s) and 1 kHz (50 s) (16 cases,
+# DDS domains 201..216; label slow: minutes of CPU in all, so the sanitizer runs leave it out).
 adcs_add_gtest(adcs_rig_lockstep_tests LABEL rig LABELS slow TIMEOUT 480
   SOURCES lockstep_presets_test.cpp
   LIBS adcs_rig_test_support)
@@ -73,12 +73,17 @@ add_test(NAME rig.hil_standby
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_standby_test.sh ${PROJECT_BINARY_DIR}/bin)
 set_tests_properties(rig.hil_standby PROPERTIES LABELS rig TIMEOUT 240)
 
-# The launcher with --satellites N: 4 in lockstep, each pair's CSV adcs_sim's of its own
-# scenario, and 8 that all find their peers; 3 in realtime, killing satellite 2's controller
-# hits satellite 2 only; bad --satellites values exit 1 (about 35 s: the realtime run is 20 s).
+# The launcher with --satellites N (tests/rig/hil_satellites_test.sh says what each part checks):
+# core: bad --satellites values exit 1; 4 in lockstep, each pair's CSV adcs_sim's of its own
+# scenario, one monitor for all; 3 in realtime, killing satellite 2's controller hits
+# satellite 2 only. scale: 12 in lockstep that all find their peers, --vary (plain and
+# secure), and --standby --restart controller with 2 satellites.
 add_test(NAME rig.hil_satellites
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_satellites_test.sh ${PROJECT_BINARY_DIR}/bin)
-set_tests_properties(rig.hil_satellites PROPERTIES LABELS rig TIMEOUT 400)
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_satellites_test.sh ${PROJECT_BINARY_DIR}/bin core)
+set_tests_properties(rig.hil_satellites PROPERTIES LABELS rig TIMEOUT 300)
+add_test(NAME rig.hil_satellites_scale
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_satellites_test.sh ${PROJECT_BINARY_DIR}/bin scale)
+set_tests_properties(rig.hil_satellites_scale PROPERTIES LABELS rig TIMEOUT 300)
 
 # The launcher's supervision: a killed controller, with and without --restart (two 40 s runs).
 add_test(NAME rig.hil_supervision
