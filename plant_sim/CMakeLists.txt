@@ -17,4 +17,5 @@ target_link_libraries(adcs_plant PUBLIC adcs_common adcs_config nlohmann_json::n
 # The plant_sim process (DDS); its own folder.
 if(ADCS_BUILD_RIG AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/node/CMakeLists.txt)
   add_subdirectory(node)
+  add_subdirectory(replay)
 endif()

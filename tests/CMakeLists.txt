@@ -27,7 +27,7 @@ endfunction()
 
 add_subdirectory(support)
 # Tests of a part that is switched off are left out with it.
-set(_needs_rig rig monitor soak faults netns dds)
+set(_needs_rig rig monitor soak faults netns dds replay)
 set(_needs_tuning tuning)
 file(GLOB _test_parts LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(part ${_test_parts})
