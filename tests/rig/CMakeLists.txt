@@ -100,3 +100,9 @@ add_test(NAME rig.loop_syscalls
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/loop_syscalls_test.sh ${PROJECT_BINARY_DIR}/bin
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(rig.loop_syscalls PROPERTIES LABELS rig TIMEOUT 120)
+
+# deploy/hil replay: a lockstep recording replayed into its preset (identical), another preset
+# (a divergence), cut at half (up to the damage); bad run folders refused (about 20 s).
+add_test(NAME rig.hil_record_replay
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_record_replay_test.sh ${PROJECT_BINARY_DIR}/bin)
+set_tests_properties(rig.hil_record_replay PROPERTIES LABELS rig TIMEOUT 180)

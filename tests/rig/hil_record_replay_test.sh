@@ -1,0 +1,95 @@
+#!/usr/bin/env bash
+# deploy/hil replay (issue #16): a controller re-driven from a lockstep run's recording.mcap.
+#   1. deploy/hil run --clock lockstep --record (pd_smc, 5 s at 100 Hz): the run folder has
+#      recording.mcap.
+#   2. deploy/hil replay RUN into the same preset: exit 0, every replayed command identical to
+#      the recorded one, one replayed step per recorded sensor set (in order, seqs within the
+#      run's 500 steps; at least half recorded: the recorder's readers are best effort and may
+#      lose samples on a loaded host, by design), replay.csv one row a step, replay.svg.
+#   3. into pd_beta_smc: exit 4 and a reported divergence (seq within the run, an axis).
+#   4. the recording cut at half its size: exit 0, identical up to the damage, fewer steps, and
+#      the message says the file is damaged, at which byte.
+#   5. --satellite 2 of this satellite-1 recording, a folder without a recording, a
+#      non-lockstep run folder: exit 1 with a message naming what is wrong.
+# Bytes and counts, no wall-time bound. DDS domains 82 (the run) and 83 (the replays).
+# Usage: hil_record_replay_test.sh <bin dir>
+set -uo pipefail
+repo="$(cd "$(dirname "$0")/../.." && pwd)"
+bin="$1"
+out="$(mktemp -d /tmp/adcs-hil-replay.XXXXXX)"
+trap 'rm -rf "$out"' EXIT
+readonly STEPS=500
+fail=0
+hil() { "$repo/deploy/hil" "$@" --build-dir "$bin"; }
+
+# 1. The recorded run.
+hil run --record --clock lockstep --duration 5 --controller "$repo/deploy/controllers/pd_smc.yaml" \
+  --priority 0 --plant-priority 0 --domain 82 --out "$out/runs" >"$out/run.log" 2>&1; rc=$?
+run="$(ls -d "$out/runs"/*/ 2>/dev/null | head -1)"; run="${run%/}"
+[[ $rc -eq 0 && -s "$run/recording.mcap" ]] ||
+  { echo "FAIL: the recorded run exited $rc (recording: $(ls -l "$run/recording.mcap" 2>&1)):"; cat "$out/run.log"; exit 1; }
+
+# Checks one replay's report: check_report DIR EXPECT_IDENTICAL MIN_STEPS DAMAGED
+check_report() {
+  python3 - "$@" "$STEPS" <<'PY'
+import csv, json, os, sys
+d, identical, min_steps, damaged, steps = sys.argv[1], sys.argv[2] == "1", int(sys.argv[3]), sys.argv[4] == "1", int(sys.argv[5])
+r = json.load(open(os.path.join(d, "replay_report.json")))
+rows = list(csv.DictReader(open(os.path.join(d, "replay.csv"))))
+fail = []
+if r["identical"] != identical: fail.append(f"identical {r['identical']}, expected {identical}: {r['first_divergence']}")
+if r["steps_replayed"] != r["sensor_sets_recorded"]: fail.append(f"{r['steps_replayed']} steps replayed of {r['sensor_sets_recorded']} recorded sets")
+if r["steps_replayed"] < min_steps: fail.append(f"only {r['steps_replayed']} steps replayed, expected at least {min_steps}")
+if len(rows) != r["steps_replayed"]: fail.append(f"replay.csv has {len(rows)} rows for {r['steps_replayed']} steps")
+seqs = [int(x["seq"]) for x in rows]
+if seqs != sorted(set(seqs)) or (seqs and not 1 <= seqs[0] <= seqs[-1] <= steps): fail.append(f"seqs not increasing within 1..{steps}: {seqs[:5]}..{seqs[-5:]}")
+if r["recording_complete"] == damaged: fail.append(f"recording_complete {r['recording_complete']} ({r['recording_damage']!r})")
+if damaged and "at byte" not in r["recording_damage"]: fail.append(f"damage does not name a byte: {r['recording_damage']!r}")
+if not identical:
+    dv = r["first_divergence"] or {}
+    if not (1 <= dv.get("seq", 0) <= steps and dv.get("axis") in ("x", "y", "z", "safe_mode")): fail.append(f"first divergence {dv}")
+    if not r["max_abs_difference_nm"] > 0: fail.append(f"max difference {r['max_abs_difference_nm']}")
+if not os.path.getsize(os.path.join(d, "replay.svg")) > 0: fail.append("no replay.svg")
+print(f"{os.path.basename(d)}: {r['steps_replayed']} steps, identical {r['identical']}, first divergence {r['first_divergence']}, damaged {not r['recording_complete']}")
+for m in fail: print("FAIL:", m)
+sys.exit(1 if fail else 0)
+PY
+}
+
+# 2. Into the same preset: identical.
+hil replay "$run" --domain 83 --out "$out/same" >"$out/same.log" 2>&1; rc=$?
+[[ $rc -eq 0 ]] || { echo "FAIL: replay into pd_smc exited $rc, expected 0:"; cat "$out/same.log"; fail=1; }
+check_report "$out/same" 1 $((STEPS / 2)) 0 || fail=1
+grep -q "hil replay: identical" "$out/same.log" || { echo "FAIL: no 'identical' line:"; cat "$out/same.log"; fail=1; }
+
+# 3. Into another preset: a reported divergence.
+hil replay "$run" --controller "$repo/deploy/controllers/pd_beta_smc.yaml" --domain 83 \
+  --out "$out/other" >"$out/other.log" 2>&1; rc=$?
+[[ $rc -eq 4 ]] || { echo "FAIL: replay into pd_beta_smc exited $rc, expected 4:"; cat "$out/other.log"; fail=1; }
+check_report "$out/other" 0 $((STEPS / 2)) 0 || fail=1
+grep -q "hil replay: diverged at seq" "$out/other.log" || { echo "FAIL: no 'diverged' line:"; cat "$out/other.log"; fail=1; }
+
+# 4. A truncated recording: replayed up to the damage.
+cp -r "$run" "$out/cut"
+size=$(stat -c %s "$run/recording.mcap")
+head -c $((size / 2)) "$run/recording.mcap" >"$out/cut/recording.mcap"
+hil replay "$out/cut" --domain 83 --out "$out/cut-replay" >"$out/cut.log" 2>&1; rc=$?
+[[ $rc -eq 0 ]] || { echo "FAIL: replay of the cut recording exited $rc, expected 0:"; cat "$out/cut.log"; fail=1; }
+check_report "$out/cut-replay" 1 1 1 || fail=1
+grep -q "the recording is damaged (at byte" "$out/cut.log" || { echo "FAIL: the damage is not reported:"; cat "$out/cut.log"; fail=1; }
+
+# 5. Refusals: exit 1 naming what is wrong.
+check_refused() {  # check_refused EXPECTED_TEXT ARGS...
+  local want="$1"; shift
+  hil replay "$@" --domain 83 >"$out/bad.log" 2>&1; local rc=$?
+  [[ $rc -eq 1 ]] && grep -qF -- "$want" "$out/bad.log" ||
+    { echo "FAIL: replay $* exited $rc, expected 1 with '$want':"; cat "$out/bad.log"; fail=1; }
+}
+check_refused "no sensor set of satellite 2 (the recording has satellite(s) 1)" "$run" --satellite 2 --out "$out/sat2"
+mkdir -p "$out/empty"
+check_refused "is not a run folder (no manifest.json)" "$out/empty"
+cp -r "$run" "$out/norec" && rm "$out/norec/recording.mcap"
+check_refused "has no recording.mcap" "$out/norec"
+
+[[ $fail -eq 0 ]] && echo "PASS: a lockstep recording replays identically into its preset, diverges into another, replays up to its damage, and bad input is refused"
+exit $fail
