@@ -31,3 +31,4 @@ target_link_libraries(latency_probe PRIVATE adcs_monitor CLI11::CLI11 adcs_warni
 
 set_target_properties(monitor pattern_publisher latency_probe PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+add_subdirectory(recorder)

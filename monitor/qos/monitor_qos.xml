@@ -85,5 +85,54 @@
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
+    <!-- The recorder (monitor/recorder): as the monitor's readers (best effort, keep last 32, 256 instances), but no deadline and no liveliness requested (infinite: matches any offer), since it only stores. Realtime streams: EXCLUSIVE, as the rig's. -->
+    <data_reader profile_name="recorder_realtime_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
+        <resourceLimitsQos>
+          <max_instances>256</max_instances>
+          <max_samples_per_instance>32</max_samples_per_instance>
+          <max_samples>8192</max_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+    <!-- The recorder in lockstep: SHARED, as the lockstep writers. -->
+    <data_reader profile_name="recorder_lockstep_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
+        <resourceLimitsQos>
+          <max_instances>256</max_instances>
+          <max_samples_per_instance>32</max_samples_per_instance>
+          <max_samples>8192</max_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+    <!-- The recorder on adcs/loop_timing (SHARED). -->
+    <data_reader profile_name="recorder_timing_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
+        <resourceLimitsQos>
+          <max_instances>256</max_instances>
+          <max_samples_per_instance>32</max_samples_per_instance>
+          <max_samples>8192</max_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
   </profiles>
 </dds>

@@ -82,6 +82,12 @@ inline constexpr const char* kMonitorLockstepReader = "monitor_lockstep_reader";
 inline constexpr const char* kMonitorTimingReader = "monitor_timing_reader";
 inline constexpr std::array<const char*, 2> kMonitorStreamProfiles{kMonitorRealtimeReader,
                                                                    kMonitorLockstepReader};
+/// The recorder's readers (monitor/recorder), in monitor/qos/monitor_qos.xml: best effort,
+/// keep last, no deadline; realtime EXCLUSIVE as the rig's streams, lockstep and loop timing
+/// SHARED (the ownership kinds must match the writers').
+inline constexpr const char* kRecorderRealtimeReader = "recorder_realtime_reader";
+inline constexpr const char* kRecorderLockstepReader = "recorder_lockstep_reader";
+inline constexpr const char* kRecorderTimingReader = "recorder_timing_reader";
 }  // namespace qos
 
 /// The default satellite id (the @key of every sample).
