@@ -65,3 +65,8 @@ set_tests_properties(rig.hil_satellites PROPERTIES LABELS "rig;no_tsan")
 # The outside MCAP check runs bin/mcap_tool, which the TSan build (only the listed targets) does
 # not build; it tests a file format, not threads (failed under TSan at 2da6c97).
 set_tests_properties(mcap.outside_zstd mcap.outside_none PROPERTIES LABELS "unit;no_tsan")
+
+# deploy/hil run --record and the recorder's bad input run bin/recorder, bin/mcap_tool and
+# recording_check, which the TSan build does not build (CMakePresets.json's tsan targets).
+set_tests_properties(rig.hil_record rig.hil_record_outside rig.recorder_bad_input
+                     PROPERTIES LABELS "rig;no_tsan")

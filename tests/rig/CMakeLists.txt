@@ -95,3 +95,26 @@ add_test(NAME rig.loop_syscalls
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/loop_syscalls_test.sh ${PROJECT_BINARY_DIR}/bin
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(rig.loop_syscalls PROPERTIES LABELS rig TIMEOUT 120)
+
+# The launcher with --record (monitor/recorder): a 3 s lockstep run with the monitor on DDS domain
+# 78; the recording against the plant's steps, the CSV, the monitor's counts (recording_check),
+# then read by @mcap/core (rig.hil_record_outside; skipped, 77, without tests/mcap/outside's
+# node_modules). Not under TSan: its build has neither recorder nor mcap_tool.
+add_executable(recording_check recording_check.cpp)
+target_link_libraries(recording_check PRIVATE adcs_mcap adcs_idl nlohmann_json::nlohmann_json adcs_warnings)
+add_dependencies(recording_check recorder mcap_tool)
+set(_hil_record_dir ${CMAKE_CURRENT_BINARY_DIR}/hil_record)
+add_test(NAME rig.hil_record
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_record_test.sh ${PROJECT_BINARY_DIR}/bin
+                 $<TARGET_FILE:recording_check> ${_hil_record_dir})
+set_tests_properties(rig.hil_record PROPERTIES LABELS rig TIMEOUT 120
+                     FIXTURES_SETUP hil_recording)
+add_test(NAME rig.hil_record_outside
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/mcap/outside/run_check.sh --recording
+                 ${_hil_record_dir}/recording.mcap ${_hil_record_dir}/expected.json)
+set_tests_properties(rig.hil_record_outside PROPERTIES LABELS rig TIMEOUT 60 SKIP_RETURN_CODE 77
+                     FIXTURES_REQUIRED hil_recording)
+# The recorder's bad input (DDS domain 79): a clear message and a non-zero exit.
+add_test(NAME rig.recorder_bad_input
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/recorder_bad_input_test.sh ${PROJECT_BINARY_DIR}/bin)
+set_tests_properties(rig.recorder_bad_input PROPERTIES LABELS rig TIMEOUT 60)

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "adcs/common/cli_parse.h"
 #include "adcs/dds/qos_file.h"
@@ -56,8 +57,17 @@ int main(int argc, char** argv) {
                  options.participant.domain_id, options.participant.profile, clock,
                  options.satellites > 0 ? "1.." + std::to_string(options.satellites) : "all",
                  options.out_path, compression);
+    // One line each time more writers match a topic (deploy/hil waits for the controllers'
+    // command writers before it starts a lockstep plant, so the first step is recorded too).
+    const std::vector<adcs::recorder::ChannelCounts> topics = recorder.counts();
+    std::vector<int> matched(topics.size(), 0);
     while (!adcs::rt::StopRequested().load()) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      const std::vector<int> now = recorder.matched();
+      for (std::size_t i = 0; i < now.size(); ++i) {
+        if (now[i] > matched[i]) spdlog::info("recorder: {}: {} writer(s) matched", topics[i].topic, now[i]);
+        matched[i] = now[i];
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     recorder.Stop();
   } catch (const std::exception& e) {

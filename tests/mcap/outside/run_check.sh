@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Writes mcap_tool's self-test file and reads it with @mcap/core (check.mjs).
 # Usage: run_check.sh MCAP_TOOL zstd|none. Exit 77 (skipped) when node or node_modules is missing.
+#        run_check.sh --recording FILE EXPECTED_JSON: reads a recording (tests/rig/hil_record_test.sh)
+#        against the expected counts recording_check wrote.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 tool=$1
@@ -8,6 +10,9 @@ compression=$2
 if ! command -v node >/dev/null || [[ ! -d $here/node_modules/@mcap/core ]]; then
   echo "SKIP: $here/node_modules is not installed (deploy/install-deps.sh installs it)"
   exit 77
+fi
+if [[ $tool == --recording ]]; then
+  exec node "$here/check.mjs" "$2" "$3"
 fi
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# The recorder refuses bad input with a clear message and a non-zero exit, before any DDS:
+# an --out in a folder that does not exist, an unknown option, a bad --compression, no --out;
+# and deploy/hil refuses --record where it is not supported yet.
+# Usage: recorder_bad_input_test.sh BIN_DIR
+set -uo pipefail
+repo="$(cd "$(dirname "$0")/../.." && pwd)"
+bin="$1"
+fails=0
+expect_refused() {  # PATTERN COMMAND...: non-zero exit and PATTERN in its output
+  local pattern="$1"; shift
+  local output rc
+  output="$("$@" 2>&1)"; rc=$?
+  if [[ $rc -eq 0 ]] || ! grep -q -- "$pattern" <<<"$output"; then
+    echo "FAIL: '$*' gave exit $rc and: $output (wanted non-zero and '$pattern')" >&2
+    fails=$((fails + 1))
+  else
+    echo "ok: '$*' refused (exit $rc): $(head -n 1 <<<"$output")"
+  fi
+}
+expect_refused "no folder /nonexistent-adcs-dir" "$bin/recorder" --domain 79 --out /nonexistent-adcs-dir/x.mcap
+expect_refused "bogus" "$bin/recorder" --domain 79 --out /tmp/x.mcap --bogus
+expect_refused "compression" "$bin/recorder" --domain 79 --out /tmp/x.mcap --compression lz4
+expect_refused "out" "$bin/recorder" --domain 79
+expect_refused "not yet" "$repo/deploy/hil" run --record --secure --domain 79 --build-dir "$bin"
+expect_refused "not yet" "$repo/deploy/hil" run --record --rig "$repo/deploy/rigs/three_hosts.yaml" --domain 79 --build-dir "$bin"
+exit $((fails > 0))
