@@ -16,3 +16,8 @@ adcs_add_gtest(adcs_monitor_satellites_dds_tests LABEL monitor
   SOURCES monitor_satellites_dds_test.cpp
   LIBS adcs_monitor)
 target_compile_definitions(adcs_monitor_satellites_dds_tests PRIVATE ADCS_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../..")
+# The recorder library (monitor/recorder) against a real writer on DDS domain 79.
+adcs_add_gtest(adcs_recorder_tests LABEL monitor
+  SOURCES recorder_test.cpp
+  LIBS adcs_recorder)
+target_compile_definitions(adcs_recorder_tests PRIVATE ADCS_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../..")

@@ -1,0 +1,157 @@
+// The recorder library against a real Fast DDS writer on loopback (DDS domain 79): what it
+// writes for each sample (CDR bytes, sequence, log and publish times), the clock channel, the
+// satellite filter and the adcs.recorder metadata.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <thread>
+
+#include "adcs/dds/endpoints.h"
+#include "adcs/dds/qos_file.h"
+#include "adcs/mcap/reader.h"
+#include "adcs/recorder/recorder.h"
+
+namespace adcs::recorder {
+namespace {
+
+constexpr std::uint32_t kDomain = 79;
+
+class RecorderTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dds::LoadQosFile(ADCS_SOURCE_DIR "/deploy/qos/adcs_qos.xml");
+    dds::LoadQosFile(ADCS_SOURCE_DIR "/monitor/qos/monitor_qos.xml");
+  }
+  std::string Path(const char* name) {
+    return (std::filesystem::temp_directory_path() /
+            (std::string("recorder_test_") + std::to_string(::getpid()) + "_" + name))
+        .string();
+  }
+};
+
+// Publishes `count` attitude samples of `satellite`, seq 1.., 1 ms apart.
+void Publish(dds::Writer<adcs::msg::AttitudePubSubType>& w, std::uint32_t satellite, int count) {
+  adcs::msg::Attitude a;
+  a.satellite_id(satellite);
+  for (int i = 1; i <= count; ++i) {
+    a.stamp().seq(static_cast<std::uint64_t>(i));
+    a.stamp().mono_ns(rt::NowNs());
+    a.sim_time_s(0.01 * i);
+    w.Write(a);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+}
+
+TEST_F(RecorderTest, WritesEachSampleAsItsCdrWithTimesClockAndCountsAndFiltersSatellites) {
+  const std::string path = Path("a.mcap");
+  RecorderOptions o;
+  o.participant.domain_id = kDomain;
+  o.clock = dds::ClockMode::kLockstep;
+  o.out_path = path;
+  o.satellites = 1;
+  Recorder recorder(o);
+  dds::ParticipantOptions p;
+  p.domain_id = kDomain;
+  p.name = "recorder_test_writer";
+  dds::Participant participant(p);
+  dds::Writer<adcs::msg::AttitudePubSubType> writer(participant, idl::kAttitudeTopic,
+                                                    idl::qos::kLockstepWriter);
+  ASSERT_TRUE(writer.WaitForMatch(1, std::chrono::seconds(10)));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the reader's side too
+  const std::int64_t before_real_ns = rt::RealNowNs();
+  Publish(writer, 1, 100);
+  Publish(writer, 2, 30);  // not recorded: satellites 1..1
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  recorder.Stop();
+
+  std::map<std::string, ChannelCounts> counts;
+  for (const ChannelCounts& c : recorder.counts()) counts[c.topic] = c;
+  EXPECT_EQ(counts[idl::kAttitudeTopic].received, 100u);
+  EXPECT_EQ(counts[idl::kAttitudeTopic].written, 100u);
+  EXPECT_EQ(counts[idl::kAttitudeTopic].dropped, 0u);
+  EXPECT_EQ(counts[idl::kAttitudeTopic].foreign, 30u);
+
+  mcap::Reader reader(path);
+  std::vector<mcap::MessageView> attitude;
+  std::vector<std::vector<std::uint8_t>> bytes;
+  std::vector<std::pair<std::int64_t, std::int64_t>> clock;  // monotonic, realtime
+  std::uint16_t attitude_id = 0xFFFF, clock_id = 0xFFFF;
+  mcap::ReadResult r = reader.ReadMessages({});
+  ASSERT_TRUE(r.complete) << r.reason;
+  for (const auto& [id, c] : reader.channels()) {
+    if (c.topic == idl::kAttitudeTopic) attitude_id = id;
+    if (c.topic == "adcs/recorder/clock") clock_id = id;
+  }
+  ASSERT_NE(attitude_id, 0xFFFF);
+  ASSERT_NE(clock_id, 0xFFFF);
+  EXPECT_EQ(reader.channels().at(attitude_id).metadata.at("satellite"), "1..1");
+  EXPECT_EQ(reader.channels().at(attitude_id).metadata.at("qos_profile"), "lockstep_writer");
+  r = reader.ReadMessages([&](const mcap::MessageView& m) {
+    if (m.channel_id == attitude_id) {
+      attitude.push_back(m);
+      bytes.emplace_back(m.data.begin(), m.data.end());
+    }
+    if (m.channel_id == clock_id) {
+      ASSERT_EQ(m.data.size(), 20u);
+      std::int64_t mono = 0, real = 0;
+      std::memcpy(&mono, m.data.data() + 4, 8);
+      std::memcpy(&real, m.data.data() + 12, 8);
+      clock.emplace_back(mono, real);
+      EXPECT_EQ(m.log_time_ns, static_cast<std::uint64_t>(real));
+    }
+  });
+  ASSERT_TRUE(r.complete) << r.reason;
+  ASSERT_EQ(attitude.size(), 100u);
+  adcs::msg::AttitudePubSubType type;
+  for (std::size_t i = 0; i < attitude.size(); ++i) {
+    EXPECT_EQ(attitude[i].sequence, i + 1);  // the per-channel counter
+    EXPECT_GE(attitude[i].log_time_ns, static_cast<std::uint64_t>(before_real_ns));
+    // The writer's source_timestamp: before its receipt (one host, one clock).
+    EXPECT_LE(attitude[i].publish_time_ns, attitude[i].log_time_ns);
+    EXPECT_GE(attitude[i].publish_time_ns, static_cast<std::uint64_t>(before_real_ns));
+    ASSERT_EQ(bytes[i][1], 0x01);  // CDR little endian encapsulation
+    eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(bytes[i].size()));
+    std::memcpy(payload.data, bytes[i].data(), bytes[i].size());
+    payload.length = static_cast<std::uint32_t>(bytes[i].size());
+    adcs::msg::Attitude a;
+    ASSERT_TRUE(type.deserialize(&payload, &a));
+    EXPECT_EQ(a.satellite_id(), 1u);
+    EXPECT_EQ(a.stamp().seq(), i + 1);
+    EXPECT_DOUBLE_EQ(a.sim_time_s(), 0.01 * static_cast<double>(i + 1));
+  }
+  // Clock samples at the start and the stop at least, monotonic and realtime both advancing.
+  ASSERT_GE(clock.size(), 2u);
+  EXPECT_GT(clock.back().first, clock.front().first);
+  EXPECT_GT(clock.back().second, clock.front().second);
+
+  const mcap::Metadata* meta = nullptr;
+  for (const auto& m : reader.metadata()) {
+    if (m.name == "adcs.recorder") meta = &m;
+  }
+  ASSERT_NE(meta, nullptr);
+  EXPECT_EQ(meta->metadata.at("queue_capacity"), std::to_string(Recorder::kQueueCapacity));
+  EXPECT_EQ(meta->metadata.at("adcs/attitude.written"), "100");
+  EXPECT_EQ(meta->metadata.at("adcs/attitude.dropped"), "0");
+  EXPECT_EQ(meta->metadata.at("adcs/attitude.foreign"), "30");
+  EXPECT_EQ(meta->metadata.at("satellites"), "1..1");
+  std::filesystem::remove(path);
+}
+
+TEST_F(RecorderTest, AnUnwritableFileIsAClearErrorBeforeAnyDds) {
+  RecorderOptions o;
+  o.participant.domain_id = kDomain;
+  o.out_path = "/nonexistent-adcs-dir/x.mcap";
+  try {
+    Recorder recorder(o);
+    FAIL() << "no error";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent-adcs-dir/x.mcap"), std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace adcs::recorder
