@@ -79,11 +79,12 @@ class Recorder {
 
   RecorderOptions options_;
   std::unique_ptr<mcap::Writer> writer_;
+  // Before channels_: the readers in them go first, also when the constructor throws.
+  std::unique_ptr<dds::Participant> participant_;
   std::vector<std::unique_ptr<Channel>> channels_;
   std::uint16_t clock_channel_{0};
   std::uint32_t clock_sequence_{0};
   std::int64_t start_real_ns_{0}, start_mono_ns_{0}, last_clock_mono_ns_{0};
-  std::unique_ptr<dds::Participant> participant_;
   std::atomic<bool> stop_{false};
   std::thread thread_;
   bool stopped_{false};
