@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The recorder refuses bad input with a clear message and a non-zero exit, before any DDS:
 # an --out in a folder that does not exist, an unknown option, a bad --compression, no --out;
-# and deploy/hil refuses --record where it is not supported yet.
+# and deploy/hil refuses --record where it is not supported yet (--rig).
 # Usage: recorder_bad_input_test.sh BIN_DIR
 set -uo pipefail
 repo="$(cd "$(dirname "$0")/../.." && pwd)"
@@ -22,6 +22,5 @@ expect_refused "no folder /nonexistent-adcs-dir" "$bin/recorder" --domain 79 --o
 expect_refused "bogus" "$bin/recorder" --domain 79 --out /tmp/x.mcap --bogus
 expect_refused "compression" "$bin/recorder" --domain 79 --out /tmp/x.mcap --compression lz4
 expect_refused "out" "$bin/recorder" --domain 79
-expect_refused "not yet" "$repo/deploy/hil" run --record --secure --domain 79 --build-dir "$bin"
 expect_refused "not yet" "$repo/deploy/hil" run --record --rig "$repo/deploy/rigs/three_hosts.yaml" --domain 79 --build-dir "$bin"
 exit $((fails > 0))

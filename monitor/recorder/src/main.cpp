@@ -12,6 +12,7 @@
 
 #include "adcs/common/cli_parse.h"
 #include "adcs/dds/qos_file.h"
+#include "adcs/dds/security_files.h"
 #include "adcs/monitor/monitor_node.h"
 #include "adcs/recorder/recorder.h"
 #include "adcs/rt/stop_signal.h"
@@ -38,6 +39,13 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"realtime", "lockstep"}))->capture_default_str();
   app.add_option("--compression", compression, "chunk compression")
       ->check(CLI::IsMember({"zstd", "none"}))->capture_default_str();
+  std::string security_dir, security_role{"monitor"};
+  CLI::Option* security_dir_option = app.add_option(
+      "--security-dir", security_dir,
+      "DDS Security: the folder deploy/security/make-pki.sh made (default: security off)");
+  app.add_option("--security-role", security_role,
+                 "DDS Security: the identity in --security-dir (the monitor's may read every topic)")
+      ->needs(security_dir_option)->capture_default_str();
   app.add_option("--log-level", log_level, "spdlog level")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))->capture_default_str();
   if (const int rc = adcs::cli::Parse(app, argc, argv); rc >= 0) return rc;
@@ -48,6 +56,9 @@ int main(int argc, char** argv) {
     const std::filesystem::path out_dir = std::filesystem::absolute(options.out_path).parent_path();
     if (!std::filesystem::is_directory(out_dir)) {
       throw std::runtime_error("--out " + options.out_path + ": no folder " + out_dir.string());
+    }
+    if (!security_dir.empty()) {
+      options.participant.security = adcs::dds::SecurityFilesIn(security_dir, security_role);
     }
     adcs::dds::LoadQosFile(adcs::dds::ResolveQosFile(qos));
     adcs::dds::LoadQosFile(adcs::monitor::ResolveMonitorQosFile(monitor_qos));
