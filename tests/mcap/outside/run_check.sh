@@ -2,7 +2,8 @@
 # Writes mcap_tool's self-test file and reads it with @mcap/core (check.mjs).
 # Usage: run_check.sh MCAP_TOOL zstd|none. Exit 77 (skipped) when node or node_modules is missing.
 #        run_check.sh --recording FILE EXPECTED_JSON: reads a recording (tests/rig/hil_record_test.sh)
-#        against the expected counts recording_check wrote.
+#        against the expected counts recording_check wrote, then decodes every message with
+#        Foxglove's omgidl packages (decode.mjs).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 tool=$1
@@ -12,7 +13,13 @@ if ! command -v node >/dev/null || [[ ! -d $here/node_modules/@mcap/core ]]; the
   exit 77
 fi
 if [[ $tool == --recording ]]; then
-  exec node "$here/check.mjs" "$2" "$3"
+  node "$here/check.mjs" "$2" "$3"
+  # As Foxglove decodes it: the omgidl schemas parsed, every message's CDR read.
+  if [[ ! -d $here/node_modules/@foxglove/omgidl-serialization ]]; then
+    echo "SKIP: decode.mjs: @foxglove/omgidl-* not installed (deploy/install-deps.sh installs them)"
+    exit 0
+  fi
+  exec node "$here/decode.mjs" "$2" "$3"
 fi
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
