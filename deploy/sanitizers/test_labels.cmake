@@ -71,7 +71,9 @@ set_tests_properties(rig.hil_satellites_scale PROPERTIES LABELS "rig;no_asan;no_
 # not build; it tests a file format, not threads (failed under TSan at 2da6c97).
 set_tests_properties(mcap.outside_zstd mcap.outside_none PROPERTIES LABELS "unit;no_tsan")
 
-# deploy/hil run --record and the recorder's bad input run bin/recorder, bin/mcap_tool and
-# recording_check, which the TSan build does not build (CMakePresets.json's tsan targets).
+# deploy/hil run --record, the recorder's bad input and deploy/hil replay run bin/recorder,
+# bin/mcap_tool, recording_check and bin/adcs_replay, which the TSan build does not build
+# (CMakePresets.json's tsan targets). The recorder's threads (DDS listeners, rings, its writer
+# thread) run under TSan in RecorderTest (adcs_recorder_tests).
 set_tests_properties(rig.hil_record rig.hil_record_outside rig.recorder_bad_input
-                     PROPERTIES LABELS "rig;no_tsan")
+                     rig.hil_record_replay PROPERTIES LABELS "rig;no_tsan")

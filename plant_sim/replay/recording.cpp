@@ -104,7 +104,8 @@ Recording ReadRecording(const std::string& path, std::uint32_t satellite_id) {
     for (const auto s : satellites) ids += (ids.empty() ? "" : ", ") + std::to_string(s);
     throw std::runtime_error(path + ": no sensor set of satellite " +
                              std::to_string(satellite_id) + " (the recording has " +
-                             (ids.empty() ? std::string("none") : "satellite(s) " + ids) + ")");
+                             (ids.empty() ? std::string("none") : "satellite(s) " + ids) +
+                             (out.complete ? ")" : " before the damage: " + out.damage + ")"));
   }
   return out;
 }

@@ -1,16 +1,17 @@
 #!/usr/bin/env bash
 # deploy/hil replay (issue #16): a controller re-driven from a lockstep run's recording.mcap.
-#   1. deploy/hil run --clock lockstep --record (pd_smc, 5 s at 100 Hz): the run folder has
-#      recording.mcap.
+#   1. deploy/hil run --clock lockstep --record (pd_smc, 20 s at 100 Hz: 2000 steps, two
+#      chunks of the recorder's 1 MiB): the run folder has recording.mcap.
 #   2. deploy/hil replay RUN into the same preset: exit 0, every replayed command identical to
 #      the recorded one, one replayed step per recorded sensor set (in order, seqs within the
-#      run's 500 steps; at least half recorded: the recorder's readers are best effort and may
+#      run's 2000 steps; at least half recorded: the recorder's readers are best effort and may
 #      lose samples on a loaded host, by design), replay.csv one row a step, replay.svg.
 #   3. into pd_beta_smc: exit 4 and a reported divergence (seq within the run, an axis).
-#   4. the recording cut at half its size: exit 0, identical up to the damage, fewer steps, and
-#      the message says the file is damaged, at which byte.
-#   5. --satellite 2 of this satellite-1 recording, a folder without a recording, a
-#      non-lockstep run folder: exit 1 with a message naming what is wrong.
+#   4. the recording cut inside its last chunk (a recorder killed mid-write): exit 0, identical
+#      up to the damage (the first chunk's steps), and the message says the file is damaged,
+#      at which byte.
+#   5. --satellite 2 of this satellite-1 recording, a folder without a manifest, one without a
+#      recording, a realtime run: exit 1 with a message naming what is wrong.
 # Bytes and counts, no wall-time bound. DDS domains 82 (the run) and 83 (the replays).
 # Usage: hil_record_replay_test.sh <bin dir>
 set -uo pipefail
@@ -18,12 +19,12 @@ repo="$(cd "$(dirname "$0")/../.." && pwd)"
 bin="$1"
 out="$(mktemp -d /tmp/adcs-hil-replay.XXXXXX)"
 trap 'rm -rf "$out"' EXIT
-readonly STEPS=500
+readonly STEPS=2000
 fail=0
 hil() { "$repo/deploy/hil" "$@" --build-dir "$bin"; }
 
 # 1. The recorded run.
-hil run --record --clock lockstep --duration 5 --controller "$repo/deploy/controllers/pd_smc.yaml" \
+hil run --record --clock lockstep --duration 20 --controller "$repo/deploy/controllers/pd_smc.yaml" \
   --priority 0 --plant-priority 0 --domain 82 --out "$out/runs" >"$out/run.log" 2>&1; rc=$?
 run="$(ls -d "$out/runs"/*/ 2>/dev/null | head -1)"; run="${run%/}"
 [[ $rc -eq 0 && -s "$run/recording.mcap" ]] ||
@@ -71,8 +72,21 @@ grep -q "hil replay: diverged at seq" "$out/other.log" || { echo "FAIL: no 'dive
 
 # 4. A truncated recording: replayed up to the damage.
 cp -r "$run" "$out/cut"
-size=$(stat -c %s "$run/recording.mcap")
-head -c $((size / 2)) "$run/recording.mcap" >"$out/cut/recording.mcap"
+# The offset of the last Chunk record (opcode 0x06): MCAP records are opcode, uint64 length, body.
+cut_at="$(python3 - "$run/recording.mcap" <<'PY'
+import struct, sys
+data = open(sys.argv[1], "rb").read()
+at, chunks = 8, []
+while at + 9 <= len(data):
+    op, length = data[at], struct.unpack_from("<Q", data, at + 1)[0]
+    if op == 0x06: chunks.append(at)
+    if op == 0x0F: break  # Data End
+    at += 9 + length
+print(chunks[-1] + 100 if len(chunks) >= 2 else "")
+PY
+)"
+[[ -n "$cut_at" ]] || { echo "FAIL: the recording has fewer than 2 chunks: nothing to cut inside the data"; exit 1; }
+head -c "$cut_at" "$run/recording.mcap" >"$out/cut/recording.mcap"
 hil replay "$out/cut" --domain 83 --out "$out/cut-replay" >"$out/cut.log" 2>&1; rc=$?
 [[ $rc -eq 0 ]] || { echo "FAIL: replay of the cut recording exited $rc, expected 0:"; cat "$out/cut.log"; fail=1; }
 check_report "$out/cut-replay" 1 1 1 || fail=1
@@ -90,6 +104,8 @@ mkdir -p "$out/empty"
 check_refused "is not a run folder (no manifest.json)" "$out/empty"
 cp -r "$run" "$out/norec" && rm "$out/norec/recording.mcap"
 check_refused "has no recording.mcap" "$out/norec"
+cp -r "$run" "$out/rt" && sed -i 's/"clock": "lockstep"/"clock": "realtime"/' "$out/rt/manifest.json"
+check_refused "ran with --clock realtime: only lockstep recordings replay yet" "$out/rt"
 
 [[ $fail -eq 0 ]] && echo "PASS: a lockstep recording replays identically into its preset, diverges into another, replays up to its damage, and bad input is refused"
 exit $fail
