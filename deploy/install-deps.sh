@@ -32,12 +32,18 @@ readonly PACKAGES=(
   libzstd-dev
 )
 
-# The outside reader of the MCAP tests (tests/mcap/outside: @mcap/core, pinned by its
-# package-lock.json), when node is there and the packages are not yet installed.
+# The outside readers of the MCAP tests (tests/mcap/outside: @mcap/core and Foxglove's omgidl
+# decoder, pinned by its package-lock.json), when node is there and a package is not yet installed.
 install_mcap_outside() {
   local dir
   dir="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/tests/mcap/outside"
-  [[ -d $dir/node_modules/@mcap/core ]] && return 0
+  # Installed already when every dependency of package.json is in node_modules.
+  if command -v node >/dev/null && node -e '
+      const d = process.argv[1], fs = require("fs");
+      const deps = Object.keys(require(d + "/package.json").dependencies);
+      process.exit(deps.every((p) => fs.existsSync(d + "/node_modules/" + p)) ? 0 : 1);' "$dir"; then
+    return 0
+  fi
   if ! command -v npm >/dev/null; then
     echo "install-deps: no npm; tests/mcap/outside not installed (its tests are skipped)"
     return 0
