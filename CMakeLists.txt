@@ -13,7 +13,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(ADCS_BUILD_RIG "Build the DDS processes (needs Fast DDS)" ON)
-option(ADCS_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+option(ADCS_BUILD_BENCHMARKS "Build the benchmark programs (Google Benchmark targets, the rig's ping-pong and key-filter baselines)" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(spdlog REQUIRED)

@@ -1,6 +1,8 @@
 # Baselines for deploy/bench/rig-bench.sh: a bare Fast DDS ping-pong of the rig's payload and a
 # raw UDP ping-pong, so the rig's loop round trip can be read as a ratio on the same machine.
-if(NOT ADCS_BUILD_RIG)
+# Benchmark programs only (no test runs them): left out of the sanitizer builds
+# (ADCS_BUILD_BENCHMARKS OFF there), which they only made longer.
+if(NOT ADCS_BUILD_RIG OR NOT ADCS_BUILD_BENCHMARKS)
   return()
 endif()
 add_executable(adcs_dds_pingpong dds_pingpong.cpp)
