@@ -109,6 +109,9 @@ def main():
     preset = Path(a.controller) if a.controller else run / "config/controller.yaml"
     if not preset.is_file():
         fail_usage(f"--controller '{preset}': no such file")
+    # The preset's name: its file's, or for the run's own copy the file it was copied from.
+    preset_name = preset.stem if a.controller else Path(
+        manifest.get("controller", {}).get("file", "controller")).stem
     satellite_dir = run / f"satellite-{a.satellite}"
     scenario = satellite_dir / "scenario.yaml"
     if not scenario.is_file():
@@ -121,7 +124,7 @@ def main():
         if not os.access(build / exe, os.X_OK):
             fail_usage(f"no {exe} executable in '{build}' (--build-dir)")
     stamp = datetime.datetime.now(datetime.timezone.utc).strftime("%Y%m%dT%H%M%SZ")
-    out = Path(a.out) if a.out else run / f"replay-{stamp}-{preset.stem}"
+    out = Path(a.out) if a.out else run / f"replay-{stamp}-{preset_name}"
     out.mkdir(parents=True, exist_ok=True)
 
     common = ["--qos", str(run / "config/qos.xml"), "--transport", manifest.get("transport", "adcs_udp_loopback"),
@@ -155,9 +158,9 @@ def main():
         sys.exit(1 if replay.returncode == 1 else 2)
     report = json.loads(report_path.read_text())
     plot_svg(out / "replay.csv", out / "replay.svg",
-             f"{run.name}: satellite {a.satellite}, recorded vs {preset.stem}")
+             f"{run.name}: satellite {a.satellite}, recorded vs {preset_name} replayed")
     if report["identical"]:
-        print(f"hil replay: identical: {report['steps_compared']} commands of {preset.stem} equal the "
+        print(f"hil replay: identical: {report['steps_compared']} commands of {preset_name} equal the "
               f"recorded ones ({out})")
     else:
         d = report["first_divergence"]
