@@ -1,12 +1,10 @@
 #include "recording.h"
 
-#include <fastdds/rtps/common/SerializedPayload.h>
-
 #include <cmath>
-#include <cstring>
 #include <set>
 #include <stdexcept>
 
+#include "adcs/idl/cdr.h"
 #include "adcs/idl/names.h"
 #include "adcs/mcap/reader.h"
 
@@ -16,18 +14,14 @@ namespace {
 // Decodes one message's CDR bytes (encapsulation header first) into a sample.
 template <typename PubSubT>
 typename PubSubT::type Decode(const mcap::MessageView& m, const std::string& path) {
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(m.data.size()));
-  std::memcpy(payload.data, m.data.data(), m.data.size());
-  payload.length = static_cast<std::uint32_t>(m.data.size());
-  PubSubT type;
-  typename PubSubT::type sample;
-  if (!type.deserialize(&payload, &sample)) {
+  std::optional<typename PubSubT::type> sample = idl::FromCdr<PubSubT>(m.data);
+  if (!sample) {
     throw std::runtime_error(path + ": message " + std::to_string(m.sequence) + " of channel " +
                              std::to_string(m.channel_id) + " (chunk at byte " +
                              std::to_string(m.record_offset) + ") does not decode as " +
-                             type.getName());
+                             PubSubT().getName());
   }
-  return sample;
+  return *sample;
 }
 
 // The channel's schema must be the rig's type, as IDL, and its messages CDR.

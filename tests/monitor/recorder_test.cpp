@@ -11,6 +11,7 @@
 
 #include "adcs/dds/endpoints.h"
 #include "adcs/dds/qos_file.h"
+#include "adcs/idl/cdr.h"
 #include "adcs/mcap/reader.h"
 #include "adcs/recorder/recorder.h"
 
@@ -105,7 +106,6 @@ TEST_F(RecorderTest, WritesEachSampleAsItsCdrWithTimesClockAndCountsAndFiltersSa
   });
   ASSERT_TRUE(r.complete) << r.reason;
   ASSERT_EQ(attitude.size(), 100u);
-  adcs::msg::AttitudePubSubType type;
   for (std::size_t i = 0; i < attitude.size(); ++i) {
     EXPECT_EQ(attitude[i].sequence, i + 1);  // the per-channel counter
     EXPECT_GE(attitude[i].log_time_ns, static_cast<std::uint64_t>(before_real_ns));
@@ -113,11 +113,9 @@ TEST_F(RecorderTest, WritesEachSampleAsItsCdrWithTimesClockAndCountsAndFiltersSa
     EXPECT_LE(attitude[i].publish_time_ns, attitude[i].log_time_ns);
     EXPECT_GE(attitude[i].publish_time_ns, static_cast<std::uint64_t>(before_real_ns));
     ASSERT_EQ(bytes[i][1], 0x01);  // CDR little endian encapsulation
-    eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(bytes[i].size()));
-    std::memcpy(payload.data, bytes[i].data(), bytes[i].size());
-    payload.length = static_cast<std::uint32_t>(bytes[i].size());
-    adcs::msg::Attitude a;
-    ASSERT_TRUE(type.deserialize(&payload, &a));
+    const auto decoded = adcs::idl::FromCdr<adcs::msg::AttitudePubSubType>(bytes[i]);
+    ASSERT_TRUE(decoded.has_value());
+    const adcs::msg::Attitude& a = *decoded;
     EXPECT_EQ(a.satellite_id(), 1u);
     EXPECT_EQ(a.stamp().seq(), i + 1);
     EXPECT_DOUBLE_EQ(a.sim_time_s(), 0.01 * static_cast<double>(i + 1));

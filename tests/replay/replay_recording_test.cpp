@@ -2,8 +2,6 @@
 // the rig's types serialize to, in a file written by adcs_mcap as the recorder writes it.
 #include <gtest/gtest.h>
 
-#include <fastdds/rtps/common/SerializedPayload.h>
-
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "adcs/idl/cdr.h"
 #include "adcs/idl/names.h"
 #include "adcs/mcap/writer.h"
 #include "recording.h"
@@ -21,11 +20,10 @@ namespace {
 namespace fs = std::filesystem;
 
 template <typename PubSubT>
-std::vector<std::uint8_t> Cdr(typename PubSubT::type sample) {
-  PubSubT type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&sample)());
-  EXPECT_TRUE(type.serialize(&sample, &payload));
-  return {payload.data, payload.data + payload.length};
+std::vector<std::uint8_t> Cdr(const typename PubSubT::type& sample) {
+  std::vector<std::uint8_t> bytes = idl::ToCdr<PubSubT>(sample);
+  EXPECT_FALSE(bytes.empty());
+  return bytes;
 }
 
 std::span<const std::uint8_t> Bytes(const std::string& s) {

@@ -3,15 +3,13 @@
 // schema is the IDL text of its type; each per-step topic's count is at most the plant's control
 // steps (= the CSV rows) and at least half (best-effort readers), the recorded seqs of the sensor
 // sets and commands increase within the run's steps, the monitor received no more than the
-// steps; the recorder dropped nothing from its queues; the first command decoded from its CDR bytes with the generated type carries the
-// torque the CSV row of its step shows. Writes the expected counts for tests/mcap/outside/check.mjs.
+// steps; the recorder dropped nothing from its queues; the first command decoded from its CDR
+// bytes with the generated type carries the torque the CSV row of its step shows. Writes the expected counts for tests/mcap/outside/check.mjs.
 // Usage: recording_check RUN_DIR IDL_DIR EXPECTED_JSON_OUT. Exit 0 when all holds, 1 otherwise.
-#include <fastdds/rtps/common/SerializedPayload.h>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -20,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "adcs/idl/cdr.h"
 #include "adcs/idl/topics.h"
 #include "adcs/mcap/reader.h"
 
@@ -27,15 +26,10 @@ namespace {
 
 int failures = 0;
 
-// One CDR message (encapsulation first) decoded with the generated type.
+// One CDR message decoded with the generated type (a default sample when it does not decode).
 template <typename PubSubT>
 typename PubSubT::type Decode(std::span<const std::uint8_t> bytes) {
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(bytes.size()));
-  std::memcpy(payload.data, bytes.data(), bytes.size());
-  payload.length = static_cast<std::uint32_t>(bytes.size());
-  typename PubSubT::type sample;
-  PubSubT().deserialize(&payload, &sample);
-  return sample;
+  return adcs::idl::FromCdr<PubSubT>(bytes).value_or(typename PubSubT::type{});
 }
 void Expect(bool ok, const std::string& what) {
   if (!ok) {

@@ -120,10 +120,18 @@ std::unique_ptr<AnyReader> Make(dds::Participant& p, const std::string& topic,
   return std::make_unique<TypedReader<PubSubT>>(p, topic, profile, satellites, ring, counts);
 }
 
+// The type's name as fastddsgen registers it ("adcs::msg::Attitude"): the schema's name. One
+// instance per type, so the pointer stays valid.
 template <typename PubSubT>
-TopicEntry Entry(const char* topic, const char* type_name, const char* idl, Stream stream,
-                 const char* realtime_writer, const char* lockstep_writer) {
-  return {topic, type_name, idl, stream, realtime_writer, lockstep_writer,
+const char* TypeName() {
+  static const PubSubT type;
+  return type.getName();
+}
+
+template <typename PubSubT>
+TopicEntry Entry(const char* topic, const char* idl, Stream stream, const char* realtime_writer,
+                 const char* lockstep_writer) {
+  return {topic, TypeName<PubSubT>(), idl, stream, realtime_writer, lockstep_writer,
           &TypedReader<PubSubT>::MaxBytes, &Make<PubSubT>};
 }
 
@@ -132,31 +140,26 @@ std::vector<TopicEntry> Topics() {
   namespace q = idl::qos;
   namespace msg = adcs::msg;
   return {
-      Entry<msg::AttitudePubSubType>(idl::kAttitudeTopic, "adcs::msg::Attitude",
-                                     idl_text::kAttitude, Stream::kSample, q::kRtSensorWriter,
-                                     q::kLockstepWriter),
-      Entry<msg::BodyRatePubSubType>(idl::kBodyRateTopic, "adcs::msg::BodyRate",
-                                     idl_text::kBodyRate, Stream::kSample, q::kRtSensorWriter,
-                                     q::kLockstepWriter),
-      Entry<msg::SensorSetPubSubType>(idl::kSensorSetTopic, "adcs::msg::SensorSet",
-                                      idl_text::kSensorSet, Stream::kSample, "",
-                                      q::kLockstepWriter),
-      Entry<msg::WheelTelemetryPubSubType>(idl::kWheelTelemetryTopic, "adcs::msg::WheelTelemetry",
-                                           idl_text::kWheelTelemetry, Stream::kSample,
-                                           q::kRtSensorWriter, q::kLockstepWriter),
-      Entry<msg::WheelTelemetryPubSubType>(idl::kMeasuredWheelTelemetryTopic,
-                                           "adcs::msg::WheelTelemetry", idl_text::kWheelTelemetry,
+      Entry<msg::AttitudePubSubType>(idl::kAttitudeTopic, idl_text::kAttitude, Stream::kSample,
+                                     q::kRtSensorWriter, q::kLockstepWriter),
+      Entry<msg::BodyRatePubSubType>(idl::kBodyRateTopic, idl_text::kBodyRate, Stream::kSample,
+                                     q::kRtSensorWriter, q::kLockstepWriter),
+      Entry<msg::SensorSetPubSubType>(idl::kSensorSetTopic, idl_text::kSensorSet, Stream::kSample,
+                                      "", q::kLockstepWriter),
+      Entry<msg::WheelTelemetryPubSubType>(idl::kWheelTelemetryTopic, idl_text::kWheelTelemetry,
                                            Stream::kSample, q::kRtSensorWriter,
                                            q::kLockstepWriter),
-      Entry<msg::WheelTorqueCommandPubSubType>(
-          idl::kWheelTorqueCommandTopic, "adcs::msg::WheelTorqueCommand",
-          idl_text::kWheelTorqueCommand, Stream::kSample, q::kRtCommandWriter, q::kLockstepWriter),
-      Entry<msg::CommandReceiptPubSubType>(idl::kCommandReceiptTopic, "adcs::msg::CommandReceipt",
-                                           idl_text::kCommandReceipt, Stream::kSample,
+      Entry<msg::WheelTelemetryPubSubType>(idl::kMeasuredWheelTelemetryTopic,
+                                           idl_text::kWheelTelemetry, Stream::kSample,
                                            q::kRtSensorWriter, q::kLockstepWriter),
-      Entry<msg::LoopTimingPubSubType>(idl::kLoopTimingTopic, "adcs::msg::LoopTiming",
-                                       idl_text::kLoopTiming, Stream::kTiming, q::kTimingWriter,
-                                       q::kTimingWriter),
+      Entry<msg::WheelTorqueCommandPubSubType>(idl::kWheelTorqueCommandTopic,
+                                               idl_text::kWheelTorqueCommand, Stream::kSample,
+                                               q::kRtCommandWriter, q::kLockstepWriter),
+      Entry<msg::CommandReceiptPubSubType>(idl::kCommandReceiptTopic, idl_text::kCommandReceipt,
+                                           Stream::kSample, q::kRtSensorWriter,
+                                           q::kLockstepWriter),
+      Entry<msg::LoopTimingPubSubType>(idl::kLoopTimingTopic, idl_text::kLoopTiming,
+                                       Stream::kTiming, q::kTimingWriter, q::kTimingWriter),
   };
 }
 
