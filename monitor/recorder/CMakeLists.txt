@@ -33,7 +33,7 @@ configure_file(${_texts_dir}/idl_texts.h.tmp ${_texts_dir}/idl_texts.h COPYONLY)
 add_library(adcs_recorder STATIC src/recorder.cpp)
 target_include_directories(adcs_recorder PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(adcs_recorder PUBLIC adcs_dds adcs_idl adcs_mcap adcs_rt spdlog::spdlog
+target_link_libraries(adcs_recorder PUBLIC adcs_dds adcs_idl adcs_mcap adcs_rt adcs_can spdlog::spdlog
                       PRIVATE adcs_warnings)
 
 add_executable(recorder src/main.cpp)

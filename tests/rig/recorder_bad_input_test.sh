@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The recorder refuses bad input with a clear message and a non-zero exit, before any DDS:
-# an --out in a folder that does not exist, an unknown option, a bad --compression, no --out;
+# an --out in a folder that does not exist, an unknown option, a bad --compression, no --out,
+# a --can interface that does not exist;
 # and deploy/hil refuses --record where it is not supported yet (--rig).
 # Usage: recorder_bad_input_test.sh BIN_DIR
 set -uo pipefail
@@ -22,5 +23,7 @@ expect_refused "no folder /nonexistent-adcs-dir" "$bin/recorder" --domain 79 --o
 expect_refused "bogus" "$bin/recorder" --domain 79 --out /tmp/x.mcap --bogus
 expect_refused "compression" "$bin/recorder" --domain 79 --out /tmp/x.mcap --compression lz4
 expect_refused "out" "$bin/recorder" --domain 79
+# A CAN interface that does not exist (or no CAN in this kernel): named, before any DDS.
+expect_refused "recorder: --can can9: " "$bin/recorder" --domain 79 --out /tmp/x.mcap --can can9
 expect_refused "not yet" "$repo/deploy/hil" run --record --rig "$repo/deploy/rigs/three_hosts.yaml" --domain 79 --build-dir "$bin"
 exit $((fails > 0))

@@ -12,7 +12,11 @@
 # the satellite converged: PD-SMC with the power-rate law (Table 3 gains, 2 % settling 33 s
 # offline) ends the 60 s nominal case within 0.1 deg of the reference. The run has --monitor:
 # the monitor watches the bridge's adcs/wheel_telemetry_bus and must record the CAN hops
-# (command → frame, frame → telemetry) and see the bus error active.
+# (command → frame, frame → telemetry) and see the bus error active. The run has --record: the
+# recording's can/vcan0 channel holds every frame on the bus, as many as the bridge and the
+# emulator sent by their own counters, in kernel-time order; exported as candump -L text
+# (mcap_tool candump), its first 1000 frames played back by can-utils' canplayer in a second
+# guest are captured by candump identical (ids and data, in order).
 #
 # Usage: hil_chain_vcan_test.sh <with-vcan.sh> <deploy/hil> <bin dir with the four executables>
 set -uo pipefail
@@ -33,7 +37,7 @@ trap 'rm -rf "$out_dir"' EXIT
 
 ADCS_VCAN_TIMEOUT_S=1150 "$WRAPPER" "$HIL" run --wheels emulator --can vcan0 --clock lockstep --rate-hz "$RATE_HZ" \
   --duration "$DURATION_S" --controller "$CONTROLLER" --priority 0 --plant-priority 0 \
-  --build-dir "$BIN" --out "$out_dir" --monitor --discovery-timeout 60 --answer-timeout 60
+  --build-dir "$BIN" --out "$out_dir" --monitor --record --discovery-timeout 60 --answer-timeout 60
 rc=$?
 run_dir="$(ls -d "$out_dir"/*/ 2>/dev/null | head -1)"
 if [[ $rc -ne 0 || -z "$run_dir" ]]; then
@@ -115,3 +119,41 @@ for m in fail: print("FAIL:", m)
 if not fail: print("PASS: the wheel chain ran end to end on vcan0, the satellite converged, the monitor recorded the CAN hops")
 sys.exit(1 if fail else 0)
 PY
+fail=$?
+
+# The recording's CAN channel against the senders' own counts, then canplayer.
+"$BIN/mcap_tool" verify "$run_dir/recording.mcap" || fail=1
+"$BIN/mcap_tool" candump "$run_dir/recording.mcap" --channel can/vcan0 >"$out_dir/dump.log" || fail=1
+python3 - "$run_dir" "$out_dir/dump.log" <<'PY' || fail=1
+import json, os, re, sys
+run, dump = sys.argv[1], sys.argv[2]
+lines = open(dump).read().splitlines()
+bridge = json.load(open(os.path.join(run, "bridge_stats.json")))
+emulator = re.findall(r"telemetry_sent=(\d+)", open(os.path.join(run, "wheel_emulator.log")).read())
+fail = []
+sent = bridge["bus"]["tx_sent"] + (int(emulator[-1]) if emulator else 0)
+if not emulator: fail.append("wheel_emulator.log has no telemetry_sent count")
+if len(lines) != sent: fail.append(f"can/vcan0 has {len(lines)} frames; the bridge sent {bridge['bus']['tx_sent']}, the emulator {emulator[-1:]}")
+stamps = [float(l[1:l.index(")")]) for l in lines]
+if stamps != sorted(stamps): fail.append("frames not in kernel-time order")
+if any(not re.fullmatch(r"\(\d+\.\d{6}\) vcan0 [0-9A-F]{3,8}#[0-9A-F]*", l) for l in lines): fail.append("a line is not candump -L")
+print(f"recording: can/vcan0 {len(lines)} frames = bridge {bridge['bus']['tx_sent']} + emulator {emulator[-1:]}")
+for m in fail: print("FAIL(recording):", m)
+sys.exit(1 if fail else 0)
+PY
+head -n 1000 "$out_dir/dump.log" >"$out_dir/play.log"
+ADCS_VCAN_TIMEOUT_S=300 "$WRAPPER" "$(dirname "$0")/canplayer_guest.sh" "$out_dir/play.log" \
+  "$out_dir/captured.log" || fail=1
+python3 - "$out_dir/play.log" "$out_dir/captured.log" <<'PY' || fail=1
+import sys
+want = [l.split(" ", 1)[1] for l in open(sys.argv[1]).read().splitlines()]
+lines = [l for l in open(sys.argv[2]).read().splitlines() if l.startswith("(")]
+starts = [i for i, l in enumerate(lines) if l.endswith(" 7FF#01")]
+ends = [i for i, l in enumerate(lines) if l.endswith(" 7FF#02")]
+got = [l.split(" ", 1)[1] for l in lines[starts[-1] + 1:ends[0]]] if starts and ends else []
+ok = got == want
+print(f"canplayer: {len(want)} recorded frames played back, candump captured {len(got)}"
+      + (", the same" if ok else ", NOT the same"))
+sys.exit(0 if ok else 1)
+PY
+exit $fail

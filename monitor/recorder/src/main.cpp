@@ -32,6 +32,9 @@ int main(int argc, char** argv) {
   app.add_option("--domain", options.participant.domain_id, "DDS domain id")
       ->check(CLI::Range(0, 232))->capture_default_str();
   app.add_option("--out", options.out_path, "the MCAP file to write (created or truncated)")->required();
+  app.add_option("--can", options.can_interfaces,
+                 "also record every frame of this CAN interface, with its kernel receive time "
+                 "(channel can/IFACE; repeatable)");
   app.add_option("--satellites", options.satellites,
                  "record satellites 1..N only (1..64; default: every satellite id seen)")
       ->check(CLI::Range(1, 64));

@@ -9,6 +9,8 @@
 #include <stdexcept>
 
 #include "adcs/dds/endpoints.h"
+#include "adcs/mcap/can_frame.h"
+#include "adcs/wheel/can/can_socket.h"
 #include "adcs/idl/topics.h"
 #include "adcs/recorder/idl_texts.h"
 #include "adcs/rt/clock.h"
@@ -181,6 +183,42 @@ struct Recorder::Channel {
   std::unique_ptr<AnyReader> reader;
 };
 
+/// One frame off the bus with its kernel receive time, from the CAN thread to the writer.
+struct CanSlot {
+  std::int64_t kernel_real_ns{0};  // SO_TIMESTAMPNS (CLOCK_REALTIME); 0: the kernel gave none
+  std::int64_t rx_real_ns{0};      // when the thread read it
+  can_frame frame{};
+};
+
+/// A recorded CAN interface: its socket, the thread that reads it into a ring, and the channel.
+struct Recorder::CanChannel {
+  std::string topic;  // can/<iface>
+  std::uint16_t id{0};
+  std::uint32_t sequence{0};
+  std::unique_ptr<wheel::CanSocket> socket;
+  rt::SpscRing<CanSlot, Recorder::kCanQueueCapacity> ring;
+  std::atomic<std::uint64_t> received{0};  // data and error frames read
+  std::atomic<std::uint64_t> written{0};
+  std::atomic<bool> stop{false};
+  std::thread thread;
+
+  // Reads every frame until stop: blocks in poll() at most 100 ms at a time; an interface that
+  // is down is retried every 100 ms (the frames it would carry are not there to lose).
+  void Read() noexcept {
+    while (!stop.load(std::memory_order_acquire)) {
+      wheel::ReceivedFrame f;
+      const wheel::ReceiveStatus st = socket->ReceiveFor(f, std::chrono::milliseconds(100));
+      if (st == wheel::ReceiveStatus::kFrame || st == wheel::ReceiveStatus::kErrorFrame) {
+        received.fetch_add(1, std::memory_order_relaxed);
+        ring.TryPush({f.kernel_stamp_ns, rt::RealNowNs(), f.frame});  // full: dropped, counted
+      } else if (st != wheel::ReceiveStatus::kEmpty) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      }
+    }
+  }
+};
+
+
 Recorder::Recorder(const RecorderOptions& options) : options_(options) {
   const bool lockstep = options_.clock == dds::ClockMode::kLockstep;
   const std::vector<TopicEntry> topics = Topics();
@@ -221,6 +259,23 @@ Recorder::Recorder(const RecorderOptions& options) : options_(options) {
       writer_->AddSchema("adcs::recorder::Clock", "omgidl", Bytes(idl_text::kClock));
   clock_channel_ = writer_->AddChannel(clock_schema, kClockTopic, "cdr",
                                        {{"topic", kClockTopic}, {"satellite", "all"}});
+  for (const std::string& ifname : options_.can_interfaces) {
+    auto c = std::make_unique<CanChannel>();
+    c->topic = "can/" + ifname;
+    wheel::CanSocketOptions can;
+    can.interface = ifname;  // every data frame, every error class, kernel timestamps
+    try {
+      c->socket = std::make_unique<wheel::CanSocket>(can);
+    } catch (const std::exception& e) {
+      throw std::runtime_error("--can " + ifname + ": " + e.what());
+    }
+    c->id = writer_->AddChannel(0, c->topic, mcap::kCanMessageEncoding,
+                                {{mcap::kCanIfnameKey, ifname},
+                                 {"topic", c->topic},
+                                 {"satellite", "all"},
+                                 {"log_time", "kernel receive time (SO_TIMESTAMPNS, CLOCK_REALTIME)"}});
+    can_channels_.push_back(std::move(c));
+  }
 
   start_mono_ns_ = rt::NowNs();
   start_real_ns_ = rt::RealNowNs();
@@ -235,6 +290,7 @@ Recorder::Recorder(const RecorderOptions& options) : options_(options) {
     c.reader = t.make(*participant_, t.topic, reader_profile, options_.satellites, c.ring, c.counts);
   }
   thread_ = std::thread([this] { WriterLoop(); });
+  for (auto& c : can_channels_) c->thread = std::thread([ch = c.get()] { ch->Read(); });
 }
 
 Recorder::~Recorder() {
@@ -258,6 +314,16 @@ void Recorder::WriteClock() {
 }
 
 void Recorder::Drain() {
+  for (auto& c : can_channels_) {
+    while (std::optional<CanSlot> s = c->ring.TryPop()) {
+      mcap::CanFrame frame{s->frame.can_id, s->frame.len, {}};
+      std::memcpy(frame.data.data(), s->frame.data, std::min<std::size_t>(s->frame.len, 8));
+      const auto t = static_cast<std::uint64_t>(s->kernel_real_ns != 0 ? s->kernel_real_ns
+                                                                        : s->rx_real_ns);
+      writer_->WriteMessage(c->id, ++c->sequence, t, t, mcap::EncodeCanFrame(frame));
+      c->written.fetch_add(1, std::memory_order_relaxed);
+    }
+  }
   for (auto& c : channels_) {
     while (std::optional<Slot> s = c->ring.TryPop()) {
       writer_->WriteMessage(c->id, ++c->sequence, static_cast<std::uint64_t>(s->rx_real_ns),
@@ -312,6 +378,10 @@ void Recorder::Stop() {
   // No more samples: the readers go first (each deletion waits for its listener).
   for (auto& c : channels_) c->reader.reset();
   participant_.reset();
+  for (auto& c : can_channels_) {
+    c->stop.store(true, std::memory_order_release);
+    if (c->thread.joinable()) c->thread.join();
+  }
   stop_.store(true, std::memory_order_release);
   if (thread_.joinable()) thread_.join();
   if (!thread_error_.empty()) {
@@ -327,7 +397,7 @@ void Recorder::Stop() {
   }
   spdlog::info("recorder: {}: {} samples received, {} written, {} dropped (queue full), {} of "
                "other satellites, {} channels", options_.out_path, received, written, dropped,
-               foreign, channels_.size() + 1);
+               foreign, channels_.size() + can_channels_.size() + 1);
 }
 
 std::vector<int> Recorder::matched() const {
@@ -342,6 +412,10 @@ std::vector<ChannelCounts> Recorder::counts() const {
     out.push_back({c->topic, c->counts.received.load(std::memory_order_relaxed),
                    c->written.load(std::memory_order_relaxed),
                    c->ring.dropped(), c->counts.foreign.load(std::memory_order_relaxed)});
+  }
+  for (const auto& c : can_channels_) {
+    out.push_back({c->topic, c->received.load(std::memory_order_relaxed),
+                   c->written.load(std::memory_order_relaxed), c->ring.dropped(), 0});
   }
   return out;
 }

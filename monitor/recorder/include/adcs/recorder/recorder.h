@@ -19,6 +19,10 @@
 #include "adcs/dds/rig_options.h"
 #include "adcs/mcap/writer.h"
 
+namespace adcs::wheel {
+class CanSocket;
+}
+
 namespace adcs::recorder {
 
 struct RecorderOptions {
@@ -31,6 +35,9 @@ struct RecorderOptions {
   /// 0: every satellite id seen; N: satellites 1..N only (samples of others are counted as
   /// foreign and not written).
   std::uint32_t satellites{0};
+  /// CAN interfaces whose frames are recorded too (channel can/<iface>, each frame with its
+  /// kernel receive time): every frame on the bus, the bridge's and the wheels'.
+  std::vector<std::string> can_interfaces;
 };
 
 /// One recorded channel's totals.
@@ -50,6 +57,8 @@ class Recorder {
   static constexpr std::size_t kMaxSampleBytes = 512;
   /// The clock channel's period [ns].
   static constexpr std::int64_t kClockPeriodNs = 1'000'000'000;
+  /// Ring slots per CAN interface: ~0.5 s of a 1 Mbit/s bus at full load.
+  static constexpr std::size_t kCanQueueCapacity = 4096;
 
   /// Opens the file (schemas, channels), creates the participant and the readers, and starts
   /// the writer thread. The rig's and the monitor's QoS files must be loaded. Throws
@@ -65,13 +74,15 @@ class Recorder {
   /// the file. Idempotent. Throws mcap::Error when the file cannot be finished.
   void Stop();
 
-  /// Writers matched on each topic's reader, in the order of counts().
+  /// Writers matched on each topic's reader, in the order of counts() (DDS topics first, then
+  /// the CAN channels, which have none).
   std::vector<int> matched() const;
   std::vector<ChannelCounts> counts() const;
   const std::string& path() const noexcept { return options_.out_path; }
 
  private:
   struct Channel;
+  struct CanChannel;
   void WriterLoop();
   void Drain();
   void WriteClock();
@@ -82,6 +93,7 @@ class Recorder {
   // Before channels_: the readers in them go first, also when the constructor throws.
   std::unique_ptr<dds::Participant> participant_;
   std::vector<std::unique_ptr<Channel>> channels_;
+  std::vector<std::unique_ptr<CanChannel>> can_channels_;
   std::uint16_t clock_channel_{0};
   std::uint32_t clock_sequence_{0};
   std::int64_t start_real_ns_{0}, start_mono_ns_{0}, last_clock_mono_ns_{0};
