@@ -97,5 +97,55 @@ TEST(CanSocketTest, ReceiveDataOrThrowTimesOutWithCanTimeout) {
   }
 }
 
+// Sends n frames of id 0x3A0 and returns how many the sender's socket sent.
+std::uint64_t Flood(int n) {
+  CanSocket tx(CanSocketOptions{});
+  can_frame f{};
+  f.can_id = 0x3A0;
+  f.can_dlc = 8;
+  for (int i = 0; i < n; ++i) {
+    f.data[0] = static_cast<std::uint8_t>(i);
+    while (tx.Send(f) == SendStatus::kQueueFull) {
+    }
+  }
+  return tx.counters().sent;
+}
+
+// Reads every queued frame; returns how many.
+std::uint64_t Drain(CanSocket& s) {
+  ReceivedFrame rx{};
+  std::uint64_t n = 0;
+  while (s.ReceiveFor(rx, milliseconds(200)) == ReceiveStatus::kFrame) ++n;
+  return n;
+}
+
+TEST(CanSocketTest, CountsTheFramesTheKernelDroppedForAFullReceiveQueue) {
+  // GIVEN a receiver with a small receive queue that nobody reads WHEN 2000 frames are sent
+  // THEN every frame is either read or counted as dropped by the kernel (SO_MEMINFO), and
+  // some were dropped (a 4 KiB queue holds a few dozen frames)
+  CanSocketOptions o{};
+  o.filters = {can_filter{0x3A0, CAN_SFF_MASK}};
+  o.receive_buffer_bytes = 2048;  // the kernel doubles it
+  CanSocket small(o);
+  const std::uint64_t sent = Flood(2000);
+  ASSERT_EQ(sent, 2000U);
+  const std::uint64_t read = Drain(small);
+  EXPECT_GT(small.receive_queue_drops(), 0U);
+  EXPECT_EQ(read + small.receive_queue_drops(), sent);
+  EXPECT_EQ(small.counters().received, read);
+}
+
+TEST(CanSocketTest, ALargeReceiveQueueHoldsABurst) {
+  // GIVEN a receiver with the recorder's 16 MiB queue WHEN 2000 frames are sent before it reads
+  // THEN it reads all of them and the kernel dropped none
+  CanSocketOptions o{};
+  o.filters = {can_filter{0x3A0, CAN_SFF_MASK}};
+  o.receive_buffer_bytes = 16 << 20;
+  CanSocket large(o);
+  const std::uint64_t sent = Flood(2000);
+  EXPECT_EQ(Drain(large), sent);
+  EXPECT_EQ(large.receive_queue_drops(), 0U);
+}
+
 }  // namespace
 }  // namespace adcs::wheel

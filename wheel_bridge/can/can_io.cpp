@@ -1,5 +1,6 @@
 #include "adcs/wheel/can/can_io.h"
 
+#include <linux/sock_diag.h>
 #include <net/if.h>
 #include <poll.h>
 #include <sys/socket.h>
@@ -69,6 +70,28 @@ void EnableReceiveTimestamps(int fd) {
 
 void SetSendBuffer(int fd, int bytes) {
   SetOption(fd, SOL_SOCKET, SO_SNDBUF, &bytes, sizeof(bytes), "setsockopt SO_SNDBUF");
+}
+
+int SetReceiveBuffer(int fd, int bytes) {
+  if (setsockopt(fd, SOL_SOCKET, SO_RCVBUFFORCE, &bytes, sizeof(bytes)) != 0) {
+    SetOption(fd, SOL_SOCKET, SO_RCVBUF, &bytes, sizeof(bytes), "setsockopt SO_RCVBUF");
+  }
+  int set = 0;
+  socklen_t len = sizeof(set);
+  if (getsockopt(fd, SOL_SOCKET, SO_RCVBUF, &set, &len) != 0) {
+    ThrowErrno("getsockopt SO_RCVBUF", "fd " + std::to_string(fd));
+  }
+  return set;
+}
+
+std::uint64_t ReceiveQueueDrops(int fd) noexcept {
+  std::uint32_t info[SK_MEMINFO_VARS]{};
+  socklen_t len = sizeof(info);
+  if (getsockopt(fd, SOL_SOCKET, SO_MEMINFO, info, &len) != 0 ||
+      len < (SK_MEMINFO_DROPS + 1) * sizeof(std::uint32_t)) {
+    return 0;
+  }
+  return info[SK_MEMINFO_DROPS];
 }
 
 SendStatus WriteFrame(int fd, const can_frame& frame) noexcept {

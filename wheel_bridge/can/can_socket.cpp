@@ -16,6 +16,7 @@ CanSocket::CanSocket(const CanSocketOptions& options)
     SetErrorFilter(fd_, options.error_mask);
     if (options.timestamps) EnableReceiveTimestamps(fd_);
     if (options.send_buffer_bytes > 0) SetSendBuffer(fd_, options.send_buffer_bytes);
+    if (options.receive_buffer_bytes > 0) SetReceiveBuffer(fd_, options.receive_buffer_bytes);
     BindCan(fd_, InterfaceIndex(interface_), interface_);
   } catch (...) {
     ::close(fd_);
@@ -54,6 +55,8 @@ ReceiveStatus CanSocket::Receive(ReceivedFrame& out) noexcept {
   }
   return s;
 }
+
+std::uint64_t CanSocket::receive_queue_drops() const noexcept { return ReceiveQueueDrops(fd_); }
 
 ReceiveStatus CanSocket::ReceiveFor(ReceivedFrame& out, std::chrono::nanoseconds timeout) noexcept {
   const ReceiveStatus first = Receive(out);

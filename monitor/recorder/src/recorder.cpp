@@ -199,6 +199,7 @@ struct Recorder::CanChannel {
   rt::SpscRing<CanSlot, Recorder::kCanQueueCapacity> ring;
   std::atomic<std::uint64_t> received{0};  // data and error frames read
   std::atomic<std::uint64_t> written{0};
+  std::atomic<std::uint64_t> kernel_dropped{0};
   std::atomic<bool> stop{false};
   std::thread thread;
 
@@ -215,6 +216,7 @@ struct Recorder::CanChannel {
         std::this_thread::sleep_for(std::chrono::milliseconds(100));
       }
     }
+    kernel_dropped.store(socket->receive_queue_drops(), std::memory_order_relaxed);
   }
 };
 
@@ -264,6 +266,7 @@ Recorder::Recorder(const RecorderOptions& options) : options_(options) {
     c->topic = "can/" + ifname;
     wheel::CanSocketOptions can;
     can.interface = ifname;  // every data frame, every error class, kernel timestamps
+    can.receive_buffer_bytes = kCanReceiveBufferBytes;
     try {
       c->socket = std::make_unique<wheel::CanSocket>(can);
     } catch (const std::exception& e) {
@@ -368,6 +371,9 @@ void Recorder::Finish() {
     m[c.topic + ".dropped"] = std::to_string(c.dropped);
     m[c.topic + ".foreign"] = std::to_string(c.foreign);
   }
+  for (const auto& c : can_channels_) {
+    m[c->topic + ".kernel_dropped"] = std::to_string(c->kernel_dropped.load(std::memory_order_relaxed));
+  }
   writer_->AddMetadata("adcs.recorder", m);
   writer_->Close();
 }
@@ -388,16 +394,18 @@ void Recorder::Stop() {
     throw mcap::Error("recorder: writing " + options_.out_path + ": " + thread_error_);
   }
   Finish();
-  std::uint64_t received = 0, written = 0, dropped = 0, foreign = 0;
+  std::uint64_t received = 0, written = 0, dropped = 0, foreign = 0, kernel_dropped = 0;
   for (const ChannelCounts& c : counts()) {
     received += c.received;
     written += c.written;
     dropped += c.dropped;
     foreign += c.foreign;
+    kernel_dropped += c.kernel_dropped;
   }
   spdlog::info("recorder: {}: {} samples received, {} written, {} dropped (queue full), {} of "
-               "other satellites, {} channels", options_.out_path, received, written, dropped,
-               foreign, channels_.size() + can_channels_.size() + 1);
+               "other satellites, {} CAN frames lost in the kernel, {} channels", options_.out_path,
+               received, written, dropped, foreign, kernel_dropped,
+               channels_.size() + can_channels_.size() + 1);
 }
 
 std::vector<int> Recorder::matched() const {
@@ -415,7 +423,8 @@ std::vector<ChannelCounts> Recorder::counts() const {
   }
   for (const auto& c : can_channels_) {
     out.push_back({c->topic, c->received.load(std::memory_order_relaxed),
-                   c->written.load(std::memory_order_relaxed), c->ring.dropped(), 0});
+                   c->written.load(std::memory_order_relaxed), c->ring.dropped(), 0,
+                   c->kernel_dropped.load(std::memory_order_relaxed)});
   }
   return out;
 }

@@ -47,6 +47,7 @@ struct ChannelCounts {
   std::uint64_t written{0};   ///< written into the file
   std::uint64_t dropped{0};   ///< the ring was full
   std::uint64_t foreign{0};   ///< another satellite's (with satellites > 0)
+  std::uint64_t kernel_dropped{0};  ///< CAN: lost in the kernel, the socket's queue full (SO_RXQ_OVFL)
 };
 
 class Recorder {
@@ -59,6 +60,9 @@ class Recorder {
   static constexpr std::int64_t kClockPeriodNs = 1'000'000'000;
   /// Ring slots per CAN interface: ~0.5 s of a 1 Mbit/s bus at full load.
   static constexpr std::size_t kCanQueueCapacity = 4096;
+  /// Each CAN socket's receive queue [bytes]: bursts wait there while the reader thread is off
+  /// the CPU (candump lost 300-400 of 1000 canplayer frames with the kernel's default).
+  static constexpr int kCanReceiveBufferBytes = 16 << 20;
 
   /// Opens the file (schemas, channels), creates the participant and the readers, and starts
   /// the writer thread. The rig's and the monitor's QoS files must be loaded. Throws

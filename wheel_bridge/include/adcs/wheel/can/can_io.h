@@ -53,6 +53,13 @@ void SetErrorFilter(int fd, can_err_mask_t mask);
 void EnableReceiveTimestamps(int fd);
 /// SO_SNDBUF [bytes] (the kernel doubles it); a small buffer makes a full queue visible early.
 void SetSendBuffer(int fd, int bytes);
+/// The receive queue [bytes] (the kernel doubles it): SO_RCVBUFFORCE, which may exceed
+/// net.core.rmem_max (CAP_NET_ADMIN), else SO_RCVBUF, capped there. Returns the size the kernel
+/// set (getsockopt). Throws CanError.
+int SetReceiveBuffer(int fd, int bytes);
+/// The frames the kernel dropped so far because the socket's receive queue was full
+/// (SO_MEMINFO, SK_MEMINFO_DROPS); 0 if the kernel does not say. One system call.
+std::uint64_t ReceiveQueueDrops(int fd) noexcept;
 
 /// One non-blocking write (MSG_DONTWAIT). Never blocks, never throws.
 SendStatus WriteFrame(int fd, const can_frame& frame) noexcept;

@@ -26,6 +26,8 @@ struct CanSocketOptions {
   bool timestamps{true};
   /// SO_SNDBUF [bytes]; 0 keeps the kernel default.
   int send_buffer_bytes{0};
+  /// Receive queue [bytes] (SetReceiveBuffer); 0 keeps the kernel default.
+  int receive_buffer_bytes{0};
 };
 
 /// Counters of one socket since it was opened.
@@ -61,6 +63,9 @@ class CanSocket {
   ReceivedFrame ReceiveDataOrThrow(std::chrono::nanoseconds timeout);
 
   const CanSocketCounters& counters() const noexcept { return counters_; }
+  /// Frames the kernel dropped so far for a full receive queue (ReceiveQueueDrops: a system
+  /// call, not for the loop).
+  std::uint64_t receive_queue_drops() const noexcept;
   const std::string& interface() const noexcept { return interface_; }
   int fd() const noexcept { return fd_; }
 
