@@ -134,7 +134,7 @@ INSTANTIATE_TEST_SUITE_P(Discovery, LockstepAcrossHostsTest,
                          ::testing::Values(
                              RigCase{"three_hosts.yaml", "discovery_server", "adcs-3h-", false},
                              RigCase{"three_hosts_static.yaml", "static_peers", "adcs-3s-", true}),
-                         [](const auto& info) { return std::string(info.param.label); });
+                         [](const auto& test_info) { return std::string(test_info.param.label); });
 
 // A bad rig file: exit 1 (usage) with the file and the key named, and no namespace created.
 TEST(RigFileTest, BadRigFilesAreRefusedNamingTheFileAndKey) {
@@ -257,7 +257,9 @@ TEST(LeftoverTest, KilledLauncherIsCleanedByCleanAndByTheNextRun) {
     for (size_t at = 0; at < pids.size();) {
       const size_t end = pids.find('\n', at);
       const std::string pid = pids.substr(at, end - at);
-      if (!pid.empty()) EXPECT_FALSE(std::filesystem::exists("/proc/" + pid)) << "pid " << pid;
+      if (!pid.empty()) {
+        EXPECT_FALSE(std::filesystem::exists("/proc/" + pid)) << "pid " << pid;
+      }
       if (end == std::string::npos) break;
       at = end + 1;
     }
@@ -477,6 +479,18 @@ TEST(UnitsTest, EachHostGetsVerifiedUnitsOfItsOwnProcesses) {
   const std::string qos = ReadFile(dir + "/flight/config/qos.xml");
   EXPECT_NE(qos.find("<address>192.168.50.12</address>"), std::string::npos);
   EXPECT_NE(qos.find("44.53.01.5f.45.50.52.4f.53.49.4d.41"), std::string::npos);
+  // --record: the monitor's host also gets the recorder, not restarted (a new one would start
+  // its file again), which systemd accepts too
+  const std::string rec = dir + "/ground-record";
+  ChildProcess record({SourcePath("deploy/hil"), "units", "--rig", rig, "--host", "ground", "--out",
+                       rec, "--build-dir", ADCS_BIN_DIR, "--record"},
+                      rec + ".log");
+  ASSERT_EQ(record.Wait(seconds(60)), 0) << record.Log();
+  const std::string recorder = ReadFile(rec + "/adcs-lab-recorder.service");
+  EXPECT_NE(recorder.find("Restart=no"), std::string::npos) << recorder;
+  EXPECT_NE(recorder.find("--out " + rec + "/recording.mcap"), std::string::npos) << recorder;
+  EXPECT_NE(recorder.find("--transport adcs_rig_monitor"), std::string::npos) << recorder;
+  EXPECT_EQ(Output("systemd-analyze verify " + rec + "/*.service 2>&1; echo rc=$?"), "rc=0\n");
   // a host with no process of the rig is refused
   ChildProcess none({SourcePath("deploy/hil"), "units", "--rig", rig, "--host", "moon", "--out",
                      dir + "/moon", "--build-dir", ADCS_BIN_DIR},
@@ -570,7 +584,7 @@ TEST_P(ClockAcrossHostsTest, OffsetRecoveredRoundTripKeptOneWayRefused) {
 INSTANTIATE_TEST_SUITE_P(Clocks, ClockAcrossHostsTest,
                          ::testing::Values(ClockCase{"shifted", 3'123'456'789, 70, "tk"},
                                            ClockCase{"unshifted", 0, 71, "tu"}),
-                         [](const auto& info) { return std::string(info.param.label); });
+                         [](const auto& test_info) { return std::string(test_info.param.label); });
 
 }  // namespace
 }  // namespace adcs::rigtest

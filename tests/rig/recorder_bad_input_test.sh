@@ -2,7 +2,8 @@
 # The recorder refuses bad input with a clear message and a non-zero exit, before any DDS:
 # an --out in a folder that does not exist, an unknown option, a bad --compression, no --out,
 # a --can interface that does not exist;
-# and deploy/hil refuses --record where it is not supported yet (--rig).
+# and deploy/hil refuses --record with a rig file that places no monitor (the recorder runs on
+# the monitor's host).
 # Usage: recorder_bad_input_test.sh BIN_DIR
 set -uo pipefail
 repo="$(cd "$(dirname "$0")/../.." && pwd)"
@@ -25,5 +26,8 @@ expect_refused "compression" "$bin/recorder" --domain 79 --out /tmp/x.mcap --com
 expect_refused "out" "$bin/recorder" --domain 79
 # A CAN interface that does not exist (or no CAN in this kernel): named, before any DDS.
 expect_refused "recorder: --can can9: " "$bin/recorder" --domain 79 --out /tmp/x.mcap --can can9
-expect_refused "not yet" "$repo/deploy/hil" run --record --rig "$repo/deploy/rigs/three_hosts.yaml" --domain 79 --build-dir "$bin"
+rig="$(mktemp /tmp/adcs-recorder-rig.XXXXXX.yaml)"
+trap 'rm -f "$rig"' EXIT
+sed '/^  monitor: /d' "$repo/deploy/rigs/three_hosts.yaml" >"$rig"
+expect_refused "places no monitor, whose host the recorder runs on" "$repo/deploy/hil" run --record --rig "$rig" --build-dir "$bin"
 exit $((fails > 0))
