@@ -312,6 +312,9 @@ int main(int argc, char** argv) {
     options.profile = transport;
     options.name = "key_filter_" + role;
     options.thread_priority = 0;
+    // Both roles stay in one partition (satellite 1's, the default), so every satellite's
+    // samples reach the reader: this measures the key check and the filter, as before the
+    // rig's one partition per satellite (deploy/RIG.md, "Many satellites").
     if (!security_dir.empty()) {
       options.security = adcs::dds::SecurityFilesIn(security_dir, role == "writer" ? "plant_sim" : "controller");
     }

@@ -136,6 +136,13 @@ EOF
       echo "          <topics>"
       for topic in $list; do echo "            <topic>${topic}</topic>"; done
       echo "          </topics>"
+      # Every satellite's partition (deploy/RIG.md "Many satellites"): a criteria without
+      # <partitions> grants the default partition only (Fast DDS 2.9.1, PermissionsParser.cpp
+      # parse_criteria), and a grant's pattern matches the endpoints' partitions by fnmatch
+      # (Permissions.cpp is_partition_in_criterias): satellite-K and the observers' satellite-*.
+      echo "          <partitions>"
+      echo "            <partition>satellite-*</partition>"
+      echo "          </partitions>"
       echo "        </${kind}>"
     done
     cat <<EOF

@@ -148,6 +148,7 @@ int main(int argc, char** argv) {
   app.add_option("--name", o.name, "process name in adcs/loop_timing")->capture_default_str();
   app.add_option("--out", o.out, "output folder")->capture_default_str();
   if (const int rc = adcs::cli::Parse(app, argc, argv); rc >= 0) return rc;
+  o.participant.partition = adcs::dds::SatellitePartition(o.satellite_id);
   try {
     return Run(o);
   } catch (const std::exception& e) {

@@ -69,6 +69,10 @@ int main(int argc, char** argv) {
   app.add_option("--transport", participant.profile, "participant profile")->capture_default_str();
   app.add_option("--domain", participant.domain_id, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
   app.add_option("--satellite", pattern.satellite_id, "satellite id")->capture_default_str();
+  std::uint32_t partition_of = 0;
+  app.add_option("--partition-of", partition_of,
+                 "publish in satellite K's DDS partition (default: --satellite's); with another "
+                 "--satellite, samples of a wrong id reach satellite K's processes");
   app.add_option("--rate-hz", rate_hz, "publishing rate [Hz]")->check(CLI::Range(1.0, 10000.0))->capture_default_str();
   app.add_option("--seconds", seconds, "how long to publish [s]")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--drop-every", pattern.drop_every, "skip every seq that is a multiple of N (0 = none)")->capture_default_str();
@@ -90,6 +94,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   if (const int rc = adcs::cli::Parse(app, argc, argv); rc >= 0) return rc;
   pattern.stamp_delay_ns = static_cast<std::int64_t>(delay_us * 1e3);
+  participant.partition =
+      adcs::dds::SatellitePartition(partition_of > 0 ? partition_of : pattern.satellite_id);
   try {
     adcs::dds::LoadQosFile(adcs::dds::ResolveQosFile(qos));
     adcs::rt::InstallStopHandlers();

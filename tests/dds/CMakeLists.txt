@@ -21,3 +21,9 @@ if(ADCS_SANITIZE)
        "endif()\n")
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${_lsan})
 endif()
+# One DDS partition per satellite (deploy/RIG.md "Many satellites"): real participants on DDS
+# domain 88 (no other test uses it).
+adcs_add_gtest(adcs_partition_tests LABEL unit TIMEOUT 60
+  SOURCES partition_test.cpp
+  LIBS adcs_dds adcs_test_eventually)
+target_compile_definitions(adcs_partition_tests PRIVATE ADCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

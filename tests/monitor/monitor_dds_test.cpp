@@ -48,6 +48,7 @@ class MonitorDdsTest : public ::testing::Test {
   static MonitorNodeOptions NodeOn(std::uint32_t domain) {
     MonitorNodeOptions o;
     o.participant = On(domain, "monitor");
+    o.participant.partition = dds::EverySatellitePartition();  // the monitor's own
     return o;
   }
   // Waits until the node's readers of the three sensor streams matched a writer.

@@ -45,6 +45,7 @@ class MonitorSatellitesDdsTest : public ::testing::Test {
   static MonitorNodeOptions NodeOn(std::uint32_t domain) {
     MonitorNodeOptions o;
     o.participant = On(domain, "monitor");
+    o.participant.partition = dds::EverySatellitePartition();  // the monitor's own
     o.satellites = kSatellites;
     return o;
   }

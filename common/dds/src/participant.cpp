@@ -2,6 +2,8 @@
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/publisher/qos/PublisherQos.hpp>
+#include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 #include <spdlog/spdlog.h>
 
 #include <pthread.h>
@@ -43,7 +45,16 @@ std::string PermissionsHint(const SecurityFiles& security, const char* action) {
                             : std::string();
 }
 
+// The partitions' common prefix: SatellitePartition and EverySatellitePartition.
+constexpr char kSatellitePartitionPrefix[] = "satellite-";
+
 }  // namespace
+
+std::string SatellitePartition(std::uint32_t satellite_id) {
+  return kSatellitePartitionPrefix + std::to_string(satellite_id);
+}
+
+std::string EverySatellitePartition() { return std::string(kSatellitePartitionPrefix) + "*"; }
 
 Participant::Participant(const ParticipantOptions& options) : options_(options) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
@@ -81,8 +92,14 @@ Participant::Participant(const ParticipantOptions& options) : options_(options) 
                                   ? " and DDS Security (Fast DDS's log above says why)"
                                   : ""));
   }
-  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  fdds::PublisherQos publisher_qos = fdds::PUBLISHER_QOS_DEFAULT;
+  fdds::SubscriberQos subscriber_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+  if (!options.partition.empty()) {
+    publisher_qos.partition().push_back(options.partition.c_str());
+    subscriber_qos.partition().push_back(options.partition.c_str());
+  }
+  publisher_ = participant_->create_publisher(publisher_qos);
+  subscriber_ = participant_->create_subscriber(subscriber_qos);
   if (publisher_ == nullptr || subscriber_ == nullptr) {
     participant_->delete_contained_entities();
     factory->delete_participant(participant_);

@@ -74,6 +74,7 @@ std::string SetUpRig(const RigOptions& options) {
 ParticipantOptions EffectiveParticipant(const RigOptions& options, const std::string& name) {
   ParticipantOptions p = options.participant;
   p.name = name;
+  p.partition = SatellitePartition(options.satellite_id);
   p.thread_priority = options.rt.fifo_priority > 0
                           ? std::min(p.thread_priority, options.rt.fifo_priority - 1)
                           : 0;

@@ -19,7 +19,9 @@
 namespace adcs::monitor {
 
 struct MonitorNodeOptions {
-  dds::ParticipantOptions participant{};
+  /// An observer of every satellite: in EverySatellitePartition(), whatever it watches.
+  dds::ParticipantOptions participant{0, idl::qos::kUdpLoopback, "monitor", 0, {},
+                                      dds::EverySatellitePartition()};
   /// Reader profile of the four periodic topics: monitor_realtime_reader or
   /// monitor_lockstep_reader (the loop-timing topic always uses monitor_timing_reader).
   std::string stream_profile{idl::qos::kMonitorRealtimeReader};

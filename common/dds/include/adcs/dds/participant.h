@@ -27,6 +27,21 @@ namespace adcs::dds {
 
 namespace fdds = eprosima::fastdds::dds;
 
+/// The DDS partition of satellite `satellite_id`'s endpoints: "satellite-K". Every rig process
+/// of satellite K publishes and subscribes in it alone, so endpoints of different satellites
+/// never match and one satellite's samples are never even sent to another's processes
+/// (deploy/RIG.md "Many satellites"). The key check at the reader stays as the last line of
+/// defence against a writer in the partition that sends another satellite's id.
+std::string SatellitePartition(std::uint32_t satellite_id);
+
+/// The partition of observers that watch every satellite (the monitor, the recorder): a
+/// pattern matching each SatellitePartition. Fast DDS 2.9.1 matches partitions as fnmatch(3)
+/// patterns, in both directions (src/cpp/utils/StringMatching.cpp, matchString, called from
+/// EDP::valid_matching in src/cpp/rtps/builtin/discovery/endpoint/EDP.cpp), and its access
+/// control grants a partition when a permissions <partition> pattern matches it
+/// (src/cpp/security/accesscontrol/Permissions.cpp, is_partition_in_criterias).
+std::string EverySatellitePartition();
+
 /// Where a participant lives and which profiles it uses.
 struct ParticipantOptions {
   /// DDS domain id 0..232 (tests use distinct ids to stay apart).
@@ -45,11 +60,17 @@ struct ParticipantOptions {
   /// DDS Security (deploy/security/README.md): the identity, governance and permissions of
   /// this participant. Empty (the default): security off.
   SecurityFiles security{};
+  /// The DDS partition of the participant's publisher and subscriber, hence of all its
+  /// endpoints: SatellitePartition(K) for satellite K's processes (EffectiveParticipant sets
+  /// it from --satellite), EverySatellitePartition() for an observer of all of them. Empty:
+  /// the default partition, which matches no satellite's.
+  std::string partition{SatellitePartition(1)};
 };
 
 class Participant {
  public:
-  /// Creates the participant and one publisher and one subscriber. The QoS file must be
+  /// Creates the participant and one publisher and one subscriber, both in options.partition.
+  /// The QoS file must be
   /// loaded (LoadQosFile). With options.security set, checks the files first
   /// (CheckSecurityFiles) and creates the participant with Fast DDS's builtin security plugins.
   /// Throws std::runtime_error naming the step that failed, e.g. "participant profile 'x' not

@@ -48,7 +48,8 @@ void AddRigOptions(CLI::App& app, RigOptions& options);
 /// deadline is under two periods). Returns the path loaded.
 std::string SetUpRig(const RigOptions& options);
 
-/// The participant options to use: those given, with thread_priority capped below the loop's
+/// The participant options to use: those given, in --satellite's partition
+/// (SatellitePartition), with thread_priority capped below the loop's
 /// SCHED_FIFO priority (0 when the loop runs SCHED_OTHER: DDS never above the loop), and with
 /// --security-dir the security files of --security-role (default: `name`).
 ParticipantOptions EffectiveParticipant(const RigOptions& options, const std::string& name);

@@ -26,7 +26,10 @@ class CanSocket;
 namespace adcs::recorder {
 
 struct RecorderOptions {
-  dds::ParticipantOptions participant{0, idl::qos::kUdpLoopback, "recorder", 0, {}};
+  /// An observer of every satellite: in EverySatellitePartition() (satellites only limits
+  /// what is recorded).
+  dds::ParticipantOptions participant{0, idl::qos::kUdpLoopback, "recorder", 0, {},
+                                      dds::EverySatellitePartition()};
   /// Picks the reader profiles: realtime streams are EXCLUSIVE, lockstep ones SHARED.
   dds::ClockMode clock{dds::ClockMode::kRealtime};
   /// The MCAP file (created or truncated).
