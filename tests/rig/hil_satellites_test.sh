@@ -9,6 +9,9 @@
 #      and 2 differ (the list is used), every controller sent 2000 commands (20 s x 100 Hz),
 #      satellites.csv has one completed row per satellite and the manifest each one's commands;
 #      one monitor (--monitor) accounts for every satellite's 2000 commands in its own row.
+#      Each satellite's processes are in a DDS partition of their own (deploy/RIG.md): no
+#      controller received a sample with another satellite's id, nor any plant a command
+#      (both rejected ~3 x 2000 of them when all shared one partition).
 #      Then 12 satellites, 2 s: every pair finds its peer (the launcher widens Fast DDS's
 #      initial-peer range, deploy/RIG.md).
 #      Then --vary (section 2c): per-satellite seeds and attitudes, each pair identical to
@@ -17,7 +20,8 @@
 #      loop: only satellite 2 is hit. The launcher exits 2 naming satellite 2, events.log has
 #      the kill as satellite 2's event, satellite 2's plant runs to its end in its fail-safe
 #      (zero torque for at least 10 of the 15 s after the kill), satellites 1 and 3 for less
-#      than 2 s in all, and they complete. Then --standby --restart controller (2 satellites,
+#      than 2 s in all, and they complete; their controllers saw no other satellite's instance
+#      (no foreign deadline miss, no wrong satellite id). Then --standby --restart controller (2 satellites,
 #      12 s): satellite 2's plant hands over to its standby, its killed controller is started
 #      again and the run completes.
 # Two ctest entries run it: rig.hil_satellites the part "core" (1, 2, 3: DDS domains 70 and 71)
@@ -96,7 +100,12 @@ for k in range(1, n + 1):
     scenario = scenarios[(k - 1) % len(scenarios)]
     stats = json.load(open(os.path.join(d, "controller_stats.json")))
     if stats["commands"] != commands: fail.append(f"satellite {k}: controller sent {stats['commands']} commands, expected {commands}")
-    if not json.load(open(os.path.join(d, "plant_stats.json")))["completed"]: fail.append(f"satellite {k}: plant_sim did not complete")
+    plant = json.load(open(os.path.join(d, "plant_stats.json")))
+    if not plant["completed"]: fail.append(f"satellite {k}: plant_sim did not complete")
+    # Partitions: another satellite's samples never reach this pair.
+    wrong = sum(reasons.get("wrong satellite id", 0) for reasons in stats["rejected"].values())
+    if wrong != 0: fail.append(f"satellite {k}: its controller received {wrong} samples of another satellite")
+    if plant["rejected_commands"] != 0: fail.append(f"satellite {k}: its plant rejected {plant['rejected_commands']} commands")
     row = rows[k - 1] if k <= len(rows) else {}
     if row.get("result") != "completed" or row.get("scenario") != os.path.basename(scenario): fail.append(f"satellites.csv row {k}: {row}")
     if not row.get("final_attitude_error_deg"): fail.append(f"satellites.csv row {k} has no final attitude error")
@@ -152,6 +161,12 @@ for k in (1, 2, 3):
     steps = plant["zero_torque_steps"]
     report.append(f"{k}: {result}, {episodes} zero-torque episode(s), {steps} step(s)")
     if not plant["completed"]: fail.append(f"satellite {k}: plant_sim did not run to its end")
+    if k != 2:  # satellite 2's controller, SIGKILLed, writes no stats
+        ctrl = json.load(open(os.path.join(run, f"satellite-{k}", "controller_stats.json")))
+        wrong = sum(reasons.get("wrong satellite id", 0) for reasons in ctrl["rejected"].values())
+        if wrong != 0 or ctrl["foreign_deadline_misses"] != 0:
+            fail.append(f"satellite {k}: its controller received {wrong} samples of another satellite, "
+                        f"{ctrl['foreign_deadline_misses']} foreign deadline misses")
     if k == 2:
         if episodes < 1: fail.append("satellite 2: no zero-torque episode after its controller's kill")
         if steps < (after_kill_s - 5) * 1000: fail.append(f"satellite 2: only {steps} zero-torque steps after its controller's kill")

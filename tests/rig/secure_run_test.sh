@@ -49,8 +49,10 @@ secure_run="$(run secure 1000 0 --secure --monitor)"
 # The burst starts once its writers have matched the rig's readers (--wait-readers 1: the
 # controller's sensor readers, the plant's command reader): a burst sent before that reaches
 # nobody, as under ASan and beside stress-ng at f51e029, where the plant or both saw none.
+# It writes satellite 2's id from satellite 1's DDS partition (--partition-of 1): from its own
+# partition it would never reach satellite 1's processes (deploy/RIG.md "Many satellites").
 (sleep 3; exec "$bin/pattern_publisher" --qos "$repo/deploy/qos/adcs_qos.xml" --domain "$domain" \
-  --satellite 2 --rate-hz 100 --seconds 1 --with-commands --wait-readers 1) >"$out/burst.log" 2>&1 &
+  --satellite 2 --partition-of 1 --rate-hz 100 --seconds 1 --with-commands --wait-readers 1) >"$out/burst.log" 2>&1 &
 burst_pid=$!
 owned_run="$(run owned 1 3)"
 wait "$burst_pid" || { cat "$out/burst.log" >&2; echo "FAIL: the satellite-2 burst failed" >&2; exit 1; }
