@@ -70,11 +70,10 @@ struct ParticipantOptions {
 class Participant {
  public:
   /// Creates the participant and one publisher and one subscriber, both in options.partition.
-  /// The QoS file must be
-  /// loaded (LoadQosFile). With options.security set, checks the files first
-  /// (CheckSecurityFiles) and creates the participant with Fast DDS's builtin security plugins.
-  /// Throws std::runtime_error naming the step that failed, e.g. "participant profile 'x' not
-  /// found in the loaded QoS file", or the security file and why it is refused.
+  /// The QoS file must be loaded (LoadQosFile). With options.security set, checks the files
+  /// first (CheckSecurityFiles) and creates the participant with Fast DDS's builtin security
+  /// plugins. Throws std::runtime_error naming the step that failed, e.g. "participant profile
+  /// 'x' not found in the loaded QoS file", or the security file and why it is refused.
   explicit Participant(const ParticipantOptions& options);
   ~Participant();
   Participant(const Participant&) = delete;
