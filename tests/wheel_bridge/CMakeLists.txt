@@ -56,12 +56,15 @@ add_test(NAME vcan.with_vcan_wrapper
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/with_vcan_test.sh ${PROJECT_SOURCE_DIR}/deploy/vcan/with-vcan.sh)
 set_tests_properties(vcan.with_vcan_wrapper PROPERTIES LABELS vcan TIMEOUT 120)
 
-# The whole wheel chain through the launcher (deploy/hil run --wheels emulator) on vcan0: one boot.
-if(TARGET wheel_bridge AND TARGET plant_sim AND TARGET controller)
+# The whole wheel chain through the launcher (deploy/hil run --wheels emulator) on vcan0: one boot;
+# its recording's CAN channel played back (canplayer) and replayed into a bridge: a second boot.
+# Needs plant_sim, controller, wheel_bridge, wheel_emulator, monitor, recorder, mcap_tool and
+# can_replay_check built.
+if(TARGET wheel_bridge AND TARGET plant_sim AND TARGET controller AND TARGET can_replay_check)
   add_test(NAME vcan.hil_wheel_chain
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_chain_vcan_test.sh
             ${PROJECT_SOURCE_DIR}/deploy/vcan/with-vcan.sh ${PROJECT_SOURCE_DIR}/deploy/hil
-            $<TARGET_FILE_DIR:plant_sim>)
+            $<TARGET_FILE_DIR:plant_sim> $<TARGET_FILE:can_replay_check>)
   set_tests_properties(vcan.hil_wheel_chain PROPERTIES LABELS vcan TIMEOUT 1200 RESOURCE_LOCK vcan0)
 endif()
 

@@ -16,11 +16,21 @@
 # recording's can/vcan0 channel holds every frame on the bus, as many as the bridge and the
 # emulator sent by their own counters, in kernel-time order; exported as candump -L text
 # (mcap_tool candump), its first 1000 frames played back by can-utils' canplayer in a second
-# guest are captured by candump identical (ids and data, in order).
+# guest are captured by candump identical (ids and data, in order). CAN replay, in the same
+# second guest (tests/wheel_bridge/can_replay_guest.sh): the recording's wheel telemetry frames
+# (ids 0x180-0x19F, the emulator's, from the first the bridge received; about REPLAY_FRAMES of
+# them, cut after a command's answer) played by canplayer into a wheel_bridge with no emulator
+# and no commands drive its telemetry to the values the bridge published in the run, in order
+# (tests/rig/can_replay_check.cpp: every replayed wheel state equals the original's after the
+# same frames, the last sample equals the original's after all of them), and the bridge
+# received exactly the frames canplayer sent.
 #
 # Usage: hil_chain_vcan_test.sh <with-vcan.sh> <deploy/hil> <bin dir with the four executables>
+#                               <can_replay_check>
 set -uo pipefail
-readonly WRAPPER="$1" HIL="$2" BIN="$3"
+readonly WRAPPER="$1" HIL="$2" BIN="$3" CAN_REPLAY_CHECK="$4"
+# About a third of the run's wheel telemetry: 3000 frames played 1 ms apart take seconds.
+readonly REPLAY_FRAMES=3000
 readonly DURATION_S=60
 # 50 Hz: 3000 lockstep steps. Each step crosses six process hops inside the guest, which cost
 # milliseconds each under user-mode Linux; the nominal case converges at 50 Hz as at 100 Hz
@@ -142,8 +152,18 @@ for m in fail: print("FAIL(recording):", m)
 sys.exit(1 if fail else 0)
 PY
 head -n 1000 "$out_dir/dump.log" >"$out_dir/play.log"
+# The replay: the emulator's frames that the bridge received (it started after the emulator),
+# cut after a wheel 2 answer (can_replay_check frames).
+"$CAN_REPLAY_CHECK" frames "$run_dir/recording.mcap" "$run_dir/bridge_stats.json" "$REPLAY_FRAMES" \
+  >"$out_dir/replay.log" || fail=1
+profile="$(python3 -c 'import json, sys; c = json.load(open(sys.argv[1]))["commands"]["wheel_bridge"].split()
+print(c[c.index("--profile") + 1])' "$run_dir/manifest.json")" || fail=1
+mkdir -p "$out_dir/replay"
 ADCS_VCAN_TIMEOUT_S=300 "$WRAPPER" "$(dirname "$0")/canplayer_guest.sh" "$out_dir/play.log" \
-  "$out_dir/captured.log" || fail=1
+  "$out_dir/captured.log" "$out_dir/replay.log" "$BIN" "$out_dir/replay" "$profile" || fail=1
+"$CAN_REPLAY_CHECK" compare "$run_dir/recording.mcap" "$run_dir/bridge_stats.json" "$out_dir/replay/replay.mcap" \
+  "$out_dir/replay/replay_bridge_stats.json" "$(cat "$out_dir/replay/canplayer_sent" 2>/dev/null || echo 0)" ||
+  fail=1
 python3 - "$out_dir/play.log" "$out_dir/captured.log" <<'PY' || fail=1
 import sys
 want = [l.split(" ", 1)[1] for l in open(sys.argv[1]).read().splitlines()]
