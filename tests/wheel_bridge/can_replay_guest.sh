@@ -21,13 +21,14 @@ set -u
 play="$1" bin="$2" out="$3" profile="$4"
 repo="$(cd "$(dirname "$0")/../.." && pwd)"
 readonly DOMAIN=87
-# wait_for FILE PATTERN: up to 60 s for a line of FILE matching PATTERN.
+# wait_for FILE PATTERN: up to 120 s for a line of FILE matching PATTERN (discovery in a loaded
+# guest takes seconds).
 wait_for() {
-  for _ in $(seq 600); do
+  for _ in $(seq 1200); do
     grep -q -- "$2" "$1" 2>/dev/null && return 0
     sleep 0.1
   done
-  echo "can_replay_guest: no '$2' in $1 within 60 s"
+  echo "can_replay_guest: no '$2' in $1 within 120 s"
   return 1
 }
 common=(--qos "$repo/deploy/qos/adcs_qos.xml" --transport adcs_udp_loopback --domain "$DOMAIN"
@@ -60,7 +61,7 @@ if ((rc == 0)); then
   canplayer -v -t -g 1 -I "$play" >"$out/canplayer.out" || { echo "canplayer exited $?"; rc=1; }
   grep -c . "$out/canplayer.out" >"$out/canplayer_sent"
   want=$(($(grep -c . "$out/replay_cycles.log") + $(cat "$out/canplayer_sent") / 64 + 20))
-  for _ in $(seq 600); do
+  for _ in $(seq 1200); do
     (($(grep -c . "$out/replay_cycles.log") >= want)) && break
     sleep 0.1
   done

@@ -29,7 +29,7 @@
 #                               <can_replay_check>
 set -uo pipefail
 readonly WRAPPER="$1" HIL="$2" BIN="$3" CAN_REPLAY_CHECK="$4"
-# About a third of the run's wheel telemetry: 3000 frames played 1 ms apart take seconds.
+# The first wheel telemetry frames of the run: 3000 played 1 ms apart take seconds.
 readonly REPLAY_FRAMES=3000
 readonly DURATION_S=60
 # 50 Hz: 3000 lockstep steps. Each step crosses six process hops inside the guest, which cost
