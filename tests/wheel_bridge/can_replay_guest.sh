@@ -11,7 +11,8 @@
 # count. The bridge's socket is opened with a 16 MiB receive buffer (net.core.rmem_default raised
 # while it opens, then put back): the bridge drains at most 64 frames a cycle, and with the
 # default buffer a guest that ran its loop late dropped half of 3000 frames played 1 ms apart
-# (counted as lost by their counters). After the playback the bridge runs on for as many cycles
+# (counted as lost by their counters). On a host with vcan0, with-vcan.sh runs this on the host
+# as root: the sysctl is put back as soon as the bridge's socket is open, and on exit. After the playback the bridge runs on for as many cycles
 # as its drain needs for every played frame, plus 20 (its command frames on 0x100 count its
 # cycles, however slow the guest), so its last samples carry every played frame; then both stop
 # on SIGTERM.
