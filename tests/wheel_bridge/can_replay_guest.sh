@@ -12,10 +12,10 @@
 # while it opens, then put back): the bridge drains at most 64 frames a cycle, and with the
 # default buffer a guest that ran its loop late dropped half of 3000 frames played 1 ms apart
 # (counted as lost by their counters). On a host with vcan0, with-vcan.sh runs this on the host
-# as root: the sysctl is put back as soon as the bridge's socket is open, and on exit. After the playback the bridge runs on for as many cycles
-# as its drain needs for every played frame, plus 20 (its command frames on 0x100 count its
-# cycles, however slow the guest), so its last samples carry every played frame; then both stop
-# on SIGTERM.
+# as root: the sysctl is put back as soon as the bridge's socket is open, and on exit. After the
+# playback the bridge runs on for as many cycles as its drain needs for every played frame, plus
+# 20 (its command frames on 0x100 count its cycles, however slow the guest), so its last samples
+# carry every played frame; then both stop on SIGTERM.
 # Leaves in OUT_DIR: replay.mcap, replay_bridge_stats.json, canplayer_sent (a number), the logs.
 # Usage: can_replay_guest.sh REPLAY_LOG BIN_DIR OUT_DIR WHEEL_PROFILE
 set -u
