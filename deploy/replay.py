@@ -1,13 +1,15 @@
 #!/usr/bin/env python3
-"""deploy/replay.py — a controller re-driven from a lockstep recording (issue #16).
+"""deploy/replay.py — a controller re-driven from a recording (issue #16).
 
     deploy/hil replay RUN_FOLDER [--controller PRESET] [--satellite K] [--domain D]
                       [--out DIR] [--build-dir DIR] [--answer-timeout S]
 
-RUN_FOLDER is a run of `deploy/hil run --clock lockstep --record`. A controller process of
-PRESET (the run's own controller.yaml by default) starts in lockstep, with the run's scenario,
-rate and QoS file, and adcs_replay plays the plant: it sends satellite K's recorded sensor sets
-in their recorded order and compares each command with the recorded one. Into
+RUN_FOLDER is a run of `deploy/hil run --record`. A controller process of PRESET (the run's own
+controller.yaml by default) starts with the run's clock, scenario, rate and QoS file, and
+adcs_replay plays the plant: in lockstep it sends satellite K's recorded sensor sets in their
+recorded order, one per answered step; in realtime the recorded attitude, body rate and wheel
+telemetry samples in their recorded order and spacing (the controller then locks its phase to
+their arrival). It compares each command with the recorded one answering the same seq. Into
 <RUN_FOLDER>/replay-<UTC>-<preset>/ (or --out): replay_report.json (identical, or the first
 divergence: seq, plant time, axis; the largest difference), replay.csv (recorded and replayed
 torque per step), replay.svg (their plot), and both processes' logs.
@@ -21,6 +23,7 @@ import argparse
 import datetime
 import json
 import os
+import shlex
 import signal
 import subprocess
 import sys
@@ -77,6 +80,15 @@ def plot_svg(csv_path, svg_path, title):
     Path(svg_path).write_text("\n".join(out) + "\n")
 
 
+def recorded_phase_us(manifest, default=500):
+    """The recorded controller's --phase-us (its command in the manifest), else the default."""
+    words = shlex.split(manifest.get("commands", {}).get("controller") or "")
+    for i, w in enumerate(words[:-1]):
+        if w == "--phase-us":
+            return int(words[i + 1])
+    return default
+
+
 class Parser(argparse.ArgumentParser):
     def error(self, message):  # a usage error exits 1, as in every rig program
         self.print_usage(sys.stderr)
@@ -103,9 +115,9 @@ def main():
     recording = run / "recording.mcap"
     if not recording.is_file():
         fail_usage(f"'{run}' has no recording.mcap (run it with deploy/hil run --record)")
-    if manifest.get("clock") != "lockstep":
-        fail_usage(f"'{run}' ran with --clock {manifest.get('clock')}: only lockstep recordings "
-                   "replay yet")
+    clock = manifest.get("clock")
+    if clock not in ("lockstep", "realtime"):
+        fail_usage(f"'{run}': manifest.json has clock {clock!r}, not lockstep or realtime")
     preset = Path(a.controller) if a.controller else run / "config/controller.yaml"
     if not preset.is_file():
         fail_usage(f"--controller '{preset}': no such file")
@@ -128,11 +140,16 @@ def main():
     out.mkdir(parents=True, exist_ok=True)
 
     common = ["--qos", str(run / "config/qos.xml"), "--transport", manifest.get("transport", "adcs_udp_loopback"),
-              "--domain", str(domain), "--clock", "lockstep", "--rate-hz", str(manifest["rate_hz"]),
+              "--domain", str(domain), "--clock", clock, "--rate-hz", str(manifest["rate_hz"]),
               "--satellite", str(a.satellite), "--discovery-timeout", str(a.discovery_timeout),
               "--priority", "0"]
     controller_cmd = [str(build / "controller"), *common, "--controller", str(preset),
                       "--scenario", str(scenario), "--stats", str(out / "controller_stats.json")]
+    if clock == "realtime":
+        # adcs_replay's send instants are its own start plus the recorded spacing, not the
+        # plant's multiples of the period: the controller follows their arrival (as a controller
+        # on another host than its plant does), phase_us after each, with the run's phase_us.
+        controller_cmd += ["--phase-lock", "arrival", "--phase-us", str(recorded_phase_us(manifest))]
     replay_cmd = [str(build / "adcs_replay"), *common, "--recording", str(recording),
                   "--out", str(out), "--answer-timeout", str(a.answer_timeout)]
     (out / "commands.json").write_text(json.dumps(
@@ -159,9 +176,21 @@ def main():
     report = json.loads(report_path.read_text())
     plot_svg(out / "replay.csv", out / "replay.svg",
              f"{run.name}: satellite {a.satellite}, recorded vs {preset_name} replayed")
+    realtime = report.get("clock") == "realtime"
+    if realtime:
+        d = report["answered_sequence_first_difference"]
+        print(f"hil replay: realtime: {report['samples_sent']} samples sent "
+              f"({report['samples_late']} late by more than {report['late_threshold_us']:g} us); "
+              f"{report['steps_compared']} seqs answered in both runs, "
+              f"{report['steps_without_replayed_command']} in the recording only, "
+              f"{report['steps_without_recorded_command']} in the replay only; answered sequence "
+              + ("identical" if report["answered_sequence_identical"] else
+                 f"differs from index {d['index']} (recorded {d['recorded']}, replayed {d['replayed']})"))
     if report["identical"]:
         print(f"hil replay: identical: {report['steps_compared']} commands of {preset_name} equal the "
               f"recorded ones ({out})")
+    elif report["first_divergence"] is None:
+        print(f"hil replay: diverged: no seq answered in both runs, nothing compared ({out})")
     else:
         d = report["first_divergence"]
         print(f"hil replay: diverged at seq {d['seq']} (t = {d['sim_time_s']} s, axis {d['axis']}): "

@@ -1,5 +1,6 @@
 #include "recording.h"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <stdexcept>
@@ -40,39 +41,69 @@ void CheckChannel(const mcap::Reader& reader, const mcap::Channel& channel,
   }
 }
 
+// The replayed topics, each channel checked (CheckChannel) when first met.
+enum class Kind { kOther, kSensorSet, kCommand, kAttitude, kBodyRate, kWheelTelemetry };
+
+class ChannelKinds {
+ public:
+  ChannelKinds(const mcap::Reader& reader, const std::string& path) : reader_(reader), path_(path) {}
+  Kind Of(std::uint16_t id) {
+    if (const auto k = kinds_.find(id); k != kinds_.end()) return k->second;
+    const auto c = reader_.channels().find(id);
+    Kind k = Kind::kOther;
+    if (c != reader_.channels().end()) {
+      const std::string& topic = c->second.topic;
+      if (topic == idl::kSensorSetTopic) {
+        k = Checked<adcs::msg::SensorSetPubSubType>(c->second, Kind::kSensorSet);
+      } else if (topic == idl::kWheelTorqueCommandTopic) {
+        k = Checked<adcs::msg::WheelTorqueCommandPubSubType>(c->second, Kind::kCommand);
+      } else if (topic == idl::kAttitudeTopic) {
+        k = Checked<adcs::msg::AttitudePubSubType>(c->second, Kind::kAttitude);
+      } else if (topic == idl::kBodyRateTopic) {
+        k = Checked<adcs::msg::BodyRatePubSubType>(c->second, Kind::kBodyRate);
+      } else if (topic == idl::kWheelTelemetryTopic) {
+        k = Checked<adcs::msg::WheelTelemetryPubSubType>(c->second, Kind::kWheelTelemetry);
+      }
+    }
+    kinds_[id] = k;
+    return k;
+  }
+
+ private:
+  template <typename PubSubT>
+  Kind Checked(const mcap::Channel& channel, Kind kind) {
+    CheckChannel<PubSubT>(reader_, channel, path_);
+    return kind;
+  }
+  const mcap::Reader& reader_;
+  const std::string& path_;
+  std::map<std::uint16_t, Kind> kinds_;
+};
+
+std::string SatelliteList(const std::set<std::uint32_t>& satellites) {
+  std::string ids;
+  for (const auto s : satellites) ids += (ids.empty() ? "" : ", ") + std::to_string(s);
+  return ids.empty() ? std::string("none") : "satellite(s) " + ids;
+}
+
 }  // namespace
 
 Recording ReadRecording(const std::string& path, std::uint32_t satellite_id) {
   mcap::Reader reader(path);  // throws naming the file when it cannot be opened
   Recording out;
   std::set<std::uint32_t> satellites;
-  std::map<std::uint16_t, int> kind;  // channel id -> 1 sensor set, 2 command (checked)
-  const auto kind_of = [&](std::uint16_t id) {
-    if (const auto k = kind.find(id); k != kind.end()) return k->second;
-    const auto c = reader.channels().find(id);
-    int k = 0;
-    if (c != reader.channels().end()) {
-      if (c->second.topic == idl::kSensorSetTopic) {
-        CheckChannel<adcs::msg::SensorSetPubSubType>(reader, c->second, path);
-        k = 1;
-      } else if (c->second.topic == idl::kWheelTorqueCommandTopic) {
-        CheckChannel<adcs::msg::WheelTorqueCommandPubSubType>(reader, c->second, path);
-        k = 2;
-      }
-    }
-    kind[id] = k;
-    return k;
-  };
+  ChannelKinds kinds(reader, path);
+  const auto kind_of = [&](std::uint16_t id) { return kinds.Of(id); };
   mcap::ReadResult result;
   try {
     result = reader.ReadMessages([&](const mcap::MessageView& m) {
-      const int k = kind_of(m.channel_id);
-      if (k == 1) {
+      const Kind k = kind_of(m.channel_id);
+      if (k == Kind::kSensorSet) {
         auto set = Decode<adcs::msg::SensorSetPubSubType>(m, path);
         satellites.insert(set.satellite_id());
         if (set.satellite_id() != satellite_id) { ++out.other_satellites; return; }
         out.sensor_sets.push_back(set);
-      } else if (k == 2) {
+      } else if (k == Kind::kCommand) {
         auto command = Decode<adcs::msg::WheelTorqueCommandPubSubType>(m, path);
         satellites.insert(command.satellite_id());
         if (command.satellite_id() != satellite_id) { ++out.other_satellites; return; }
@@ -94,11 +125,9 @@ Recording ReadRecording(const std::string& path, std::uint32_t satellite_id) {
                              out.damage + ")") + ": not a lockstep recording");
   }
   if (out.sensor_sets.empty()) {
-    std::string ids;
-    for (const auto s : satellites) ids += (ids.empty() ? "" : ", ") + std::to_string(s);
     throw std::runtime_error(path + ": no sensor set of satellite " +
                              std::to_string(satellite_id) + " (the recording has " +
-                             (ids.empty() ? std::string("none") : "satellite(s) " + ids) +
+                             SatelliteList(satellites) +
                              (out.complete ? ")" : " before the damage: " + out.damage + ")"));
   }
   return out;
@@ -129,6 +158,175 @@ Comparison Compare(const Recording& recording, const std::vector<ReplayedStep>& 
     if (differs) ++c.differing_steps;
   }
   return c;
+}
+
+RealtimeRecording ReadRealtimeRecording(const std::string& path, std::uint32_t satellite_id) {
+  mcap::Reader reader(path);
+  RealtimeRecording out;
+  std::set<std::uint32_t> satellites;
+  ChannelKinds kinds(reader, path);
+  std::vector<std::pair<std::int64_t, adcs::msg::WheelTorqueCommand>> commands;
+  // Keeps the sample of the followed satellite; true when kept.
+  const auto keep = [&](const auto& sample) {
+    satellites.insert(sample.satellite_id());
+    if (sample.satellite_id() == satellite_id) return true;
+    ++out.other_satellites;
+    return false;
+  };
+  const auto sent = [&](std::uint64_t seq, std::int64_t publish_ns) {
+    const auto [it, added] = out.instant_sent_ns.emplace(seq, publish_ns);
+    if (!added) it->second = std::min(it->second, publish_ns);
+  };
+  mcap::ReadResult result;
+  try {
+    result = reader.ReadMessages([&](const mcap::MessageView& m) {
+      const auto publish_ns = static_cast<std::int64_t>(m.publish_time_ns);
+      switch (kinds.Of(m.channel_id)) {
+        case Kind::kAttitude: {
+          auto a = Decode<adcs::msg::AttitudePubSubType>(m, path);
+          if (!keep(a)) return;
+          out.attitude_sim_time_s.emplace(a.stamp().seq(), a.sim_time_s());
+          sent(a.stamp().seq(), publish_ns);
+          out.samples.push_back({publish_ns, a});
+          return;
+        }
+        case Kind::kBodyRate: {
+          auto r = Decode<adcs::msg::BodyRatePubSubType>(m, path);
+          if (!keep(r)) return;
+          sent(r.stamp().seq(), publish_ns);
+          out.samples.push_back({publish_ns, r});
+          return;
+        }
+        case Kind::kWheelTelemetry: {
+          auto w = Decode<adcs::msg::WheelTelemetryPubSubType>(m, path);
+          if (!keep(w)) return;
+          sent(w.stamp().seq(), publish_ns);
+          out.samples.push_back({publish_ns, w});
+          return;
+        }
+        case Kind::kCommand: {
+          auto c = Decode<adcs::msg::WheelTorqueCommandPubSubType>(m, path);
+          if (keep(c)) commands.emplace_back(publish_ns, c);
+          return;
+        }
+        default: return;
+      }
+    });
+  } catch (const mcap::Error& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+  out.complete = result.complete;
+  out.damage = result.reason;
+  const std::string before_damage = out.complete ? "" : " before the damage (" + out.damage + ")";
+  if (out.attitude_sim_time_s.empty()) {
+    throw std::runtime_error(path + ": no '" + std::string(idl::kAttitudeTopic) +
+                             "' sample of satellite " + std::to_string(satellite_id) +
+                             " (the recording has " + SatelliteList(satellites) + ")" +
+                             before_damage);
+  }
+  std::stable_sort(out.samples.begin(), out.samples.end(),
+                   [](const auto& a, const auto& b) { return a.publish_time_ns < b.publish_time_ns; });
+  std::stable_sort(commands.begin(), commands.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  bool answers_one = false;
+  for (auto& sent : commands) {
+    answers_one = answers_one || out.attitude_sim_time_s.contains(sent.second.answers().seq());
+    out.commands.push_back(std::move(sent.second));
+  }
+  if (!answers_one) {
+    throw std::runtime_error(path + ": no '" + std::string(idl::kWheelTorqueCommandTopic) +
+                             "' sample of satellite " + std::to_string(satellite_id) +
+                             " answers a recorded attitude sample (" +
+                             std::to_string(out.commands.size()) + " commands)" + before_damage +
+                             ": nothing to compare");
+  }
+  return out;
+}
+
+std::vector<std::int64_t> SendOffsetsNs(const RealtimeRecording& recording) {
+  std::vector<std::int64_t> offsets;
+  offsets.reserve(recording.samples.size());
+  for (const RealtimeSample& s : recording.samples) {
+    offsets.push_back(s.publish_time_ns - recording.samples.front().publish_time_ns);
+  }
+  return offsets;
+}
+
+namespace {
+
+// The first command answering each seq in [first, last], and the answered sequence (see
+// RealtimeComparison) of `commands`.
+struct Answered {
+  std::map<std::uint64_t, adcs::msg::WheelTorqueCommand> first;  // of one instant's inputs
+  std::vector<std::uint64_t> sequence;
+  std::uint64_t before_first_sample{0};
+  std::uint64_t mixed_inputs{0};
+};
+
+// sent_ns: each instant's first send by seq, on the clock `stamp_ns` reads from a command.
+template <typename StampNs>
+Answered AnsweredOf(const std::vector<adcs::msg::WheelTorqueCommand>& commands,
+                    std::uint64_t first, std::uint64_t last,
+                    const std::map<std::uint64_t, std::int64_t>& sent_ns, StampNs stamp_ns) {
+  Answered a;
+  for (const auto& c : commands) {
+    const std::uint64_t seq = c.answers().seq();
+    if (seq == 0) { ++a.before_first_sample; continue; }
+    if (seq < first || seq > last) continue;
+    const auto next = sent_ns.upper_bound(seq);
+    if (c.rate_seq() == seq && (next == sent_ns.end() || stamp_ns(c) < next->second)) {
+      a.first.emplace(seq, c);
+    } else {
+      ++a.mixed_inputs;
+    }
+    if (seq == last && !a.sequence.empty() && a.sequence.back() == last) continue;
+    a.sequence.push_back(seq);
+  }
+  return a;
+}
+
+}  // namespace
+
+RealtimeComparison CompareRealtime(const RealtimeRecording& recording,
+                                   const std::vector<adcs::msg::WheelTorqueCommand>& replayed,
+                                   const std::map<std::uint64_t, std::int64_t>& replayed_sent_mono_ns) {
+  RealtimeComparison out;
+  if (recording.attitude_sim_time_s.empty()) return out;
+  const std::uint64_t first = recording.attitude_sim_time_s.begin()->first;
+  const std::uint64_t last = recording.attitude_sim_time_s.rbegin()->first;
+  // The recorded publish times are the writers' CLOCK_REALTIME: the command's real_ns stamp.
+  Answered rec = AnsweredOf(recording.commands, first, last, recording.instant_sent_ns,
+                            [](const auto& c) { return c.stamp().real_ns(); });
+  const Answered rep = AnsweredOf(replayed, first, last, replayed_sent_mono_ns,
+                                  [](const auto& c) { return c.stamp().mono_ns(); });
+  Recording by_seq;
+  by_seq.commands = std::move(rec.first);
+  std::vector<ReplayedStep> steps;
+  for (const auto& [seq, c] : rep.first) {
+    const auto t = recording.attitude_sim_time_s.find(seq);
+    steps.push_back({seq, t == recording.attitude_sim_time_s.end() ? 0.0 : t->second, c});
+  }
+  out.commands = Compare(by_seq, steps);
+  out.seqs_answered_recorded = by_seq.commands.size();
+  out.seqs_answered_replayed = rep.first.size();
+  out.seqs_replayed_only = out.commands.missing_recorded;
+  out.seqs_recorded_only = out.seqs_answered_recorded - out.commands.compared;
+  out.before_first_sample_recorded = rec.before_first_sample;
+  out.before_first_sample_replayed = rep.before_first_sample;
+  out.mixed_inputs_recorded = rec.mixed_inputs;
+  out.mixed_inputs_replayed = rep.mixed_inputs;
+  out.answered_recorded = std::move(rec.sequence);
+  out.answered_replayed = rep.sequence;
+  out.first_recorded = std::move(by_seq.commands);
+  out.first_replayed = std::move(steps);
+  const auto& a = out.answered_recorded;
+  const auto& b = out.answered_replayed;
+  const auto [ia, ib] = std::mismatch(a.begin(), a.end(), b.begin(), b.end());
+  out.answered_sequence_identical = ia == a.end() && ib == b.end();
+  if (!out.answered_sequence_identical) {
+    out.answered_sequence_first_difference = static_cast<std::size_t>(ia - a.begin());
+  }
+  return out;
 }
 
 }  // namespace adcs::replay
