@@ -129,3 +129,8 @@ set_tests_properties(rig.recorder_bad_input PROPERTIES LABELS rig TIMEOUT 60)
 add_test(NAME rig.hil_record_replay
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_record_replay_test.sh ${PROJECT_BINARY_DIR}/bin)
 set_tests_properties(rig.hil_record_replay PROPERTIES LABELS rig TIMEOUT 180)
+# deploy/hil replay of a realtime run (DDS domains 85 and 86): a 4 s pd_smc run replayed into
+# pd_smc (identical over the seqs both answered) and pd_beta_smc (a divergence) (about 20 s).
+add_test(NAME rig.hil_replay_realtime
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_replay_realtime_test.sh ${PROJECT_BINARY_DIR}/bin)
+set_tests_properties(rig.hil_replay_realtime PROPERTIES LABELS rig TIMEOUT 120)

@@ -11,7 +11,8 @@
 #      up to the damage (the first chunk's steps), and the message says the file is damaged,
 #      at which byte.
 #   5. --satellite 2 of this satellite-1 recording, a folder without a manifest, one without a
-#      recording, a realtime run: exit 1 with a message naming what is wrong.
+#      recording: exit 1 with a message naming what is wrong. (A realtime run replays:
+#      hil_replay_realtime_test.sh.)
 # Bytes and counts, no wall-time bound. DDS domains 82 (the run) and 83 (the replays).
 # Usage: hil_record_replay_test.sh <bin dir>
 set -uo pipefail
@@ -104,8 +105,6 @@ mkdir -p "$out/empty"
 check_refused "is not a run folder (no manifest.json)" "$out/empty"
 cp -r "$run" "$out/norec" && rm "$out/norec/recording.mcap"
 check_refused "has no recording.mcap" "$out/norec"
-cp -r "$run" "$out/rt" && sed -i 's/"clock": "lockstep"/"clock": "realtime"/' "$out/rt/manifest.json"
-check_refused "ran with --clock realtime: only lockstep recordings replay yet" "$out/rt"
 
 [[ $fail -eq 0 ]] && echo "PASS: a lockstep recording replays identically into its preset, diverges into another, replays up to its damage, and bad input is refused"
 exit $fail
