@@ -261,6 +261,7 @@ struct Answered {
   std::vector<std::uint64_t> sequence;
   std::uint64_t before_first_sample{0};
   std::uint64_t mixed_inputs{0};
+  std::uint64_t safe_mode{0};
 };
 
 // sent_ns: each instant's first send by seq, on the clock `stamp_ns` reads from a command.
@@ -274,7 +275,9 @@ Answered AnsweredOf(const std::vector<adcs::msg::WheelTorqueCommand>& commands,
     if (seq == 0) { ++a.before_first_sample; continue; }
     if (seq < first || seq > last) continue;
     const auto next = sent_ns.upper_bound(seq);
-    if (c.rate_seq() == seq && (next == sent_ns.end() || stamp_ns(c) < next->second)) {
+    if (c.safe_mode()) {
+      ++a.safe_mode;
+    } else if (c.rate_seq() == seq && (next == sent_ns.end() || stamp_ns(c) < next->second)) {
       a.first.emplace(seq, c);
     } else {
       ++a.mixed_inputs;
@@ -315,6 +318,8 @@ RealtimeComparison CompareRealtime(const RealtimeRecording& recording,
   out.before_first_sample_replayed = rep.before_first_sample;
   out.mixed_inputs_recorded = rec.mixed_inputs;
   out.mixed_inputs_replayed = rep.mixed_inputs;
+  out.safe_mode_recorded = rec.safe_mode;
+  out.safe_mode_replayed = rep.safe_mode;
   out.answered_recorded = std::move(rec.sequence);
   out.answered_replayed = rep.sequence;
   out.first_recorded = std::move(by_seq.commands);

@@ -99,8 +99,9 @@ std::vector<std::int64_t> SendOffsetsNs(const RealtimeRecording& recording);
 /// instants' samples. A command answering attitude seq N has ONE INSTANT'S INPUTS when its
 /// rate_seq is N too and it was stamped before the first sample of the next instant was sent
 /// (so no sample of a later instant could have been read). For each seq answered so in both runs
-/// the FIRST such command of each run is compared (Compare: == on the doubles, and safe_mode).
-/// The other commands are counted (mixed_inputs_*), not compared. Commands answering seq 0
+/// the FIRST such command of each run is compared (Compare: == on the doubles). The other
+/// commands are counted (mixed_inputs_*), not compared; so are the safe-mode ones answering a
+/// sample (safe_mode_*): the controller found its inputs too old, which is timing. Commands answering seq 0
 /// (before the first sample arrived: safe mode, zero torque) answer no sample and are counted,
 /// not compared. Only seqs within the recorded attitude samples' [first, last] take part.
 struct RealtimeComparison {
@@ -113,6 +114,8 @@ struct RealtimeComparison {
   std::uint64_t before_first_sample_replayed{0};
   std::uint64_t mixed_inputs_recorded{0};  ///< commands whose inputs were not one instant's
   std::uint64_t mixed_inputs_replayed{0};
+  std::uint64_t safe_mode_recorded{0};     ///< safe-mode commands answering a sample (seq >= 1)
+  std::uint64_t safe_mode_replayed{0};
   /// The answered sequence: answers.seq of each command in publish order, seq 0 and seqs outside
   /// the range left out, the trailing repeats of the range's last seq counted once (how long the
   /// controller kept answering the last sample is when the replay stopped). Equal sequences:

@@ -318,6 +318,8 @@ int ReplayRealtime(const ReplayOptions& options) {
                                         {"replayed", rc.before_first_sample_replayed}}},
       {"commands_not_one_instant", {{"recorded", rc.mixed_inputs_recorded},
                                     {"replayed", rc.mixed_inputs_replayed}}},
+      {"commands_safe_mode", {{"recorded", rc.safe_mode_recorded},
+                              {"replayed", rc.safe_mode_replayed}}},
       {"identical", identical},
       {"max_abs_difference_nm", c.max_abs_difference_nm},
       {"answered_sequence_identical", rc.answered_sequence_identical},

@@ -325,13 +325,18 @@ TEST(ReplayRealtimeTest, AChangedCommandIsTheFirstDivergenceWithItsSeqAndPlantTi
   const RealtimeRecording r = ReadRealtimeRecording(WriteRealtimeRecording("diverge", 1, OncePerSample()), 1);
   std::vector<adcs::msg::WheelTorqueCommand> replayed = Replayed(OncePerSample());
   replayed[3 + 11].wheel_torque_cmd_nm()[1] = std::nextafter(-0.5, 0.0);  // seq 12, axis y
-  replayed[3 + 30].safe_mode(true);                                      // seq 31
+  replayed[3 + 30].wheel_torque_cmd_nm()[2] = -1.0;                      // seq 31
+  replayed[3 + 40].safe_mode(true);  // seq 41: inputs found too old (timing), not compared
   const RealtimeComparison c = CompareRealtime(r, replayed, {});
   ASSERT_TRUE(c.commands.first.has_value());
   EXPECT_EQ(c.commands.first->seq, 12u);
   EXPECT_EQ(c.commands.first->axis, 1);
   EXPECT_DOUBLE_EQ(c.commands.first->sim_time_s, 0.12);
+  EXPECT_DOUBLE_EQ(c.commands.max_abs_difference_nm, 1.25);
   EXPECT_EQ(c.commands.differing_steps, 2u);
+  EXPECT_EQ(c.commands.compared, 49u);
+  EXPECT_EQ(c.safe_mode_replayed, 1u);
+  EXPECT_EQ(c.seqs_recorded_only, 1u);
   EXPECT_TRUE(c.answered_sequence_identical);
 }
 
