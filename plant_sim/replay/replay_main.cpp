@@ -217,8 +217,8 @@ int ReplayRealtime(const ReplayOptions& options) {
   fs::create_directories(options.out_dir);
   const std::vector<std::int64_t> offsets_ns = adcs::replay::SendOffsetsNs(recording);
   const std::int64_t period_ns = adcs::ControlPeriodNs(options.rig.rate_hz);
-  // Later than this after its due instant is counted late: the arrival phase lock of the
-  // controller follows slower changes, and averages these out over its eighth-a-sample steps.
+  // A sample written later than this after its due instant is counted late (a figure for the
+  // report; the controller's arrival phase lock moves by an eighth of each arrival's error).
   const std::int64_t late_ns = period_ns / 4;
 
   adcs::dds::Participant participant(adcs::dds::EffectiveParticipant(options.rig, "plant_sim"));
