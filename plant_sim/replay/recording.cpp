@@ -229,9 +229,9 @@ RealtimeRecording ReadRealtimeRecording(const std::string& path, std::uint32_t s
   std::stable_sort(commands.begin(), commands.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
   bool answers_one = false;
-  for (auto& sent : commands) {
-    answers_one = answers_one || out.attitude_sim_time_s.contains(sent.second.answers().seq());
-    out.commands.push_back(std::move(sent.second));
+  for (auto& [publish_ns, command] : commands) {
+    answers_one = answers_one || out.attitude_sim_time_s.contains(command.answers().seq());
+    out.commands.push_back(std::move(command));
   }
   if (!answers_one) {
     throw std::runtime_error(path + ": no '" + std::string(idl::kWheelTorqueCommandTopic) +
