@@ -97,6 +97,15 @@ void WriteCsv(const std::string& path,
   if (!csv) throw std::runtime_error("cannot write " + path);
 }
 
+// The report's first_divergence.
+nlohmann::json DivergenceJson(const adcs::replay::Divergence& d) {
+  return {{"seq", d.seq},
+          {"sim_time_s", d.sim_time_s},
+          {"axis", d.axis < 0 ? "safe_mode" : std::string(1, "xyz"[d.axis])},
+          {"recorded", d.recorded},
+          {"replayed", d.replayed}};
+}
+
 int Replay(const ReplayOptions& options) {
   namespace fs = std::filesystem;
   const std::uint32_t satellite = options.rig.satellite_id;
@@ -161,14 +170,7 @@ int Replay(const ReplayOptions& options) {
       {"max_abs_difference_nm", c.max_abs_difference_nm},
       {"wall_s", wall_s},
       {"first_divergence", nullptr}};
-  if (c.first) {
-    report["first_divergence"] = {{"seq", c.first->seq},
-                                  {"sim_time_s", c.first->sim_time_s},
-                                  {"axis", c.first->axis < 0 ? "safe_mode"
-                                                             : std::string(1, "xyz"[c.first->axis])},
-                                  {"recorded", c.first->recorded},
-                                  {"replayed", c.first->replayed}};
-  }
+  if (c.first) report["first_divergence"] = DivergenceJson(*c.first);
   std::ofstream(options.out_dir + "/replay_report.json") << report.dump(2) << '\n';
   if (c.first) {
     spdlog::info("adcs_replay: {} steps replayed, {} compared: diverged first at seq {} (t = {} s, "
@@ -332,14 +334,7 @@ int ReplayRealtime(const ReplayOptions& options) {
     report["answered_sequence_first_difference"] = {
         {"index", *i}, {"recorded", at(rc.answered_recorded, i)}, {"replayed", at(rc.answered_replayed, i)}};
   }
-  if (c.first) {
-    report["first_divergence"] = {{"seq", c.first->seq},
-                                  {"sim_time_s", c.first->sim_time_s},
-                                  {"axis", c.first->axis < 0 ? "safe_mode"
-                                                             : std::string(1, "xyz"[c.first->axis])},
-                                  {"recorded", c.first->recorded},
-                                  {"replayed", c.first->replayed}};
-  }
+  if (c.first) report["first_divergence"] = DivergenceJson(*c.first);
   std::ofstream(options.out_dir + "/replay_report.json") << report.dump(2) << '\n';
   spdlog::info("adcs_replay: {} samples sent ({} late by more than {} us, at most {:.0f} us); "
                "{} seqs answered, {} compared, {} answered in the recording only, {} in the replay "
