@@ -285,8 +285,18 @@ nlohmann::json MonitorRunner::Run(const std::atomic<bool>& stop) {
     if (now >= end_ns) break;
     if (now > next_drain_ns + drain_ns) next_drain_ns = now;  // behind: do not burst
   }
-  DrainAll();
-  const double duration_s = static_cast<double>(rt::NowNs() - start_ns_) / 1e9;
+  // Stopped: the samples still on their way (a loaded host's receive threads run behind) are
+  // taken until the readers have been quiet for kStopQuietNs, at most kStopGraceNs.
+  constexpr std::int64_t kStopQuietNs = 100'000'000, kStopGraceNs = 1'000'000'000;
+  const std::int64_t stopped_ns = rt::NowNs();
+  for (std::int64_t quiet_since_ns = stopped_ns;;) {
+    const std::size_t taken = DrainAll();
+    const std::int64_t now = rt::NowNs();
+    if (taken > 0) quiet_since_ns = now;
+    if (now - quiet_since_ns >= kStopQuietNs || now - stopped_ns >= kStopGraceNs) break;
+    rt::SleepUntil(now + drain_ns);
+  }
+  const double duration_s = static_cast<double>(stopped_ns - start_ns_) / 1e9;
   if (constellation_ != nullptr) {
     const nlohmann::json summary = WriteSatellites(duration_s);
     spdlog::info("monitor: {:.1f} s, {} satellites, table in {}/monitor_satellites.csv",
