@@ -76,4 +76,4 @@ set_tests_properties(mcap.outside_zstd mcap.outside_none PROPERTIES LABELS "unit
 # (CMakePresets.json's tsan targets). The recorder's threads (DDS listeners, rings, its writer
 # thread) run under TSan in RecorderTest (adcs_recorder_tests).
 set_tests_properties(rig.hil_record rig.hil_record_outside rig.recorder_bad_input
-                     rig.hil_record_replay PROPERTIES LABELS "rig;no_tsan")
+                     rig.hil_record_replay rig.hil_replay_realtime PROPERTIES LABELS "rig;no_tsan")
