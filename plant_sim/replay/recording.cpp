@@ -93,11 +93,10 @@ Recording ReadRecording(const std::string& path, std::uint32_t satellite_id) {
   Recording out;
   std::set<std::uint32_t> satellites;
   ChannelKinds kinds(reader, path);
-  const auto kind_of = [&](std::uint16_t id) { return kinds.Of(id); };
   mcap::ReadResult result;
   try {
     result = reader.ReadMessages([&](const mcap::MessageView& m) {
-      const Kind k = kind_of(m.channel_id);
+      const Kind k = kinds.Of(m.channel_id);
       if (k == Kind::kSensorSet) {
         auto set = Decode<adcs::msg::SensorSetPubSubType>(m, path);
         satellites.insert(set.satellite_id());
@@ -173,9 +172,13 @@ RealtimeRecording ReadRealtimeRecording(const std::string& path, std::uint32_t s
     ++out.other_satellites;
     return false;
   };
-  const auto sent = [&](std::uint64_t seq, std::int64_t publish_ns) {
-    const auto [it, added] = out.instant_sent_ns.emplace(seq, publish_ns);
+  // A sensor sample of the followed satellite, in; its instant's first send noted. True when kept.
+  const auto add_sample = [&](const auto& sample, std::int64_t publish_ns) {
+    if (!keep(sample)) return false;
+    const auto [it, added] = out.instant_sent_ns.emplace(sample.stamp().seq(), publish_ns);
     if (!added) it->second = std::min(it->second, publish_ns);
+    out.samples.push_back({publish_ns, sample});
+    return true;
   };
   mcap::ReadResult result;
   try {
@@ -183,27 +186,16 @@ RealtimeRecording ReadRealtimeRecording(const std::string& path, std::uint32_t s
       const auto publish_ns = static_cast<std::int64_t>(m.publish_time_ns);
       switch (kinds.Of(m.channel_id)) {
         case Kind::kAttitude: {
-          auto a = Decode<adcs::msg::AttitudePubSubType>(m, path);
-          if (!keep(a)) return;
-          out.attitude_sim_time_s.emplace(a.stamp().seq(), a.sim_time_s());
-          sent(a.stamp().seq(), publish_ns);
-          out.samples.push_back({publish_ns, a});
+          const auto a = Decode<adcs::msg::AttitudePubSubType>(m, path);
+          if (add_sample(a, publish_ns)) out.attitude_sim_time_s.emplace(a.stamp().seq(), a.sim_time_s());
           return;
         }
-        case Kind::kBodyRate: {
-          auto r = Decode<adcs::msg::BodyRatePubSubType>(m, path);
-          if (!keep(r)) return;
-          sent(r.stamp().seq(), publish_ns);
-          out.samples.push_back({publish_ns, r});
+        case Kind::kBodyRate:
+          add_sample(Decode<adcs::msg::BodyRatePubSubType>(m, path), publish_ns);
           return;
-        }
-        case Kind::kWheelTelemetry: {
-          auto w = Decode<adcs::msg::WheelTelemetryPubSubType>(m, path);
-          if (!keep(w)) return;
-          sent(w.stamp().seq(), publish_ns);
-          out.samples.push_back({publish_ns, w});
+        case Kind::kWheelTelemetry:
+          add_sample(Decode<adcs::msg::WheelTelemetryPubSubType>(m, path), publish_ns);
           return;
-        }
         case Kind::kCommand: {
           auto c = Decode<adcs::msg::WheelTorqueCommandPubSubType>(m, path);
           if (keep(c)) commands.emplace_back(publish_ns, c);

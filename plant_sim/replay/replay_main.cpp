@@ -97,6 +97,23 @@ void WriteCsv(const std::string& path,
   if (!csv) throw std::runtime_error("cannot write " + path);
 }
 
+// Waits until each of our endpoints has matched the controller's. Throws DiscoveryTimeout after
+// --discovery-timeout.
+template <typename... Endpoints>
+void WaitForController(const ReplayOptions& options, const Endpoints&... endpoints) {
+  const auto end = std::chrono::steady_clock::now() +
+                   std::chrono::duration<double>(options.rig.discovery_timeout_s);
+  while (!((endpoints.matched() > 0) && ...)) {
+    if (std::chrono::steady_clock::now() > end) {
+      throw adcs::dds::DiscoveryTimeout(fmt::format(
+          "no controller of satellite {} appeared on DDS domain {} within {:.1f} s",
+          options.rig.satellite_id, options.rig.participant.domain_id,
+          options.rig.discovery_timeout_s));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
 // The report's first_divergence.
 nlohmann::json DivergenceJson(const adcs::replay::Divergence& d) {
   return {{"seq", d.seq},
@@ -123,16 +140,7 @@ int Replay(const ReplayOptions& options) {
   adcs::dds::Reader<adcs::msg::WheelTorqueCommandPubSubType> commands(
       participant, adcs::idl::kWheelTorqueCommandTopic, adcs::idl::qos::kLockstepReader, satellite,
       [&](const adcs::msg::WheelTorqueCommand& c, const auto&, std::int64_t) { answers.Put(c); });
-  const auto discovery_end = std::chrono::steady_clock::now() +
-                             std::chrono::duration<double>(options.rig.discovery_timeout_s);
-  while (sets.matched() == 0 || commands.matched() == 0) {
-    if (std::chrono::steady_clock::now() > discovery_end) {
-      throw adcs::dds::DiscoveryTimeout(fmt::format(
-          "no controller of satellite {} appeared on DDS domain {} within {:.1f} s", satellite,
-          options.rig.participant.domain_id, options.rig.discovery_timeout_s));
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
+  WaitForController(options, sets, commands);
   spdlog::info("adcs_replay: controller matched; replaying {} sensor sets of satellite {} from {}",
                recording.sensor_sets.size(), satellite, options.recording);
 
@@ -234,17 +242,7 @@ int ReplayRealtime(const ReplayOptions& options) {
   adcs::dds::Reader<adcs::msg::WheelTorqueCommandPubSubType> commands(
       participant, adcs::idl::kWheelTorqueCommandTopic, adcs::idl::qos::kRtCommandReader, satellite,
       [&](const adcs::msg::WheelTorqueCommand& c, const auto&, std::int64_t) { log.Put(c); });
-  const auto discovery_end = std::chrono::steady_clock::now() +
-                             std::chrono::duration<double>(options.rig.discovery_timeout_s);
-  while (attitude.matched() == 0 || rate.matched() == 0 || wheels.matched() == 0 ||
-         commands.matched() == 0) {
-    if (std::chrono::steady_clock::now() > discovery_end) {
-      throw adcs::dds::DiscoveryTimeout(fmt::format(
-          "no controller of satellite {} appeared on DDS domain {} within {:.1f} s", satellite,
-          options.rig.participant.domain_id, options.rig.discovery_timeout_s));
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
+  WaitForController(options, attitude, rate, wheels, commands);
   // The controller matches our writers a moment after we match its readers (its loop starts
   // then): best-effort samples sent before would be lost.
   std::this_thread::sleep_for(std::chrono::milliseconds(250));

@@ -111,7 +111,8 @@ add_dependencies(recording_check recorder mcap_tool)
 # The CAN replay's check (vcan.hil_wheel_chain, tests/wheel_bridge): the bridge's telemetry
 # replayed from a recording's CAN frames against the telemetry it published in that recording.
 add_executable(can_replay_check can_replay_check.cpp)
-target_link_libraries(can_replay_check PRIVATE adcs_mcap adcs_idl nlohmann_json::nlohmann_json adcs_warnings)
+target_link_libraries(can_replay_check PRIVATE adcs_mcap adcs_idl adcs_can_protocol nlohmann_json::nlohmann_json
+                      adcs_warnings)
 set(_hil_record_dir ${CMAKE_CURRENT_BINARY_DIR}/hil_record)
 add_test(NAME rig.hil_record
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_record_test.sh ${PROJECT_BINARY_DIR}/bin

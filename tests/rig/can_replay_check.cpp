@@ -54,6 +54,7 @@
 #include "adcs/idl/topics.h"
 #include "adcs/mcap/can_frame.h"
 #include "adcs/mcap/reader.h"
+#include "adcs/wheel/protocol/signal_table.h"
 
 namespace {
 
@@ -135,10 +136,12 @@ std::uint64_t Get(const nlohmann::json& j, const Ptr& p) {
 
 Ptr WheelKey(std::size_t k, const char* key) { return Ptr("/wheels/" + std::to_string(k)) / key; }
 
-// The wire ids (wheel_bridge/README.md, "The CAN protocol"): wheel k's motion 0x180 + k, its
-// health 0x190 + k, its torque or speed command 0x100 + k or 0x110 + k.
-constexpr std::uint32_t kMotionId = 0x180, kHealthId = 0x190, kTorqueCommandId = 0x100,
-                        kSpeedCommandId = 0x110;
+// The wire ids (the protocol's table, adcs/wheel/protocol/signal_table.h): wheel k's motion,
+// health, torque and speed command frames are base_id + k.
+constexpr std::uint32_t kMotionId = adcs::wheel::kWheelMotionMsg.base_id,
+                        kHealthId = adcs::wheel::kWheelHealthMsg.base_id,
+                        kTorqueCommandId = adcs::wheel::kTorqueCommandMsg.base_id,
+                        kSpeedCommandId = adcs::wheel::kSpeedCommandMsg.base_id;
 bool IsTelemetry(std::uint32_t id) { return (id & 0x7E0U) == kMotionId; }  // the bridge's filter
 // The wheel a telemetry id belongs to; kWheels for none.
 std::size_t WheelOf(std::uint32_t id) {

@@ -220,7 +220,6 @@ struct Recorder::CanChannel {
   }
 };
 
-
 Recorder::Recorder(const RecorderOptions& options) : options_(options) {
   const bool lockstep = options_.clock == dds::ClockMode::kLockstep;
   const std::vector<TopicEntry> topics = Topics();
