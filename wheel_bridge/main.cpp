@@ -21,6 +21,9 @@ int main(int argc, char** argv) {
   app.add_option("--telemetry-timeout-ms", options.telemetry_timeout_ms,
                  "wheel silent for this long -> TIMEOUT fault [ms]")
       ->capture_default_str()->check(CLI::Range(1.0, 10000.0));
+  app.add_option("--can-receive-buffer", options.can_receive_buffer_bytes,
+                 "the CAN socket's receive queue [bytes]; 0 = the kernel default")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
   app.add_option("--telemetry-topic", options.telemetry_topic, "topic of the wheel telemetry")
       ->capture_default_str();
   app.add_option("--answer-timeout", options.answer_timeout_s,

@@ -8,11 +8,9 @@
 # A recorder (realtime) records the bridge's adcs/wheel_telemetry_bus. Once the bridge's socket
 # is open and the recorder has matched its telemetry writer, canplayer -v plays REPLAY_LOG (the
 # original run's wheel telemetry frames, candump -L) into vcan0; its printed frames are its own
-# count. The bridge's socket is opened with a 16 MiB receive buffer (net.core.rmem_default raised
-# while it opens, then put back): the bridge drains at most 64 frames a cycle, and with the
-# default buffer a guest that ran its loop late dropped half of 3000 frames played 1 ms apart
-# (counted as lost by their counters). On a host with vcan0, with-vcan.sh runs this on the host
-# as root: the sysctl is put back as soon as the bridge's socket is open, and on exit. After the
+# count. The bridge's socket gets a 16 MiB receive queue (--can-receive-buffer): the bridge
+# drains at most 64 frames a cycle, and with the default a guest that ran its loop late dropped
+# half of 3000 frames played 1 ms apart (counted as lost by their counters). After the
 # playback the bridge runs on for as many cycles as its drain needs for every played frame, plus
 # 20 (its command frames on 0x100 count its cycles, however slow the guest), so its last samples
 # carry every played frame; then both stop on SIGTERM.
@@ -37,24 +35,14 @@ common=(--qos "$repo/deploy/qos/adcs_qos.xml" --transport adcs_udp_loopback --do
 "$bin/recorder" "${common[@]}" --monitor-qos "$repo/monitor/qos/monitor_qos.xml" \
   --out "$out/replay.mcap" >"$out/replay_recorder.log" 2>&1 &
 recorder=$!
-# Sockets opened while the default is raised get the bigger buffer: the bridge's, until its
-# first log line says its CAN socket is open.
-rmem_default="$(cat /proc/sys/net/core/rmem_default)" rmem_max="$(cat /proc/sys/net/core/rmem_max)"
-restore_rmem() {
-  echo "$rmem_default" >/proc/sys/net/core/rmem_default
-  echo "$rmem_max" >/proc/sys/net/core/rmem_max
-}
-trap restore_rmem EXIT
-echo 16777216 >/proc/sys/net/core/rmem_max && echo 16777216 >/proc/sys/net/core/rmem_default ||
-  echo "can_replay_guest: cannot raise net.core.rmem_default (frames may be lost)"
 "$bin/wheel_bridge" "${common[@]}" --rate-hz 100 --interface vcan0 --profile "$profile" \
   --telemetry-topic adcs/wheel_telemetry_bus --telemetry-timeout-ms 10000 --priority 0 \
+  --can-receive-buffer 16777216 \
   --stats "$out/replay_bridge_stats.json" >"$out/replay_bridge.log" 2>&1 &
 bridge=$!
 rc=0
 # The bridge logs its first line once its CAN socket is bound.
 wait_for "$out/replay_bridge.log" "telemetry on" || rc=1
-restore_rmem
 stdbuf -oL candump -L vcan0,100:7FF >"$out/replay_cycles.log" &
 cycles=$!
 wait_for "$out/replay_recorder.log" "adcs/wheel_telemetry_bus: 1 writer(s) matched" || rc=1

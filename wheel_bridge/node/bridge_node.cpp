@@ -16,9 +16,10 @@
 namespace adcs::wheel {
 namespace {
 
-CanSocketOptions SocketOptions(const std::string& interface) {
+CanSocketOptions SocketOptions(const BridgeOptions& options) {
   CanSocketOptions o{};
-  o.interface = interface;
+  o.interface = options.interface;
+  o.receive_buffer_bytes = options.can_receive_buffer_bytes;
   o.filters = {can_filter{kWheelMotionMsg.base_id, 0x7E0U}};  // 0x180..0x19F: wheel telemetry
   o.error_mask = CAN_ERR_MASK;
   o.timestamps = true;
@@ -48,7 +49,7 @@ BridgeNode::BridgeNode(const BridgeOptions& options)
     config.watchdog_deadline_ns = std::max(config.watchdog_deadline_ns, Ms(options.answer_timeout_s * 1e3));
     config.telemetry_timeout_ns = std::max(config.telemetry_timeout_ns, Ms(options.answer_timeout_s * 1e3));
   }
-  socket_ = std::make_unique<CanSocket>(SocketOptions(options.interface));
+  socket_ = std::make_unique<CanSocket>(SocketOptions(options));
   core_ = std::make_unique<BridgeCore>(config, profile_, rt::NowNs());
   participant_ = std::make_unique<dds::Participant>(dds::EffectiveParticipant(options.rig, "wheel_bridge"));
   commands_ = std::make_unique<CommandInput>(

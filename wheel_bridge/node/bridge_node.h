@@ -58,6 +58,7 @@ struct BridgeOptions {
   std::string stats_file;             ///< Counters, timing, latencies (JSON) at exit.
   double duration_s{0.0};             ///< 0 = until SIGINT/SIGTERM.
   double answer_timeout_s{5.0};       ///< Lockstep: longest wait for the wheels' answer [s].
+  int can_receive_buffer_bytes{0};    ///< The CAN socket's receive queue; 0: the kernel default.
 };
 
 class BridgeNode {
