@@ -27,6 +27,10 @@ int main(int argc, char** argv) {
                  "monitor) matched each of attitude, body rate and wheel telemetry; they are "
                  "written only while someone reads them")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_option("--wait-for-set-observers", options.wait_for_set_observers,
+                 "lockstep: before the first step, wait until the sensor set has this many "
+                 "readers more than the command writers matched (the recorder)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
   const std::map<std::string, adcs::plant_node::WheelSource> sources{
       {"model", adcs::plant_node::WheelSource::kModel}, {"bus", adcs::plant_node::WheelSource::kBus}};
   app.add_option("--wheel-source", options.wheel_source,

@@ -5,13 +5,15 @@
 #   deploy/bench/record.sh [--repeats 5] [--minutes 10] [--domain 84] [--build-dir DIR] [--out FILE]
 #
 # 1. Recorder cost in lockstep: the paper's 200 s case at 100 Hz (20 000 steps), run --repeats
-#    times without an observer, with --monitor and with --record, in turn in the same run: the
-#    plant's wall time and its lockstep round trip p50, medians, and the ratio with/without
-#    --record (target <= 1.1x). With an observer the plant also writes attitude, body rate, wheel
-#    telemetry and receipts each step (only sensor sets without one): --monitor shows that share.
+#    times without an observer, with --monitor, with --record and with both, in turn in the same
+#    run: the plant's wall time and its lockstep round trip p50, medians, and the ratio
+#    with/without --record (target <= 1.1x). With the monitor the plant also writes attitude,
+#    body rate, wheel telemetry and receipts each step (only sensor sets without it); --record
+#    alone records the loop's own topics (recorder --topics loop), --record --monitor all.
 # 2. A --minutes realtime run at 1 kHz with --record: the recorder's RSS every 5 s (first
 #    sample after 30 s, last, max), samples dropped from its queues and lost on the way (the
 #    plant's steps against the recorded sensor samples), and the file size per simulated minute.
+#    --minutes 0 leaves it out.
 # 3. Replay speed in lockstep: deploy/hil replay of one of the recordings of 1, simulated seconds
 #    per wall second, next to the recorded run's own (the rig in lockstep, the same run).
 # Default ~16 min on 2 CPUs. Run as root (SCHED_FIFO); for figures to keep, hold the build lock
@@ -48,8 +50,9 @@ echo
 # 1. Lockstep, with and without --record, alternating.
 : >"$work/lockstep.tsv"
 for ((i = 1; i <= repeats; i++)); do
-  for mode in plain monitor record; do
+  for mode in plain monitor record both; do
     extra=(); [[ $mode == record ]] && extra=(--record); [[ $mode == monitor ]] && extra=(--monitor)
+    [[ $mode == both ]] && extra=(--record --monitor)
     "$REPO/deploy/hil" run --clock lockstep --rate-hz 100 "${extra[@]}" --domain "$domain" \
       --build-dir "$build_dir" --out "$work/lockstep" >"$work/hil.log" 2>&1 ||
       { echo "record: the lockstep run ($mode) failed:" >&2; cat "$work/hil.log" >&2; exit 1; }
@@ -64,10 +67,12 @@ last_recorded="$(awk -F'\t' '$1 == "record" {r = $2} END {print r}' "$work/locks
   { echo "record: the replay failed:" >&2; cat "$work/replay.log" >&2; exit 1; }
 
 # 2. Realtime at 1 kHz with --record, the recorder's RSS sampled every 5 s.
+: >"$work/rss.tsv"
+rt_rc="" rt_run=""
+if ((minutes > 0)); then
 "$REPO/deploy/hil" run --clock realtime --rate-hz 1000 --duration $((minutes * 60)) --record \
   --domain "$domain" --build-dir "$build_dir" --out "$work/realtime" >"$work/rt.log" 2>&1 &
 hil=$!
-: >"$work/rss.tsv"
 start=$SECONDS pid=""
 while kill -0 "$hil" 2>/dev/null; do
   sleep 5
@@ -79,12 +84,14 @@ done
 wait "$hil"; rt_rc=$?
 rt_run="$(run_folder "$work/rt.log")"
 "$build_dir/mcap_tool" info "$rt_run/recording.mcap" >"$work/rt_info.txt" 2>&1
+fi
 
 python3 - "$work" "$rt_run" "$rt_rc" "$minutes" "$repeats" <<'PY'
 import json, os, re, statistics, sys
-work, rt_run, rt_rc, minutes, repeats = sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5])
+work, rt_run, rt_rc, minutes, repeats = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4]), int(sys.argv[5])
 rows = [l.rstrip("\n").split("\t") for l in open(os.path.join(work, "lockstep.tsv"))]
-wall, rtt = {"plain": [], "monitor": [], "record": []}, {"plain": [], "monitor": [], "record": []}
+modes = ("plain", "monitor", "record", "both")
+wall, rtt = {m: [] for m in modes}, {m: [] for m in modes}
 for mode, run in rows:
     p = json.load(open(os.path.join(run, "plant_stats.json")))
     wall[mode].append(p["wall_time_s"])
@@ -92,16 +99,19 @@ for mode, run in rows:
 med = {m: (statistics.median(wall[m]), statistics.median(rtt[m])) for m in wall}
 print("## 1. Recorder cost in lockstep (the paper's 200 s case, 100 Hz, 20 000 steps)")
 print()
-print(f"{repeats} runs each, in turn (none, --monitor, --record) in this run; medians.")
+print(f"{repeats} runs each, in turn (none, --monitor, --record, --record --monitor) in this run; medians. "
+      "--record alone records the loop's own topics (sensor sets, commands, loop timing); with --monitor "
+      "the plant also writes attitude, body rate, wheel telemetry and receipts, and the recorder takes them too.")
 print()
 print("| | plant wall time [s] | round trip p50 [µs] | runs (wall time) |")
 print("|---|---|---|---|")
-names = {"plain": "no observer", "monitor": "with --monitor", "record": "with --record"}
-for m in ("plain", "monitor", "record"):
+names = {"plain": "no observer", "monitor": "with --monitor", "record": "with --record",
+         "both": "with --record --monitor"}
+for m in modes:
     print(f"| {names[m]} | {med[m][0]:.2f} | {med[m][1]:.1f} | {', '.join(f'{w:.2f}' for w in wall[m])} |")
 ratio_wall, ratio_rtt = med["record"][0] / med["plain"][0], med["record"][1] / med["plain"][1]
 print(f"| --record / no observer | **{ratio_wall:.2f}×** | {ratio_rtt:.2f}× | target ≤ 1.1×: {'met' if ratio_wall <= 1.1 else 'NOT met'} |")
-print(f"| --record / --monitor | {med['record'][0] / med['monitor'][0]:.2f}× | {med['record'][1] / med['monitor'][1]:.2f}× | |")
+print(f"| --record --monitor / --monitor | {med['both'][0] / med['monitor'][0]:.2f}× | {med['both'][1] / med['monitor'][1]:.2f}× | |")
 print()
 
 r = json.load(open(os.path.join(work, "replay", "replay_report.json")))
@@ -116,6 +126,9 @@ print(f"| deploy/hil replay (adcs_replay → controller), identical: {r['identic
 print(f"| the recorded run itself (plant_sim ⇄ controller) | 20000 | {rec_wall:.2f} | {200.0 / rec_wall:.0f} |")
 print()
 
+if minutes == 0:
+    print("## 2. Realtime at 1 kHz with --record: left out (--minutes 0)")
+    sys.exit(0)
 rss = [tuple(map(int, l.split("\t"))) for l in open(os.path.join(work, "rss.tsv")) if l.strip()]
 plant = json.load(open(os.path.join(rt_run, "plant_stats.json"))) if rt_run else {}
 controller = json.load(open(os.path.join(rt_run, "controller_stats.json"))) if rt_run else {}

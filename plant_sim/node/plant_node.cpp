@@ -77,13 +77,18 @@ void PlantNode::WaitForController() {
   const auto end = std::chrono::steady_clock::now() +
                    std::chrono::duration<double>(options_.rig.discovery_timeout_s);
   const int observers = Lockstep(options_) ? options_.wait_for_observers : 0;
+  const int set_observers = Lockstep(options_) ? options_.wait_for_set_observers : 0;
+  const auto set_observed = [&] {
+    return set_observers == 0 || sensors_->SetReadersMatched() >= commands_->matched() + set_observers;
+  };
   while (!sensors_->ControllerMatched() || commands_->matched() == 0 ||
-         (wheels_ && wheels_->matched() == 0) || !sensors_->ReadersMatched(observers, !wheels_)) {
+         (wheels_ && wheels_->matched() == 0) || !sensors_->ReadersMatched(observers, !wheels_) ||
+         !set_observed()) {
     if (rt::StopRequested().load()) return;
     if (std::chrono::steady_clock::now() > end) {
       throw dds::DiscoveryTimeout(fmt::format(
           "no controller appeared on DDS domain {} within {:.1f} s (sensor readers matched: {}, "
-          "command writers matched: {}{}{})", options_.rig.participant.domain_id,
+          "command writers matched: {}{}{}{})", options_.rig.participant.domain_id,
           options_.rig.discovery_timeout_s, sensors_->ControllerMatched() ? "all" : "not all",
           commands_->matched(),
           wheels_ ? fmt::format(", measured-wheel writers on '{}' matched: {}",
@@ -91,7 +96,10 @@ void PlantNode::WaitForController() {
                   : std::string(),
           sensors_->ReadersMatched(observers, !wheels_)
               ? std::string()
-              : fmt::format("; fewer than {} observer(s) on the sensor topics", observers)));
+              : fmt::format("; fewer than {} observer(s) on the sensor topics", observers),
+          set_observed() ? std::string()
+                         : fmt::format("; fewer than {} observer(s) on the sensor set",
+                                       set_observers)));
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }

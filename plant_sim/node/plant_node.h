@@ -55,6 +55,9 @@ struct PlantOptions {
   /// Lockstep: readers (observers such as the monitor) to wait for on each sensor topic
   /// before the first step, within the discovery timeout; 0 = none.
   int wait_for_observers{0};
+  /// Lockstep: readers of the sensor set that write no command (the recorder) to wait for as
+  /// well: the sensor set's readers must outnumber the command writers by this; 0 = none.
+  int wait_for_set_observers{0};
   /// The plant's own wheel model, or the wheels measured on the bus.
   WheelSource wheel_source{WheelSource::kModel};
   /// Bus mode: the topic of wheel_bridge's measured telemetry.

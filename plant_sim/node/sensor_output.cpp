@@ -108,6 +108,8 @@ bool SensorOutput::ReadersMatched(int count, bool with_wheels) const {
          (!with_wheels || wheel_writer_.matched() >= count);
 }
 
+int SensorOutput::SetReadersMatched() const { return set_writer_ ? set_writer_->matched() : 0; }
+
 std::uint64_t SensorOutput::deadline_misses() const {
   return attitude_writer_.offered_deadline_misses() + rate_writer_.offered_deadline_misses() +
          wheel_writer_.offered_deadline_misses() +

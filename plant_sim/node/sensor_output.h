@@ -50,6 +50,8 @@ class SensorOutput {
   /// Each of attitude, body rate and (with_wheels) wheel telemetry has at least `count`
   /// readers. An observer of the bus wheels reads the bridge's telemetry instead of ours.
   bool ReadersMatched(int count, bool with_wheels) const;
+  /// Lockstep: readers of the sensor set (controllers and observers such as the recorder).
+  int SetReadersMatched() const;
   std::uint64_t deadline_misses() const;
   /// Whether the attitude sample `attitude_seq` or the rate sample `rate_seq` was made invalid
   /// (NaN) by a fault: a command computed from them used bad data (0: not used). Only the

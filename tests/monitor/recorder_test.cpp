@@ -138,6 +138,75 @@ TEST_F(RecorderTest, WritesEachSampleAsItsCdrWithTimesClockAndCountsAndFiltersSa
   std::filesystem::remove(path);
 }
 
+// Lockstep with the loop's topics alone: the sensor set is read and recorded, while the observer
+// copies (attitude here) get no reader, so a lockstep plant does not write them at all.
+TEST_F(RecorderTest, TheLoopTopicsAloneReadNoObserverCopyAndAreForLockstepOnly) {
+  const std::string path = Path("loop.mcap");
+  RecorderOptions o;
+  o.participant.domain_id = kDomain;
+  o.clock = dds::ClockMode::kLockstep;
+  o.out_path = path;
+  o.lockstep_loop_topics_only = true;
+  Recorder recorder(o);
+  dds::ParticipantOptions p;
+  p.domain_id = kDomain;
+  p.name = "recorder_test_loop_writer";
+  dds::Participant participant(p);
+  dds::Writer<adcs::msg::SensorSetPubSubType> sets(participant, idl::kSensorSetTopic,
+                                                   idl::qos::kLockstepWriter);
+  dds::Writer<adcs::msg::AttitudePubSubType> attitude(participant, idl::kAttitudeTopic,
+                                                      idl::qos::kLockstepWriter);
+  ASSERT_TRUE(sets.WaitForMatch(1, std::chrono::seconds(10)));
+  // Both writers were announced together: the recorder matched one, so it had the other too.
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_EQ(attitude.matched(), 0);
+  adcs::msg::SensorSet set;
+  set.satellite_id(1);
+  for (int i = 1; i <= 20; ++i) {
+    set.stamp().seq(static_cast<std::uint64_t>(i));
+    sets.Write(set);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  recorder.Stop();
+
+  mcap::Reader reader(path);
+  ASSERT_TRUE(reader.ReadMessages({}).complete);  // reads the channels
+  std::map<std::string, std::uint16_t> id_of;
+  for (const auto& [id, c] : reader.channels()) id_of[c.topic] = id;
+  EXPECT_EQ(id_of.count(idl::kAttitudeTopic), 0u);
+  EXPECT_EQ(id_of.count(idl::kBodyRateTopic), 0u);
+  EXPECT_EQ(id_of.count(idl::kWheelTelemetryTopic), 0u);
+  EXPECT_EQ(id_of.count(idl::kCommandReceiptTopic), 0u);
+  ASSERT_EQ(id_of.count(idl::kSensorSetTopic), 1u);
+  EXPECT_EQ(id_of.count(idl::kWheelTorqueCommandTopic), 1u);
+  EXPECT_EQ(id_of.count(idl::kMeasuredWheelTelemetryTopic), 1u);
+  std::size_t recorded = 0;
+  const std::uint16_t set_id = id_of[idl::kSensorSetTopic];
+  const mcap::ReadResult r = reader.ReadMessages([&](const mcap::MessageView& m) {
+    if (m.channel_id == set_id) ++recorded;
+  });
+  ASSERT_TRUE(r.complete) << r.reason;
+  EXPECT_EQ(recorded, 20u);  // as the attitude samples above
+  const mcap::Metadata* meta = nullptr;
+  for (const auto& m : reader.metadata()) {
+    if (m.name == "adcs.recorder") meta = &m;
+  }
+  ASSERT_NE(meta, nullptr);
+  EXPECT_EQ(meta->metadata.at("topics").rfind("loop:", 0), 0u) << meta->metadata.at("topics");
+  std::filesystem::remove(path);
+
+  o.clock = dds::ClockMode::kRealtime;
+  o.out_path = Path("loop-realtime.mcap");
+  try {
+    Recorder refused(o);
+    FAIL() << "the loop's topics alone accepted in realtime";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("lockstep"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(o.out_path));
+}
+
 TEST_F(RecorderTest, AnUnwritableFileIsAClearErrorBeforeAnyDds) {
   RecorderOptions o;
   o.participant.domain_id = kDomain;

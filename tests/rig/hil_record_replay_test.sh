@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # deploy/hil replay (issue #16): a controller re-driven from a lockstep run's recording.mcap.
-#   1. deploy/hil run --clock lockstep --record (pd_smc, 20 s at 100 Hz: 2000 steps, two
-#      chunks of the recorder's 1 MiB): the run folder has recording.mcap.
+#   1. deploy/hil run --clock lockstep --record (pd_smc, 40 s at 100 Hz: 4000 steps; the loop's
+#      own topics, two chunks of the recorder's 1 MiB): the run folder has recording.mcap.
 #   2. deploy/hil replay RUN into the same preset: exit 0, every replayed command identical to
 #      the recorded one, one replayed step per recorded sensor set (in order, seqs within the
-#      run's 2000 steps; at least half recorded: the recorder's readers are best effort and may
+#      run's 4000 steps; at least half recorded: the recorder's readers are best effort and may
 #      lose samples on a loaded host, by design), replay.csv one row a step, replay.svg.
 #   3. into pd_beta_smc: exit 4 and a reported divergence (seq within the run, an axis).
 #   4. the recording cut inside its last chunk (a recorder killed mid-write): exit 0, identical
@@ -20,16 +20,20 @@ repo="$(cd "$(dirname "$0")/../.." && pwd)"
 bin="$1"
 out="$(mktemp -d /tmp/adcs-hil-replay.XXXXXX)"
 trap 'rm -rf "$out"' EXIT
-readonly STEPS=2000
+readonly STEPS=4000
 fail=0
 hil() { "$repo/deploy/hil" "$@" --build-dir "$bin"; }
 
 # 1. The recorded run.
-hil run --record --clock lockstep --duration 20 --controller "$repo/deploy/controllers/pd_smc.yaml" \
+hil run --record --clock lockstep --duration 40 --controller "$repo/deploy/controllers/pd_smc.yaml" \
   --priority 0 --plant-priority 0 --domain 82 --out "$out/runs" >"$out/run.log" 2>&1; rc=$?
 run="$(ls -d "$out/runs"/*/ 2>/dev/null | head -1)"; run="${run%/}"
 [[ $rc -eq 0 && -s "$run/recording.mcap" ]] ||
   { echo "FAIL: the recorded run exited $rc (recording: $(ls -l "$run/recording.mcap" 2>&1)):"; cat "$out/run.log"; exit 1; }
+# Without --monitor the loop's own topics: sensor sets and commands, no observer copy.
+"$bin/mcap_tool" info "$run/recording.mcap" >"$out/info.txt" 2>&1
+grep -q " adcs/sensor_set \[" "$out/info.txt" && ! grep -q " adcs/attitude \[" "$out/info.txt" ||
+  { echo "FAIL: not the loop's topics alone (sensor sets, no attitude):"; cat "$out/info.txt"; fail=1; }
 
 # Checks one replay's report: check_report DIR EXPECT_IDENTICAL MIN_STEPS DAMAGED
 check_report() {

@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
                "source timestamp, into one MCAP file (CDR messages, IDL schemas). Runs until "
                "SIGINT/SIGTERM, then writes the summary and exits 0."};
   RecorderOptions options;
-  std::string qos, monitor_qos, clock{"realtime"}, compression{"zstd"}, log_level{"info"};
+  std::string qos, monitor_qos, clock{"realtime"}, compression{"zstd"}, log_level{"info"}, topic_set{"all"};
   app.add_option("--qos", qos, "rig QoS profile file (default $ADCS_QOS_PROFILE or deploy/qos/adcs_qos.xml)");
   app.add_option("--monitor-qos", monitor_qos,
                  "QoS file with the recorder_* reader profiles (default monitor/qos/monitor_qos.xml)");
@@ -40,6 +40,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 64));
   app.add_option("--clock", clock, "rig clock mode (picks the reader profiles' ownership)")
       ->check(CLI::IsMember({"realtime", "lockstep"}))->capture_default_str();
+  app.add_option("--topics", topic_set,
+                 "all: every rig topic; loop (lockstep only): the loop's own topics (sensor sets, "
+                 "commands, measured wheels, loop timing), not the attitude, body rate, wheel "
+                 "telemetry and receipts a lockstep plant writes only while someone reads them")
+      ->check(CLI::IsMember({"all", "loop"}))->capture_default_str();
   app.add_option("--compression", compression, "chunk compression")
       ->check(CLI::IsMember({"zstd", "none"}))->capture_default_str();
   std::string security_dir, security_role{"monitor"};
@@ -54,6 +59,7 @@ int main(int argc, char** argv) {
   if (const int rc = adcs::cli::Parse(app, argc, argv); rc >= 0) return rc;
   spdlog::set_level(spdlog::level::from_str(log_level));
   options.clock = clock == "lockstep" ? adcs::dds::ClockMode::kLockstep : adcs::dds::ClockMode::kRealtime;
+  options.lockstep_loop_topics_only = topic_set == "loop";
   options.compression = compression == "none" ? adcs::mcap::Compression::kNone : adcs::mcap::Compression::kZstd;
   try {
     const std::filesystem::path out_dir = std::filesystem::absolute(options.out_path).parent_path();
@@ -67,10 +73,10 @@ int main(int argc, char** argv) {
     adcs::dds::LoadQosFile(adcs::monitor::ResolveMonitorQosFile(monitor_qos));
     adcs::rt::InstallStopHandlers();
     Recorder recorder(options);
-    spdlog::info("recorder: domain {}, transport {}, {} clock, satellites {}, into {} ({})",
+    spdlog::info("recorder: domain {}, transport {}, {} clock, satellites {}, topics {}, into {} ({})",
                  options.participant.domain_id, options.participant.profile, clock,
                  options.satellites > 0 ? "1.." + std::to_string(options.satellites) : "all",
-                 options.out_path, compression);
+                 topic_set, options.out_path, compression);
     // One line each time more writers match a topic (deploy/hil waits for the controllers'
     // command writers before it starts a lockstep plant, so the first step is recorded too).
     const std::vector<adcs::recorder::ChannelCounts> topics = recorder.counts();

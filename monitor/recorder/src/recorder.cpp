@@ -109,6 +109,8 @@ struct TopicEntry {
   Stream stream;
   const char* realtime_writer_profile;  // "" when the topic is not written in realtime
   const char* lockstep_writer_profile;
+  /// A lockstep plant writes it only for an observer (the loop carries it in the sensor set).
+  bool lockstep_observer_copy;
   std::uint32_t (*max_bytes)();
   std::unique_ptr<AnyReader> (*make)(dds::Participant&, const std::string& topic,
                                      const std::string& profile, std::uint32_t satellites,
@@ -132,9 +134,9 @@ const char* TypeName() {
 
 template <typename PubSubT>
 TopicEntry Entry(const char* topic, const char* idl, Stream stream, const char* realtime_writer,
-                 const char* lockstep_writer) {
+                 const char* lockstep_writer, bool lockstep_observer_copy = false) {
   return {topic, TypeName<PubSubT>(), idl, stream, realtime_writer, lockstep_writer,
-          &TypedReader<PubSubT>::MaxBytes, &Make<PubSubT>};
+          lockstep_observer_copy, &TypedReader<PubSubT>::MaxBytes, &Make<PubSubT>};
 }
 
 /// Every topic of idl/TOPICS.md's table.
@@ -143,14 +145,14 @@ std::vector<TopicEntry> Topics() {
   namespace msg = adcs::msg;
   return {
       Entry<msg::AttitudePubSubType>(idl::kAttitudeTopic, idl_text::kAttitude, Stream::kSample,
-                                     q::kRtSensorWriter, q::kLockstepWriter),
+                                     q::kRtSensorWriter, q::kLockstepWriter, true),
       Entry<msg::BodyRatePubSubType>(idl::kBodyRateTopic, idl_text::kBodyRate, Stream::kSample,
-                                     q::kRtSensorWriter, q::kLockstepWriter),
+                                     q::kRtSensorWriter, q::kLockstepWriter, true),
       Entry<msg::SensorSetPubSubType>(idl::kSensorSetTopic, idl_text::kSensorSet, Stream::kSample,
                                       "", q::kLockstepWriter),
       Entry<msg::WheelTelemetryPubSubType>(idl::kWheelTelemetryTopic, idl_text::kWheelTelemetry,
                                            Stream::kSample, q::kRtSensorWriter,
-                                           q::kLockstepWriter),
+                                           q::kLockstepWriter, true),
       Entry<msg::WheelTelemetryPubSubType>(idl::kMeasuredWheelTelemetryTopic,
                                            idl_text::kWheelTelemetry, Stream::kSample,
                                            q::kRtSensorWriter, q::kLockstepWriter),
@@ -159,10 +161,24 @@ std::vector<TopicEntry> Topics() {
                                                q::kRtCommandWriter, q::kLockstepWriter),
       Entry<msg::CommandReceiptPubSubType>(idl::kCommandReceiptTopic, idl_text::kCommandReceipt,
                                            Stream::kSample, q::kRtSensorWriter,
-                                           q::kLockstepWriter),
+                                           q::kLockstepWriter, true),
       Entry<msg::LoopTimingPubSubType>(idl::kLoopTimingTopic, idl_text::kLoopTiming,
                                        Stream::kTiming, q::kTimingWriter, q::kTimingWriter),
   };
+}
+
+/// The topics `options` records: every one, or in lockstep with lockstep_loop_topics_only the
+/// loop's own.
+std::vector<TopicEntry> Recorded(const RecorderOptions& options) {
+  std::vector<TopicEntry> topics = Topics();
+  if (!options.lockstep_loop_topics_only) return topics;
+  if (options.clock != dds::ClockMode::kLockstep) {
+    throw std::invalid_argument(
+        "recorder: the loop's topics alone is for lockstep (in realtime the attitude, body rate "
+        "and wheel telemetry are the controller's inputs)");
+  }
+  std::erase_if(topics, [](const TopicEntry& t) { return t.lockstep_observer_copy; });
+  return topics;
 }
 
 std::span<const std::uint8_t> Bytes(const char* text) {
@@ -222,7 +238,7 @@ struct Recorder::CanChannel {
 
 Recorder::Recorder(const RecorderOptions& options) : options_(options) {
   const bool lockstep = options_.clock == dds::ClockMode::kLockstep;
-  const std::vector<TopicEntry> topics = Topics();
+  const std::vector<TopicEntry> topics = Recorded(options_);
   for (const TopicEntry& t : topics) {
     if (t.max_bytes() > kMaxSampleBytes) {
       throw std::runtime_error(fmt::format("recorder: a {} sample can take {} bytes, more than a "
@@ -363,7 +379,13 @@ void Recorder::Finish() {
                                          : "all"},
                       {"domain", std::to_string(options_.participant.domain_id)},
                       {"clock", options_.clock == dds::ClockMode::kLockstep ? "lockstep"
-                                                                            : "realtime"}};
+                                                                            : "realtime"},
+                      {"topics", options_.lockstep_loop_topics_only
+                                     ? "loop: the lockstep loop's own; attitude, body rate, "
+                                       "wheel telemetry and command receipts not read (the plant "
+                                       "writes them for an observer only; the sensor set carries "
+                                       "the measured attitude, rate and wheel momentum)"
+                                     : "all"}};
   for (const ChannelCounts& c : counts()) {
     m[c.topic + ".received"] = std::to_string(c.received);
     m[c.topic + ".written"] = std::to_string(c.written);

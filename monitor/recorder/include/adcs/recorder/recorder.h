@@ -41,6 +41,10 @@ struct RecorderOptions {
   /// CAN interfaces whose frames are recorded too (channel can/<iface>, each frame with its
   /// kernel receive time): every frame on the bus, the bridge's and the wheels'.
   std::vector<std::string> can_interfaces;
+  /// Lockstep only: leave out the plant's observer copies (attitude, body rate, wheel
+  /// telemetry, command receipts), which a lockstep plant writes only while someone reads them.
+  /// The loop's own topics (sensor sets, commands, measured wheels, loop timing) are recorded.
+  bool lockstep_loop_topics_only{false};
 };
 
 /// One recorded channel's totals.
