@@ -98,6 +98,10 @@ Participant::Participant(const ParticipantOptions& options) : options_(options) 
     publisher_qos.partition().push_back(options.partition.c_str());
     subscriber_qos.partition().push_back(options.partition.c_str());
   }
+  for (const std::string& partition : options.more_partitions) {
+    publisher_qos.partition().push_back(partition.c_str());
+    subscriber_qos.partition().push_back(partition.c_str());
+  }
   publisher_ = participant_->create_publisher(publisher_qos);
   subscriber_ = participant_->create_subscriber(subscriber_qos);
   if (publisher_ == nullptr || subscriber_ == nullptr) {

@@ -25,9 +25,11 @@ inline std::int64_t DurationNs(const eprosima::fastrtps::Duration_t& d) noexcept
   return static_cast<std::int64_t>(d.seconds) * rt::kNsPerSecond + d.nanosec;
 }
 
-/// Satellites 1..count on one reader (the monitor of a constellation).
+/// Satellites first..first + count - 1 on one reader (the monitor of a constellation:
+/// 1..count; a process of several satellites: its own).
 struct SatelliteRange {
   std::uint32_t count{0};
+  std::uint32_t first{1};
 };
 
 /// The instance handle Fast DDS gives the samples of one satellite on a topic keyed by
@@ -135,7 +137,7 @@ class Reader {
     reader_ = participant.CreateReader(fdds::TypeSupport(new PubSubT()), topic, profile,
                                        &listener_);
   }
-  /// A reader of satellites 1..satellites.count: each one's requested-deadline misses (with
+  /// A reader of the satellites of a SatelliteRange: each one's requested-deadline misses (with
   /// or without a writer matched) are counted apart, in satellite_deadline_misses(id), and
   /// also in deadline_misses()/unmatched_misses(); a miss of any other instance goes to
   /// foreign_misses(). Writer changes are not counted (every satellite has its own writer).
@@ -143,10 +145,11 @@ class Reader {
          SatelliteRange satellites, OnSample on_sample)
       : participant_(participant), listener_(std::move(on_sample)) {
     listener_.satellite_count = satellites.count;
+    listener_.first_satellite = satellites.first;
     listener_.satellites = std::make_unique<typename Listener::Satellite[]>(satellites.count);
     for (std::uint32_t i = 0; i < satellites.count; ++i) {
-      listener_.satellites[i].plain = SatelliteInstance<PubSubT>(i + 1, false);
-      listener_.satellites[i].protected_ = SatelliteInstance<PubSubT>(i + 1, true);
+      listener_.satellites[i].plain = SatelliteInstance<PubSubT>(satellites.first + i, false);
+      listener_.satellites[i].protected_ = SatelliteInstance<PubSubT>(satellites.first + i, true);
     }
     reader_ = participant.CreateReader(fdds::TypeSupport(new PubSubT()), topic, profile,
                                        &listener_);
@@ -171,8 +174,9 @@ class Reader {
   }
   /// Requested-deadline misses of satellite `id` (a reader of a SatelliteRange; 0 otherwise).
   std::uint64_t satellite_deadline_misses(std::uint32_t id) const noexcept {
-    if (id < 1 || id > listener_.satellite_count) return 0;
-    return listener_.satellites[id - 1].misses.load(std::memory_order_relaxed);
+    const std::uint32_t first = listener_.first_satellite;
+    if (id < first || id - first >= listener_.satellite_count) return 0;
+    return listener_.satellites[id - first].misses.load(std::memory_order_relaxed);
   }
   /// Writers currently alive (liveliness).
   int alive_writers() const noexcept { return listener_.alive.load(std::memory_order_relaxed); }
@@ -263,14 +267,15 @@ class Reader {
     }
     fdds::InstanceHandle_t followed;
     fdds::InstanceHandle_t followed_protected;
-    // A reader of satellites 1..satellite_count: their handles (plain and protected), set
-    // before the reader exists, and each one's misses.
+    // A reader of satellites first_satellite.. (satellite_count of them): their handles (plain
+    // and protected), set before the reader exists, and each one's misses.
     struct Satellite {
       fdds::InstanceHandle_t plain;
       fdds::InstanceHandle_t protected_;
       std::atomic<std::uint64_t> misses{0};
     };
     std::uint32_t satellite_count{0};
+    std::uint32_t first_satellite{1};
     std::unique_ptr<Satellite[]> satellites;
     Satellite* SatelliteOf(const fdds::InstanceHandle_t& h) const noexcept {
       for (std::uint32_t i = 0; i < satellite_count; ++i) {

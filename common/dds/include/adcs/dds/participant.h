@@ -19,6 +19,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "adcs/dds/security_files.h"
 #include "adcs/idl/topics.h"
@@ -65,11 +66,15 @@ struct ParticipantOptions {
   /// it from --satellite), EverySatellitePartition() for an observer of all of them. Empty:
   /// the default partition, which matches no satellite's.
   std::string partition{SatellitePartition(1)};
+  /// Further partitions of the same publisher and subscriber: a process that serves several
+  /// satellites is in each one's SatellitePartition (common/rigbench's multisat programs).
+  std::vector<std::string> more_partitions{};
 };
 
 class Participant {
  public:
-  /// Creates the participant and one publisher and one subscriber, both in options.partition.
+  /// Creates the participant and one publisher and one subscriber, both in options.partition
+  /// and options.more_partitions.
   /// The QoS file must be loaded (LoadQosFile). With options.security set, checks the files
   /// first (CheckSecurityFiles) and creates the participant with Fast DDS's builtin security
   /// plugins. Throws std::runtime_error naming the step that failed, e.g. "participant profile
