@@ -139,3 +139,12 @@ set_tests_properties(rig.hil_record_replay PROPERTIES LABELS rig TIMEOUT 180)
 add_test(NAME rig.hil_replay_realtime
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_replay_realtime_test.sh ${PROJECT_BINARY_DIR}/bin)
 set_tests_properties(rig.hil_replay_realtime PROPERTIES LABELS rig TIMEOUT 120)
+
+# The alternative layout of issue #15 (common/rigbench's multisat programs, benchmark builds
+# only): 4 satellites per process for 2 s, each plant slot gets its own satellite's commands
+# only. DDS domain 223.
+if(TARGET adcs_multisat_plant)
+  add_test(NAME rig.multisat_layout
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/multisat_layout_test.sh ${PROJECT_BINARY_DIR}/bin)
+  set_tests_properties(rig.multisat_layout PROPERTIES LABELS rig TIMEOUT 60)
+endif()
