@@ -1,0 +1,197 @@
+#!/usr/bin/env bash
+# deploy/bench/constellation-layouts.sh — issue #15's two layouts of N satellites side by side,
+# printed as one Markdown table (deploy/RIG.md, "Two layouts").
+#
+#   deploy/bench/constellation-layouts.sh [--satellites 16,24,32,64] [--seconds 30]
+#       [--domain 225] [--discovery-timeout 30] [--build-dir DIR] [--out FILE]
+#
+# For each N, realtime at 100 Hz for --seconds:
+#   (a) per satellite: deploy/bench/constellation.sh --satellites N (N plant_sim + N controller
+#       processes, each satellite in its own partition), no lockstep; its figures are taken from
+#       its tables;
+#   (b) multisat: one adcs_multisat_plant (SCHED_FIFO 70, as plant_sim under deploy/hil) and one
+#       adcs_multisat_controller (SCHED_FIFO 80, --phase-us 500) with M = N; CPU and RSS sampled
+#       from /proc every second.
+# Run as root (SCHED_FIFO). Needs plant_sim, controller (and cyclictest, for (a)) and the two
+# multisat programs (ADCS_BUILD_BENCHMARKS) built. Uses DDS domain D (and D + 2, in (a)); for
+# figures to keep, hold the build lock: flock /tmp/adcs-build.lock ...
+set -u -o pipefail
+REPO="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+BENCH="$REPO/deploy/bench"
+satellites=16,24,32,64 seconds=30 domain=225 discovery_timeout=30 build_dir="" out=""
+rate_hz=100
+args=("$@")
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --satellites) satellites="$2"; shift 2 ;;
+    --seconds) seconds="$2"; shift 2 ;;
+    --domain) domain="$2"; shift 2 ;;
+    --discovery-timeout) discovery_timeout="$2"; shift 2 ;;
+    --build-dir) build_dir="$2"; shift 2 ;;
+    --out) out="$2"; shift 2 ;;
+    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
+    *) echo "constellation-layouts: unknown option '$1'" >&2; exit 1 ;;
+  esac
+done
+[[ "$(id -u)" == 0 ]] || { echo "constellation-layouts: run as root (SCHED_FIFO)" >&2; exit 1; }
+[[ -z "$build_dir" ]] && build_dir="$REPO/build/default/bin"
+for exe in plant_sim controller adcs_multisat_plant adcs_multisat_controller; do
+  [[ -x "$build_dir/$exe" ]] || { echo "constellation-layouts: $exe not built in $build_dir (pass --build-dir)" >&2; exit 1; }
+done
+source "$BENCH/results_header.sh"
+cd "$REPO" || exit 1  # the multisat programs read deploy/scenarios, deploy/controllers
+
+work="$(mktemp -d /tmp/constellation-layouts.XXXXXX)"
+bg_pids=()
+cleanup() { local p; for p in "${bg_pids[@]}"; do kill "$p" 2>/dev/null; done; wait 2>/dev/null; }
+trap cleanup EXIT
+trap 'cleanup; exit 130' INT TERM
+
+command_line="deploy/bench/constellation-layouts.sh${args[*]:+ ${args[*]}}"
+header="$(results_header "Two layouts of N satellites (deploy/bench/constellation-layouts.sh)" "$command_line")"
+echo "constellation-layouts: N = $satellites, ${seconds} s each; work dir $work" >&2
+
+# /proc samples of PIDs once a second while the first one lives: "t pid utime+stime[ticks] rss[kB]".
+sample_procs() {  # OUT PID...
+  local out="$1" p; shift
+  while kill -0 "$1" 2>/dev/null; do
+    for p in "$@"; do
+      [[ -r /proc/$p/stat ]] || continue
+      echo "$EPOCHREALTIME $p $(awk '{print $14 + $15}' "/proc/$p/stat" 2>/dev/null) $(awk '/^VmRSS/ {print $2}' "/proc/$p/status" 2>/dev/null)"
+    done >>"$out"
+    sleep 1
+  done
+}
+
+for n in ${satellites//,/ }; do
+  # ---- (a) one process per satellite and role: constellation.sh's realtime part.
+  echo "constellation-layouts: N = $n, per satellite (constellation.sh)" >&2
+  "$BENCH/constellation.sh" --satellites "$n" --seconds "$seconds" --lockstep-satellites "" \
+    --domain "$domain" --discovery-timeout "$discovery_timeout" --build-dir "$build_dir" \
+    >"$work/per-satellite-$n.md" 2>"$work/per-satellite-$n.err"
+  echo "$?" >"$work/per-satellite-$n.rc"
+
+  # ---- (b) one process per role for all N satellites.
+  echo "constellation-layouts: N = $n, multisat (one plant, one controller process)" >&2
+  common=(--satellites "$n" --first-id 1 --rate-hz "$rate_hz" --domain "$domain" --log-level warn
+          --discovery-timeout "$discovery_timeout")
+  launch_s=$EPOCHREALTIME
+  # The controller stops when the plant has left (--seconds is its upper bound).
+  "$build_dir/adcs_multisat_controller" "${common[@]}" --priority 80 --phase-us 500 \
+    --seconds $((seconds + 2 * discovery_timeout + 60)) >"$work/ctl-$n.out" 2>&1 &
+  ctl_pid=$!
+  "$build_dir/adcs_multisat_plant" "${common[@]}" --priority 70 --seconds "$seconds" \
+    >"$work/plant-$n.out" 2>&1 &
+  plant_pid=$!; bg_pids=("$ctl_pid" "$plant_pid")
+  sample_procs "$work/samples-$n.txt" "$plant_pid" "$ctl_pid" &
+  bg_pids+=("$!")
+  wait "$plant_pid"; plant_rc=$?
+  timeout 30 tail --pid="$ctl_pid" -f /dev/null; kill "$ctl_pid" 2>/dev/null
+  wait "$ctl_pid"; ctl_rc=$?
+  bg_pids=()
+  echo "$launch_s $plant_rc $ctl_rc" >"$work/multisat-$n.run"
+done
+
+table="$(python3 - "$work" "$satellites" <<'PY'
+import json, os, statistics, sys
+work, ns = sys.argv[1], [int(n) for n in sys.argv[2].split(",")]
+
+def cells(md, header_word, n):
+    """The cells of row N of constellation.sh's table whose header names header_word."""
+    table = None
+    for line in md.splitlines():
+        if line.startswith("| N |"):
+            table = header_word in line
+        elif table and line.startswith("| "):
+            c = [x.strip() for x in line.strip().strip("|").split("|")]
+            if c[0].split()[0] == str(n):
+                return c
+    return None
+
+def last_json(path):
+    try:
+        lines = [l for l in open(path) if l.startswith("{")]
+        return json.loads(lines[-1]) if lines else None
+    except OSError:
+        return None
+
+rows = []
+for n in ns:
+    md = open(os.path.join(work, f"per-satellite-{n}.md")).read()
+    rc = open(os.path.join(work, f"per-satellite-{n}.rc")).read().strip()
+    a, b = cells(md, "deadline misses", n), cells(md, "wake-up p99", n)
+    if a and b:
+        # a: N, run, controllers' misses, plants' misses, overruns, safe mode, zero-torque episodes,
+        #    zero-torque time, sample age; b: N, wake p99, wake max, cyclictest, CPU/process,
+        #    total CPU, RSS/process, total RSS, launch to closed.
+        rows.append(f"| {n} | per satellite | {2 * n} | plants {a[3]}; controllers {a[2]} | "
+                    f"zero torque {a[7]} s (episodes {a[6]}) | {b[1]} (median / max) | {b[5]} | {b[7]} | "
+                    f"{b[8]} (first / last) | {a[1]} |")
+    else:
+        err = open(os.path.join(work, f"per-satellite-{n}.err")).read().strip().splitlines()
+        rows.append(f"| {n} | per satellite | {2 * n} | | | | | | | constellation.sh exit {rc}: "
+                    f"{(err[-1] if err else 'no table').replace('|', '/')[:200]} |")
+
+    launch_s, plant_rc, ctl_rc = open(os.path.join(work, f"multisat-{n}.run")).read().split()
+    plant = last_json(os.path.join(work, f"plant-{n}.out"))
+    ctl = last_json(os.path.join(work, f"ctl-{n}.out"))
+    if plant is None or ctl is None:
+        tail = [l for l in open(os.path.join(work, f"plant-{n}.out")).read().splitlines() if l][-1:] or ["no output"]
+        rows.append(f"| {n} | multisat | 2 | | | | | | | failed (plant exit {plant_rc}, controller exit "
+                    f"{ctl_rc}): {tail[0].replace('|', '/')[:200]} |")
+        continue
+    # CPU %: over the samples from 2 s after the last loop closed to the last sample (steady
+    # state, as constellation.sh's per-process medians); RSS: each process's median sample.
+    samples = {}
+    for line in open(os.path.join(work, f"samples-{n}.txt")):
+        f = line.split()
+        if len(f) == 4:
+            samples.setdefault(f[1], []).append((float(f[0]), int(f[2]), int(f[3])))
+    hz = os.sysconf("SC_CLK_TCK")
+    start = plant["last_loop_closed_real_s"] + 2.0
+    cpu, rss = 0.0, 0.0
+    for s in samples.values():
+        s = [x for x in s if x[0] >= start] or s
+        if len(s) >= 2 and s[-1][0] > s[0][0]:
+            cpu += 100.0 * (s[-1][1] - s[0][1]) / hz / (s[-1][0] - s[0][0])
+        rss += statistics.median(x[2] for x in s) / 1024.0
+    closed = plant["last_loop_closed_real_s"] - float(launch_s) if plant["loops_closed"] else None
+    worst = max(plant["per_satellite"], key=lambda s: s["deadline_misses"])
+    result = "completed" if plant_rc == "0" and ctl_rc == "0" else f"failed (plant exit {plant_rc}, controller exit {ctl_rc})"
+    rows.append(f"| {n} | multisat | 2 | plants {plant['deadline_misses']} / {worst['deadline_misses']}; "
+                f"controllers {ctl['deadline_misses_matched']} ({ctl['deadline_misses']}) | "
+                f"stale steps {plant['stale_steps']}, plant overruns {plant['overruns']}, controller overruns "
+                f"{ctl['overruns']} | {ctl['wake_latency_p99_us']:.0f} | {cpu:.0f} | {rss:.0f} | "
+                f"{'n/a' if closed is None else f'{closed:.2f}'} ({plant['loops_closed']} / {n} closed) | {result} |")
+
+print("| N | layout | processes | deadline misses: plants total / max per satellite; controllers in the loop (all) | "
+      "fail-safe | controllers' wake-up p99 [µs] | CPU % total | RSS total [MiB] | launch to loops closed [s] | run |")
+print("|---|---|---|---|---|---|---|---|---|---|")
+print("\n".join(rows))
+PY
+)"
+
+report="$header
+$(results_build_line "$(cd "$build_dir/.." && pwd)" 2>/dev/null)
+
+How measured:
+- Realtime, ${rate_hz} Hz, ${seconds} s per N, DDS domain $domain, adcs_udp_loopback, nominal.yaml, pd_smc.
+- per satellite: \`deploy/bench/constellation.sh --satellites N --seconds $seconds --lockstep-satellites \"\"\`
+  (deploy/hil run --satellites N: N plant_sim + N controller processes); its cells as it prints them (see its
+  \"How measured\": controllers' misses counted in the loop, CPU and RSS the sums of per-process medians, launch to
+  the first and the last satellite's first command; zero-torque time total / max [s]).
+- multisat: one adcs_multisat_plant (SCHED_FIFO 70, one loop at the plant step, 1 ms, integrating the N plants)
+  and one adcs_multisat_controller (SCHED_FIFO 80, one loop at the control period, N laws, --phase-us 500), each
+  one participant in the N satellites' partitions, one writer and one reader per topic, one keyed instance per
+  satellite (common/rigbench/multisat_*.cpp). Deadline misses: the plant's command reader's per satellite (50 ms,
+  total / max per satellite); the controller's while its plant was matched (in parentheses: all, including after
+  the plant left). Stale steps: plant steps of zero torque after a satellite's first command. Overruns: whole
+  periods the loop skipped (the rig's definition). Wake-up p99: the controller loop's (actual − intended wake,
+  cyclictest's measure). CPU %: /proc/PID/stat of both processes from 2 s after the last loop closed to the end
+  (100 % = one CPU; $(nproc) CPUs here); RSS: the median VmRSS sample of each, summed. Launch to loops closed:
+  from just before both start to the plant's receipt of the last satellite's first command.
+
+$table"
+echo "$report"
+[[ -n "$out" ]] && echo "$report" >"$out"
+rm -rf "$work"
