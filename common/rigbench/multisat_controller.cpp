@@ -223,6 +223,7 @@ class MultisatController {
         {"foreign_samples", attitude_.foreign() + rate_.foreign() + wheels_.foreign()},
         {"rejected_samples",
          attitude_.faults().total() + rate_.faults().total() + wheels_.faults().total()},
+        {"failed_writes", command_writer_.failed_writes()},
         {"per_satellite", per}};
     j.update(ProcessUsageJson());
     return j;

@@ -198,7 +198,8 @@ class MultisatPlant {
                         {"rejected_commands", commands_.faults().total()},
                         {"loops_closed", closed},
                         {"last_loop_closed_real_s", last_closed_real_s},
-                        {"per_satellite", per}};
+                        {"failed_writes", attitude_writer_.failed_writes() + rate_writer_.failed_writes() + wheel_writer_.failed_writes()},
+        {"per_satellite", per}};
     j.update(ProcessUsageJson());
     return j;
   }

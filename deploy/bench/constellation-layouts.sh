@@ -161,7 +161,7 @@ for n in ns:
     rows.append(f"| {n} | multisat | 2 | plants {plant['deadline_misses']} / {worst['deadline_misses']}; "
                 f"controllers {ctl['deadline_misses_matched']} ({ctl['deadline_misses']}) | "
                 f"stale steps {plant['stale_steps']}, plant overruns {plant['overruns']}, controller overruns "
-                f"{ctl['overruns']} | {ctl['wake_latency_p99_us']:.0f} | {cpu:.0f} | {rss:.0f} | "
+                f"{ctl['overruns']}, failed writes {plant['failed_writes'] + ctl['failed_writes']} | {ctl['wake_latency_p99_us']:.0f} | {cpu:.0f} | {rss:.0f} | "
                 f"{'n/a' if closed is None else f'{closed:.2f}'} ({plant['loops_closed']} / {n} closed) | {result} |")
 
 print("| N | layout | processes | deadline misses: plants total / max per satellite; controllers in the loop (all) | "
@@ -185,7 +185,8 @@ How measured:
   one participant in the N satellites' partitions, one writer and one reader per topic, one keyed instance per
   satellite (common/rigbench/multisat_*.cpp). Deadline misses: the plant's command reader's per satellite (50 ms,
   total / max per satellite); the controller's while its plant was matched (in parentheses: all, including after
-  the plant left). Stale steps: plant steps of zero torque after a satellite's first command. Overruns: whole
+  the plant left). Stale steps: plant steps of zero torque after a satellite's first command. Failed writes:
+  samples Fast DDS refused, both processes. Overruns: whole
   periods the loop skipped (the rig's definition). Wake-up p99: the controller loop's (actual − intended wake,
   cyclictest's measure). CPU %: /proc/PID/stat of both processes from 2 s after the last loop closed to the end
   (100 % = one CPU; $(nproc) CPUs here); RSS: the median VmRSS sample of each, summed. Launch to loops closed:

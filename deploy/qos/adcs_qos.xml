@@ -89,6 +89,14 @@
     <data_writer profile_name="rt_sensor_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <!-- Instances: up to 256, as the readers'. A writer of one satellite has one; a writer of
+             several (common/rigbench's multisat programs) one per satellite, and Fast DDS's
+             default of 10 refuses the write of an 11th instance. -->
+        <resourceLimitsQos>
+          <max_instances>256</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+          <max_samples>256</max_samples>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
@@ -134,6 +142,14 @@
     <data_writer profile_name="rt_command_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <!-- Instances: up to 256, as the readers'. A writer of one satellite has one; a writer of
+             several (common/rigbench's multisat programs) one per satellite, and Fast DDS's
+             default of 10 refuses the write of an 11th instance. -->
+        <resourceLimitsQos>
+          <max_instances>256</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+          <max_samples>256</max_samples>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>

@@ -141,7 +141,7 @@ add_test(NAME rig.hil_replay_realtime
 set_tests_properties(rig.hil_replay_realtime PROPERTIES LABELS rig TIMEOUT 120)
 
 # The alternative layout of issue #15 (common/rigbench's multisat programs, benchmark builds
-# only): 4 satellites per process for 2 s, each plant slot gets its own satellite's commands
+# only): 12 satellites per process for 2 s, each plant slot gets its own satellite's commands
 # only. DDS domain 223.
 if(TARGET adcs_multisat_plant)
   add_test(NAME rig.multisat_layout
