@@ -118,6 +118,9 @@ def main():
     clock = manifest.get("clock")
     if clock not in ("lockstep", "realtime"):
         fail_usage(f"'{run}': manifest.json has clock {clock!r}, not lockstep or realtime")
+    if clock == "realtime" and "standby" in manifest:
+        fail_usage(f"'{run}': a realtime run with --standby: the recording's command channel holds "
+                   "both controllers' commands, which cannot be told apart (replay a run without a standby)")
     preset = Path(a.controller) if a.controller else run / "config/controller.yaml"
     if not preset.is_file():
         fail_usage(f"--controller '{preset}': no such file")

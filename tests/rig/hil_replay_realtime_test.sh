@@ -11,7 +11,8 @@
 #      bound is only "some": each compared seq is a bit-exact match of a command computed anew.
 #      replay.csv one row per answered seq, replay.svg, and the answered-sequence fields.
 #   3. into pd_beta_smc: exit 4 and a divergence (a seq among the recorded ones, an axis).
-#   4. --satellite 2 of this satellite-1 recording: exit 1 naming what is missing.
+#   4. --satellite 2 of this satellite-1 recording: exit 1 naming what is missing; the same run
+#      folder with a standby in its manifest (a --standby run): exit 1 naming the standby.
 # Counts and bytes, no wall-time bound. DDS domains 85 (the run) and 86 (the replays).
 # KEEP=1 keeps the temporary folder (its path is /tmp/adcs-hil-replay-rt.*).
 # Usage: hil_replay_realtime_test.sh <bin dir>
@@ -83,5 +84,14 @@ want="no 'adcs/attitude' sample of satellite 2 (the recording has satellite(s) 1
 [[ $rc -eq 1 ]] && grep -qF -- "$want" "$out/bad.log" ||
   { echo "FAIL: replay --satellite 2 exited $rc, expected 1 with '$want':"; cat "$out/bad.log"; fail=1; }
 
-[[ $fail -eq 0 ]] && echo "PASS: a realtime recording replays identically into its (memoryless) preset over the seqs both answered, diverges into pd_beta_smc, and another satellite is refused"
+mkdir -p "$out/standby"
+cp -r "$run/config" "$run/recording.mcap" "$out/standby/"
+python3 -c 'import json, sys; m = json.load(open(sys.argv[1])); m["standby"] = {"stats": "controller_standby_stats.json"}; json.dump(m, open(sys.argv[2], "w"))' \
+  "$run/manifest.json" "$out/standby/manifest.json"
+hil replay "$out/standby" --domain 86 --out "$out/standby-replay" >"$out/standby.log" 2>&1; rc=$?
+want="a realtime run with --standby"
+[[ $rc -eq 1 ]] && grep -qF -- "$want" "$out/standby.log" ||
+  { echo "FAIL: replay of a --standby run exited $rc, expected 1 with '$want':"; cat "$out/standby.log"; fail=1; }
+
+[[ $fail -eq 0 ]] && echo "PASS: a realtime recording replays identically into its (memoryless) preset over the seqs both answered, diverges into pd_beta_smc, another satellite and a --standby run are refused"
 exit $fail
