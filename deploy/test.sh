@@ -29,10 +29,21 @@ host_has_vcan() {  # as deploy/vcan/with-vcan.sh decides: root, and vcan0 there 
   ip link set up vcan0 >/dev/null 2>&1
 }
 
+# A fresh build tree has no ctest cost data, and ctest -j2 then starts the tests in file order:
+# a long test started last keeps the step waiting for it alone. Each preset's tree is seeded
+# with the timings committed in .ci/ctest-costs/ (refresh.sh), so the longest start first; a
+# tree that has its own data keeps it.
+seed_test_costs() {  # PRESET
+  local to="build/$1/Testing/Temporary/CTestCostData.txt"
+  [[ -f "$to" || ! -f ".ci/ctest-costs/$1.txt" ]] && return 0
+  mkdir -p "$(dirname "$to")" && cp ".ci/ctest-costs/$1.txt" "$to"
+}
+
 begin "build: default"
 deploy/build.sh default
 took "build default"
 begin "test: default"
+seed_test_costs default
 ctest --preset default -j2 "$@"
 took "test default"
 
@@ -40,6 +51,7 @@ begin "build: debug-asan"
 deploy/build.sh debug-asan
 took "build debug-asan"
 begin "test: debug-asan"
+seed_test_costs debug-asan
 ctest --preset debug-asan -j2
 if [[ "${ADCS_VCAN_FORCE_UML:-0}" != 1 ]] && host_has_vcan; then
   ctest --preset debug-asan-vcan
@@ -52,5 +64,6 @@ begin "build: tsan"
 deploy/build.sh tsan
 took "build tsan"
 begin "test: tsan"
+seed_test_costs tsan
 ctest --preset tsan -j2
 took "test tsan"
