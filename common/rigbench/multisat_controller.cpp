@@ -24,27 +24,17 @@
 #include "adcs/idl/topics.h"
 #include "adcs/rt/clock.h"
 #include "multisat.h"
-#include "sensor_inputs.h"
+#include "controller_node.h"
 
 namespace adcs::multisat {
 namespace {
 
+using controller::AttitudeOf;
 using controller::MeasuredAttitude;
-using controller::MeasuredOf;
 using controller::MeasuredRate;
 using controller::MeasuredWheels;
-
-MeasuredAttitude AttitudeOf(const adcs::msg::Attitude& s, std::int64_t rx_ns) {
-  return MeasuredOf(s, rx_ns, s.q_IB());
-}
-MeasuredRate RateOf(const adcs::msg::BodyRate& s, std::int64_t rx_ns) {
-  return MeasuredOf(s, rx_ns, s.w_IB_B());
-}
-MeasuredWheels WheelsOf(const adcs::msg::WheelTelemetry& s, std::int64_t rx_ns) {
-  std::array<double, 3> h_w_B{};
-  for (std::size_t k = 0; k < 3; ++k) h_w_B[k] = s.wheels()[k].momentum_nms();
-  return MeasuredOf(s, rx_ns, h_w_B);
-}
+using controller::RateOf;
+using controller::WheelsOf;
 
 struct ControllerOptions {
   MultisatOptions common;
@@ -171,20 +161,7 @@ class MultisatController {
     }
     const MeasuredAttitude answered = a.value_or(MeasuredAttitude{});
     command_.satellite_id(o_.first_id + i);
-    command_.stamp().seq(++sat.seq);
-    command_.stamp().mono_ns(rt::NowNs());
-    command_.stamp().real_ns(rt::RealNowNs());
-    command_.answers().seq(answered.seq);
-    command_.answers().mono_ns(answered.source_mono_ns);
-    command_.answers().real_ns(answered.source_real_ns);
-    command_.answers_rx_mono_ns(answered.seq != 0 ? answered.rx_mono_ns : 0);
-    command_.rate_seq(ok ? r->seq : 0);
-    for (std::size_t k = 0; k < 3; ++k) {
-      const auto e = static_cast<Eigen::Index>(k);
-      command_.wheel_torque_cmd_nm()[k] = ok ? out.wheel_torque_cmd_nm(e) : 0.0;
-      command_.sliding_variable()[k] = ok ? out.sliding_variable(e) : 0.0;
-    }
-    command_.safe_mode(!ok);
+    controller::FillCommand(command_, ++sat.seq, out, answered, ok ? r->seq : 0, !ok);
     if (command_writer_.Write(command_)) ++sat.sent;
   }
 

@@ -91,21 +91,27 @@ ControllerNode::~ControllerNode() {
   inputs_.reset();
 }
 
+void FillCommand(adcs::msg::WheelTorqueCommand& command, std::uint64_t seq,
+                 const control::ControlOutput& out, const MeasuredAttitude& answered,
+                 std::uint64_t rate_seq, bool safe) noexcept {
+  command.stamp().seq(seq);
+  command.stamp().mono_ns(rt::NowNs());
+  command.stamp().real_ns(rt::RealNowNs());
+  command.answers().seq(answered.seq);
+  command.answers().mono_ns(answered.source_mono_ns);
+  command.answers().real_ns(answered.source_real_ns);
+  command.answers_rx_mono_ns(answered.seq != 0 ? answered.rx_mono_ns : 0);
+  command.rate_seq(rate_seq);
+  for (int i = 0; i < 3; ++i) {
+    command.wheel_torque_cmd_nm()[static_cast<std::size_t>(i)] = safe ? 0.0 : out.wheel_torque_cmd_nm(i);
+    command.sliding_variable()[static_cast<std::size_t>(i)] = safe ? 0.0 : out.sliding_variable(i);
+  }
+  command.safe_mode(safe);
+}
+
 void ControllerNode::Publish(const control::ControlOutput& out, const MeasuredAttitude& answered,
                              std::uint64_t rate_seq, bool safe) noexcept {
-  command_.stamp().seq(command_.stamp().seq() + 1);
-  command_.stamp().mono_ns(rt::NowNs());
-  command_.stamp().real_ns(rt::RealNowNs());
-  command_.answers().seq(answered.seq);
-  command_.answers().mono_ns(answered.source_mono_ns);
-  command_.answers().real_ns(answered.source_real_ns);
-  command_.answers_rx_mono_ns(answered.seq != 0 ? answered.rx_mono_ns : 0);
-  command_.rate_seq(rate_seq);
-  for (int i = 0; i < 3; ++i) {
-    command_.wheel_torque_cmd_nm()[static_cast<std::size_t>(i)] = safe ? 0.0 : out.wheel_torque_cmd_nm(i);
-    command_.sliding_variable()[static_cast<std::size_t>(i)] = safe ? 0.0 : out.sliding_variable(i);
-  }
-  command_.safe_mode(safe);
+  FillCommand(command_, command_.stamp().seq() + 1, out, answered, rate_seq, safe);
   command_writer_->Write(command_);
   commands_.fetch_add(1, std::memory_order_relaxed);
   if (safe) safe_commands_.fetch_add(1, std::memory_order_relaxed);

@@ -31,6 +31,13 @@
 
 namespace adcs::controller {
 
+/// Fills `command` as command `seq`, stamped now, answering the attitude sample `answered` and
+/// the rate sample rate_seq: the law's output, or (safe) zero torque and S = 0 in safe mode.
+/// Its satellite_id is left as it is.
+void FillCommand(adcs::msg::WheelTorqueCommand& command, std::uint64_t seq,
+                 const control::ControlOutput& out, const MeasuredAttitude& answered,
+                 std::uint64_t rate_seq, bool safe) noexcept;
+
 struct ControllerOptions {
   dds::RigOptions rig;
   /// Controller preset YAML (deploy/controllers/*.yaml).

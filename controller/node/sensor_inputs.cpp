@@ -9,6 +9,8 @@ namespace {
 
 constexpr const char* kReaderProfile = adcs::idl::qos::kRtSensorReader;
 
+}  // namespace
+
 MeasuredAttitude AttitudeOf(const adcs::msg::Attitude& s, std::int64_t rx_ns) {
   return MeasuredOf(s, rx_ns, s.q_IB());
 }
@@ -22,8 +24,6 @@ MeasuredWheels WheelsOf(const adcs::msg::WheelTelemetry& s, std::int64_t rx_ns) 
   for (std::size_t k = 0; k < 3; ++k) h_w_B[k] = s.wheels()[k].momentum_nms();
   return MeasuredOf(s, rx_ns, h_w_B);
 }
-
-}  // namespace
 
 SensorInputs::SensorInputs(dds::Participant& participant, std::uint32_t satellite_id)
     : attitude_(participant, idl::kAttitudeTopic, kReaderProfile, satellite_id, &AttitudeOf),

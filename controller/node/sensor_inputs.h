@@ -37,6 +37,12 @@ Measured<N> MeasuredOf(const Sample& s, std::int64_t rx_ns, const std::array<dou
   return {s.stamp().seq(), s.stamp().mono_ns(), s.stamp().real_ns(), rx_ns, values};
 }
 
+/// Each sensor topic's sample as the loop sees it (a reader's OnSample).
+MeasuredAttitude AttitudeOf(const adcs::msg::Attitude& s, std::int64_t rx_ns);
+MeasuredRate RateOf(const adcs::msg::BodyRate& s, std::int64_t rx_ns);
+/// The three wheels' momenta h_w_B [N m s].
+MeasuredWheels WheelsOf(const adcs::msg::WheelTelemetry& s, std::int64_t rx_ns);
+
 class SensorInputs {
  public:
   /// Readers with the rt_sensor_reader profile of deploy/qos/adcs_qos.xml.
