@@ -10,6 +10,9 @@
 
 #include "adcs/rt/clock.h"
 #include "adcs/wheel/core/bridge_core.h"
+#include "adcs/wheel/emulator/emulator_config.h"
+#include "adcs/wheel/emulator/emulator_report.h"
+#include "adcs/wheel/emulator/wheel_emulator.h"
 #include "adcs/wheel/protocol/codec.h"
 #include "adcs/wheel/protocol/signal_table.h"
 #include "vcan_peer.h"
@@ -304,6 +307,32 @@ TEST(WheelEmulatorVcanTest, EmulatorCountsBadCommandFrames) {
   const std::string summary = ReadFile(log);
   EXPECT_NE(summary.find("rejected_bad_crc=1"), std::string::npos) << summary;
   EXPECT_NE(summary.find("rejected_wrong_length=1"), std::string::npos) << summary;
+}
+
+TEST(WheelEmulatorVcanTest, LockstepHandlesEveryFrameOfALongBurst) {
+  // GIVEN a lockstep emulator's socket with 100 command frames for wheel 0 queued, more than
+  // the 64 one cycle reads (a 65th frame read and dropped once stalled a lockstep rig)
+  CanSocketOptions options{};
+  options.filters = EmulatorFilters();
+  options.receive_buffer_bytes = 1 << 20;
+  CanSocket socket(options);
+  WheelEmulator emulator(LoadEmulatorConfig(WriteEmulatorConfig("torque_mode.yaml", "{}")));
+  CanSocket sender(BridgeSocket());
+  for (int i = 0; i < 100; ++i) {
+    ASSERT_EQ(sender.Send(EncodeTorqueCommand(TorqueCommand{0, 0.01, false},
+                                              static_cast<std::uint8_t>(i))),
+              SendStatus::kSent);
+  }
+  // WHEN lockstep cycles run until one finds nothing queued
+  for (int cycle = 0; cycle < 10 && emulator.counters().lockstep_idle == 0; ++cycle) {
+    emulator.LockstepCycle(socket, 50'000'000, 10);
+  }
+  // THEN every frame read was handled, every command accepted and its wheel stepped once
+  EXPECT_EQ(socket.counters().received, 100U);
+  EXPECT_EQ(emulator.counters().frames_handled, 100U);
+  EXPECT_EQ(emulator.counters().commands_accepted, 100U);
+  EXPECT_EQ(emulator.counters().lockstep_steps, 100U);
+  EXPECT_EQ(emulator.counters().lockstep_idle, 1U);
 }
 
 }  // namespace

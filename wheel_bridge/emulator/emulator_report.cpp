@@ -6,10 +6,13 @@
 
 namespace adcs::wheel {
 
-std::string DescribeRun(const WheelEmulator& emulator, const CanSocketCounters& socket) {
+std::string DescribeRun(const WheelEmulator& emulator, const CanSocket& socket) {
   const EmulatorCounters& c = emulator.counters();
-  std::string out = fmt::format("cycles={} commands_accepted={} heartbeats={} watchdog_trips={}",
-                                c.cycles, c.commands_accepted, c.heartbeats, c.watchdog_trips);
+  const CanSocketCounters& io = socket.counters();
+  std::string out = fmt::format(
+      "cycles={} frames_handled={} commands_accepted={} heartbeats={} heartbeats_rejected={} "
+      "watchdog_trips={}", c.cycles, c.frames_handled, c.commands_accepted, c.heartbeats,
+      c.heartbeats_rejected, c.watchdog_trips);
   for (int s = 1; s < kFrameStatusCount; ++s) {
     out += fmt::format(" rejected_{}={}", ToString(static_cast<FrameStatus>(s)),
                        c.rejected[static_cast<std::size_t>(s)]);
@@ -23,8 +26,9 @@ std::string DescribeRun(const WheelEmulator& emulator, const CanSocketCounters& 
     out += fmt::format(" fault_{}={}", kFaultNames[static_cast<std::size_t>(k)],
                        c.faults_injected[static_cast<std::size_t>(k)]);
   }
-  out += fmt::format(" tx_queue_full={} tx_down={} rx_error_frames={}", socket.tx_queue_full,
-                     socket.tx_down, socket.error_frames);
+  out += fmt::format(" tx_queue_full={} tx_down={} rx_frames={} rx_errors={} rx_error_frames={}"
+                     " rx_queue_drops={}", io.tx_queue_full, io.tx_down, io.received, io.rx_errors,
+                     io.error_frames, socket.receive_queue_drops());
   return out;
 }
 

@@ -38,7 +38,7 @@ int RunLockstep(const adcs::wheel::EmulatorConfig& config, adcs::wheel::CanSocke
   while (!g_stop.load()) {
     emulator.LockstepCycle(socket, kIdle_ns, static_cast<std::uint64_t>(std::llround(steps)));
   }
-  spdlog::info("wheel_emulator: {}", adcs::wheel::DescribeRun(emulator, socket.counters()));
+  spdlog::info("wheel_emulator: {}", adcs::wheel::DescribeRun(emulator, socket));
   return 0;
 }
 
@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
     spdlog::info("wheel_emulator: loop running ({})", report.Describe());
     loop.Join();
     g_loop = nullptr;
-    spdlog::info("wheel_emulator: {}", adcs::wheel::DescribeRun(emulator, socket.counters()));
+    spdlog::info("wheel_emulator: {}", adcs::wheel::DescribeRun(emulator, socket));
     return 0;
   } catch (const std::exception& e) {
     spdlog::error("wheel_emulator: {}", e.what());

@@ -36,6 +36,7 @@ void WheelEmulator::RejectCommand(int wheel, FrameStatus status) noexcept {
 }
 
 int WheelEmulator::OnCommandFrame(const can_frame& frame, double t_s) noexcept {
+  ++counters_.frames_handled;
   const Decoded<Command> d = DecodeCommand(frame);
   std::uint8_t instance = 0;
   const MessageSpec* msg = FindMessage(frame.can_id & CAN_SFF_MASK, &instance);
@@ -45,7 +46,11 @@ int WheelEmulator::OnCommandFrame(const can_frame& frame, double t_s) noexcept {
     return -1;
   }
   if (std::holds_alternative<BridgeHeartbeat>(d.value)) {
-    if (heartbeat_counter_.Check(d.counter) == FrameStatus::kOk) ++counters_.heartbeats;
+    if (heartbeat_counter_.Check(d.counter) == FrameStatus::kOk) {
+      ++counters_.heartbeats;
+    } else {
+      ++counters_.heartbeats_rejected;
+    }
     return -1;
   }
   const bool is_speed = std::holds_alternative<SpeedCommand>(d.value);
@@ -206,14 +211,18 @@ void WheelEmulator::LockstepCycle(CanSocket& socket, std::int64_t idle_ns,
     }
     return;
   }
-  // Every frame already queued, each accepted command stepping its wheel in arrival order.
-  for (int i = 0; i < 64 && r != ReceiveStatus::kEmpty; ++i) {
+  // Every frame queued, up to 64 a cycle, each accepted command stepping its wheel in arrival
+  // order. A frame read is always handled: the bridge answers each step's telemetry with the
+  // next step's frames at once, so the queue may not empty for many steps.
+  for (int i = 1;; ++i) {
     if (r == ReceiveStatus::kFrame) {
       // The time only feeds the realtime watchdog, which lockstep does not use.
       const int k = OnCommandFrame(rx.frame, 0.0);
       if (k >= 0) StepWheel(socket, k, steps_per_command);
     }
+    if (i == 64) return;
     r = socket.Receive(rx);
+    if (r == ReceiveStatus::kEmpty) return;
   }
 }
 

@@ -9,8 +9,9 @@
 
 namespace adcs::wheel {
 
-/// One line: cycles, commands accepted/rejected by reason, faults injected, socket counters.
-std::string DescribeRun(const WheelEmulator& emulator, const CanSocketCounters& socket);
+/// One line: cycles, commands accepted/rejected by reason, faults injected, socket counters
+/// (with the frames the kernel dropped for a full receive queue).
+std::string DescribeRun(const WheelEmulator& emulator, const CanSocket& socket);
 
 /// The CAN_RAW filters of the emulator: bridge heartbeat and the command ids (0x0F0..0x11F).
 std::vector<can_filter> EmulatorFilters();

@@ -31,6 +31,8 @@ struct EmulatorCounters {
   std::uint64_t cycles{0};
   std::uint64_t commands_accepted{0};
   std::uint64_t heartbeats{0};
+  std::uint64_t heartbeats_rejected{0};  ///< Bridge heartbeats of a repeated or stale counter.
+  std::uint64_t frames_handled{0};       ///< Every frame OnCommandFrame was given.
   std::array<std::uint64_t, kFrameStatusCount> rejected{};  ///< By FrameStatus.
   std::uint64_t wrong_mode{0};       ///< Command of the other profile mode (also rejected).
   std::uint64_t watchdog_trips{0};
