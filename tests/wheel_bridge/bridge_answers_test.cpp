@@ -2,7 +2,9 @@
 // command each frame carried (BridgeCore::applied / answers), without a bus.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
+#include <iterator>
 
 #include "adcs/wheel/core/bridge_core.h"
 #include "adcs/wheel/protocol/codec.h"
@@ -175,6 +177,34 @@ TEST(BridgeAnswersTest, EchoMapsWithinTheLast128Frames) {
   // THEN they map back to cycle 280's command
   EXPECT_EQ(core.answers().command.seq, 380U);
   EXPECT_EQ(core.answers().first_tx_mono_ns, 10280);
+}
+
+TEST(BridgeAnswersTest, ALockstepResendCarriesOnlyTheSilentWheelsFramesUnchanged) {
+  // GIVEN command seq 21 accepted and its three frames written
+  BridgeCore core(Config(), WheelProfile{}, 0);
+  Wheels wheels;
+  ASSERT_EQ(core.OnCommand(Command(1, 21, 1000), 0), CommandVerdict::kAccepted);
+  const CycleFrames sent = core.Cycle(0);
+  core.OnFramesWritten(5000);
+  ASSERT_EQ(sent.wheel_frames, 3);
+  // THEN before any answer every wheel's frame would go again
+  EXPECT_EQ(core.UnansweredFrames(21).count, 3);
+  // WHEN wheels 0 and 2 echo their frames and wheel 1 (its frame lost) is silent
+  wheels.Echo(core, 0, DecodeCommand(sent.frames[0]).counter, true, 0);
+  wheels.Echo(core, 2, DecodeCommand(sent.frames[2]).counter, true, 0);
+  // THEN only wheel 1's frame goes again, byte for byte (the same counter: a wheel that had it
+  // rejects the copy)
+  const CycleFrames again = core.UnansweredFrames(21);
+  ASSERT_EQ(again.count, 1);
+  EXPECT_EQ(again.wheel_frames, 1);
+  EXPECT_EQ(again.frames[0].can_id, sent.frames[1].can_id);
+  EXPECT_EQ(again.frames[0].can_dlc, sent.frames[1].can_dlc);
+  EXPECT_TRUE(std::equal(std::begin(again.frames[0].data), std::end(again.frames[0].data),
+                         std::begin(sent.frames[1].data)));
+  // WHEN wheel 1 echoes it too THEN nothing is left to resend, and the command is answered
+  wheels.Echo(core, 1, DecodeCommand(sent.frames[1]).counter, true, 0);
+  EXPECT_EQ(core.UnansweredFrames(21).count, 0);
+  EXPECT_EQ(core.answers().command.seq, 21U);
 }
 
 }  // namespace

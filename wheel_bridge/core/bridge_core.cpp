@@ -76,6 +76,7 @@ void BridgeCore::AppendWheelFrames(std::int64_t now_ns, CycleFrames& out) noexce
     sent_[k][sent.slot] =
         sent.carries_command ? FrameOrigin{stamp, command_first_tx_ns_} : FrameOrigin{};
     out.frames[static_cast<std::size_t>(out.count++)] = wheels[k];
+    cycle_frames_[k] = wheels[k];
   }
   out.wheel_frames = static_cast<int>(wheels.size());
   wheel_frames_due_ = false;
@@ -165,6 +166,27 @@ bool BridgeCore::RunCycle(CanSocket& socket, std::int64_t now_ns) noexcept {
 
 bool BridgeCore::RunCommand(CanSocket& socket, std::int64_t now_ns) noexcept {
   return Send(socket, CommandFrames(now_ns));
+}
+
+CycleFrames BridgeCore::UnansweredFrames(std::uint64_t seq) const noexcept {
+  CycleFrames out{};
+  for (std::size_t k = 0; k < kWheelCount; ++k) {
+    if (applied_[k].first_tx_mono_ns != 0 && applied_[k].command.seq == seq) continue;
+    out.frames[static_cast<std::size_t>(out.count++)] = cycle_frames_[k];
+  }
+  out.wheel_frames = out.count;
+  return out;
+}
+
+int BridgeCore::ResendUnanswered(CanSocket& socket, std::uint64_t seq) noexcept {
+  const CycleFrames frames = UnansweredFrames(seq);
+  int written = 0;
+  for (int i = 0; i < frames.count; ++i) {
+    const SendStatus s = socket.Send(frames.frames[static_cast<std::size_t>(i)]);
+    OnSend(s);
+    if (s == SendStatus::kSent) ++written;
+  }
+  return written;
 }
 
 bool BridgeCore::Send(CanSocket& socket, const CycleFrames& frames) noexcept {

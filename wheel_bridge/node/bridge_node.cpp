@@ -147,11 +147,22 @@ bool BridgeNode::AwaitAnswer(std::uint64_t seq, std::int64_t deadline_ns) noexce
     return core_->answers().command.seq == seq &&
            std::all_of(t.wheels.begin(), t.wheels.end(), [](const WheelReading& w) { return w.fresh; });
   };
+  // A wheel that had its frame answers within ms; one still silent after kResendNs lost the
+  // frame (seen inside user-mode Linux on a loaded machine) and gets it again. The emulator's
+  // idle telemetry (every 100 ms) repeats a lost answer by itself.
+  constexpr std::int64_t kResendNs = 1'000'000'000;
+  std::int64_t resend_ns = rt::NowNs() + kResendNs;
   while (!answered()) {
     const std::int64_t now_ns = rt::NowNs();
     if (now_ns >= deadline_ns || rt::StopRequested().load()) return false;
+    if (now_ns >= resend_ns) {
+      const int n = core_->ResendUnanswered(*socket_, seq);
+      lockstep_resent_.fetch_add(static_cast<std::uint64_t>(n), std::memory_order_relaxed);
+      resend_ns = now_ns + kResendNs;
+    }
     ReceivedFrame rx{};
-    const auto wait = std::chrono::nanoseconds(std::min<std::int64_t>(deadline_ns - now_ns, 50'000'000));
+    const auto wait = std::chrono::nanoseconds(
+        std::min<std::int64_t>({deadline_ns - now_ns, resend_ns - now_ns, 50'000'000}));
     const ReceiveStatus s = socket_->ReceiveFor(rx, wait);
     if (s != ReceiveStatus::kEmpty) core_->OnReceive(s, rx, rt::NowNs());
   }
@@ -244,6 +255,10 @@ dds::Outcome BridgeNode::Run() {
       spdlog::warn("wheel_bridge: the wheels did not answer {} command(s) within {:.1f} s "
                    "({} in total)", n - before, options_.answer_timeout_s, n);
     });
+    harness_->OnChangeEverySecond(lockstep_resent_, [](std::uint64_t n, std::uint64_t before) {
+      spdlog::warn("wheel_bridge: lockstep: {} wheel frame(s) written again, unanswered after "
+                   "1 s ({} in total)", n - before, n);
+    });
     harness_->Supervise(supervision);
     harness_->Stop();
   } else {
@@ -286,7 +301,8 @@ nlohmann::json BridgeNode::Stats() const {
   j["early_sends"] = s.early_sends;
   j["clock"] = Lockstep(options_) ? "lockstep" : "realtime";
   if (Lockstep(options_)) {
-    j["lockstep"] = {{"answered", lockstep_answered_}, {"unanswered", lockstep_unanswered_.load()}};
+    j["lockstep"] = {{"answered", lockstep_answered_}, {"unanswered", lockstep_unanswered_.load()},
+                     {"resent_frames", lockstep_resent_.load()}};
   }
   j["commands_accepted"] = s.commands_accepted;
   j["failsafe_at_exit"] = s.failsafe;
@@ -321,7 +337,8 @@ nlohmann::json BridgeNode::Stats() const {
               {"bus_errors", s.bus.bus_errors}, {"dropped_on_write", s.bus.dropped_on_write()},
               {"restarts", s.bus.restarts}, {"recoveries", s.bus.recoveries},
               {"tx_sent", c.sent}, {"tx_queue_full", c.tx_queue_full}, {"tx_down", c.tx_down},
-              {"tx_errors", c.tx_errors}, {"rx_frames", c.received}};
+              {"tx_errors", c.tx_errors}, {"rx_frames", c.received},
+              {"rx_queue_drops", socket_->receive_queue_drops()}};
   j["rejected_commands"] = commands_->faults().total();
   j["command_foreign_deadline_misses"] = commands_->foreign_deadline_misses();
   j["command_handovers"] = commands_->handovers();

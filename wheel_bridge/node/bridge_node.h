@@ -109,6 +109,7 @@ class BridgeNode {
   std::uint64_t accepted_seq_{0};             // controller seq of the last accepted command
   std::uint64_t lockstep_answered_{0};
   std::atomic<std::uint64_t> lockstep_unanswered_{0};  // lockstep: the supervisor's own thread
+  std::atomic<std::uint64_t> lockstep_resent_{0};      // lockstep: wheel frames written again
   std::uint32_t lockstep_seen_{0};                      // lockstep: the wakeup count handled
   std::int64_t unwritten_command_rx_ns_{-1};  // receive time of a command not yet on the bus
   std::uint64_t rejected_seen_{0};

@@ -116,6 +116,12 @@ class BridgeCore {
   bool RunCycle(CanSocket& socket, std::int64_t now_ns) noexcept;
   /// CommandFrames sent on the socket; true when wheel frames were written.
   bool RunCommand(CanSocket& socket, std::int64_t now_ns) noexcept;
+  /// Lockstep, for a lost frame: the last wheel frames again, byte for byte, of every wheel
+  /// whose last motion frame does not answer command `seq` (applied(k)). A wheel that had the
+  /// frame and only its answer was lost rejects the copy (same counter): never stepped twice.
+  CycleFrames UnansweredFrames(std::uint64_t seq) const noexcept;
+  /// UnansweredFrames written on the socket; returns how many were written.
+  int ResendUnanswered(CanSocket& socket, std::uint64_t seq) noexcept;
 
   const WheelTelemetrySet& telemetry() const noexcept { return receiver_.telemetry(); }
   /// How wheel k (0..2) became present, and the frames held back until it was.
@@ -146,6 +152,7 @@ class BridgeCore {
   std::array<std::array<FrameOrigin, kEchoWindow>, kWheelCount> sent_{};
   std::array<std::size_t, kWheelCount> cycle_slot_{};  ///< sent_ slot of this cycle's frame.
   std::array<bool, kWheelCount> cycle_carries_{};      ///< This cycle's frame carries a command.
+  std::array<can_frame, kWheelCount> cycle_frames_{};  ///< The last wheel frames (for a resend).
   std::array<FrameOrigin, kWheelCount> applied_{};
   std::int64_t command_first_tx_ns_{0};                ///< Of last_command_; 0 = not yet.
   ReceivedTorqueCommand last_command_{};
