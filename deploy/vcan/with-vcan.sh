@@ -17,6 +17,7 @@
 #   ADCS_VCAN_FORCE_UML=1   always use user-mode Linux (to test this path on a host with vcan)
 #   ADCS_VCAN_UML_MEM       guest memory (default 1G)
 #   ADCS_VCAN_TIMEOUT_S     kill the guest after this many seconds (default 900)
+#   ADCS_HIL_STOP_GRACE_S   passed on to deploy/hil in the guest (default there 60, not 5)
 # Exit status: the command's; 125 when no vcan0 could be provided at all.
 set -euo pipefail
 
@@ -56,6 +57,9 @@ trap cleanup EXIT
 trap 'exit 130' INT TERM
 
 # What the guest needs: the command (shell-quoted), cwd, exported environment, modules.
+# deploy/hil gives its processes 60 s to stop instead of 5: in the guest, on a loaded machine,
+# a process's exit can take longer than 5 s (unless the caller set it).
+export ADCS_HIL_STOP_GRACE_S="${ADCS_HIL_STOP_GRACE_S:-60}"
 printf '%q ' "$@" > "$job/cmd"
 pwd > "$job/cwd"
 export -p | grep -v -E '^declare -x (BASHOPTS|SHELLOPTS|BASH_VERSINFO|EUID|PPID|UID)=' > "$job/env"

@@ -90,6 +90,12 @@ add_test(NAME rig.hil_supervision
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_supervision_test.sh ${PROJECT_BINARY_DIR}/bin)
 set_tests_properties(rig.hil_supervision PROPERTIES LABELS rig TIMEOUT 300)
 
+# The stop's grace ($ADCS_HIL_STOP_GRACE_S): a controller that does not stop is killed, and
+# the run fails saying so.
+add_test(NAME rig.hil_stop_grace
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_stop_grace_test.sh ${PROJECT_BINARY_DIR}/bin)
+set_tests_properties(rig.hil_stop_grace PROPERTIES LABELS rig TIMEOUT 120)
+
 # Usage errors exit 1 in every program (CLI11's own codes are mapped).
 add_test(NAME rig.usage_exit_codes
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/usage_exit_test.sh ${PROJECT_BINARY_DIR}/bin)
