@@ -56,6 +56,12 @@ for name in "$@"; do
   echo "wheel-host: $name ended with code ${rc_of[$name]}"
   [[ -z "$first_failure" && "${rc_of[$name]}" != 0 ]] && first_failure="$name"
 done
+# Where a frame or datagram could have been lost in the guest: vcan0's and eth0's drop counters
+# and the kernel's input backlog (softnet_stat: per CPU, processed and dropped, hex).
+echo "wheel-host: at exit: $(ip -s -o link show vcan0 | tr -s ' ')"
+echo "wheel-host: at exit: $(ip -s -o link show eth0 | tr -s ' ')"
+echo "wheel-host: at exit: /proc/net/can/stats: $(grep -E 'frames|matches' /proc/net/can/stats 2>&1 | tr -s ' ' | tr '\n' ';')"
+echo "wheel-host: at exit: softnet_stat $(awk '{printf "cpu%d processed %s dropped %s; ", NR - 1, $1, $2}' /proc/net/softnet_stat)"
 [[ -n "$first_failure" ]] && exit "${rc_of[$first_failure]}"
 [[ -n "$stopped" ]] && exit 0
 exit 125
