@@ -4,14 +4,18 @@
 #
 #   deploy/bench/constellation.sh [--satellites 1,2,4,8,16,32,64] [--seconds 60]
 #       [--lockstep-satellites 1,2,4,8] [--lockstep-duration S] [--domain 212]
-#       [--discovery-timeout 30] [--build-dir DIR] [--out FILE]
+#       [--discovery-timeout 30] [--discovery simple|server|static] [--build-dir DIR] [--out FILE]
 #
 # Realtime at 100 Hz, --seconds per N (deploy/hil run --satellites N): deadline misses, fail-safes,
 # the controllers' wake-up latency next to cyclictest run alongside, CPU % and RSS of every
 # plant_sim and controller, launch to all loops closed; the knee. Lockstep: aggregate simulated
 # seconds per wall second against N, and the speed-up over N = 1 run N times. A run that fails
 # or times out (realtime: after --seconds + 7 min) is a row with the launcher's reason. Default
-# ≈ 20 minutes on 2 CPUs (N = 32 and 64 take minutes to launch). Run as root
+# ≈ 20 minutes on 2 CPUs (N = 32 and 64 take minutes to launch). --discovery: simple (default:
+# one host, Fast DDS's simple discovery), or a two-host namespaced rig (namespaces adcs-cb-sim,
+# adcs-cb-flight, subnet 10.77.95.0/24; plants on sim, controllers on flight, security off) whose
+# discovery is a Fast DDS discovery server on sim (server) or static peers (static: simple
+# discovery to the hosts' unicast addresses), deploy/hil run --rig. Run as root
 # (SCHED_FIFO); for figures to keep, hold the build lock: flock /tmp/adcs-build.lock ...
 # Needs plant_sim and controller built, cyclictest (rt-tests). Uses domains D and D + 2 in turn
 # (D + 1 and D + 3 kept free: above ~60 satellites participant ids reach the next domain's ports).
@@ -19,7 +23,7 @@ set -u -o pipefail
 REPO="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 BENCH="$REPO/deploy/bench"
 satellites=1,2,4,8,16,32,64 seconds=60 lockstep_satellites=1,2,4,8 lockstep_duration=""
-domain_base=212 discovery_timeout=30 build_dir="" out=""
+domain_base=212 discovery_timeout=30 discovery=simple build_dir="" out=""
 rate_hz=100 priority=80 phase_us=500 csv_every=0.01  # priority, phase: deploy/hil's defaults
 args=("$@")
 while [[ $# -gt 0 ]]; do
@@ -30,9 +34,10 @@ while [[ $# -gt 0 ]]; do
     --lockstep-duration) lockstep_duration="$2"; shift 2 ;;
     --domain) domain_base="$2"; shift 2 ;;
     --discovery-timeout) discovery_timeout="$2"; shift 2 ;;
+    --discovery) discovery="$2"; shift 2 ;;
     --build-dir) build_dir="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
-    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
     *) echo "constellation: unknown option '$1'" >&2; exit 1 ;;
   esac
 done
@@ -50,6 +55,27 @@ bg_pids=()
 cleanup() { local p; for p in "${bg_pids[@]}"; do kill "$p" 2>/dev/null; done; wait 2>/dev/null; }
 trap cleanup EXIT
 trap 'cleanup; exit 130' INT TERM
+# --discovery server|static: every run on a two-host rig of that discovery (deploy/rigs/README.md).
+rig_opts=() transport_note=adcs_udp_loopback discovery_note="simple (one host)"
+case "$discovery" in
+  simple) ;;
+  server|static)
+    disc="{mode: static}"
+    [[ "$discovery" == server ]] && disc="{mode: server, servers: [{host: sim, port: 11811}]}"
+    cat >"$work/rig.yaml" <<YAML
+name: cons_bench
+network: {subnet: 10.77.95.0/24}
+hosts:
+  sim:    {address: 10.77.95.11, interface: eth0, namespace: adcs-cb-sim}
+  flight: {address: 10.77.95.12, interface: eth0, namespace: adcs-cb-flight}
+discovery: $disc
+security: off
+place: {plant_sim: sim, controller: flight, monitor: sim}
+YAML
+    rig_opts=(--rig "$work/rig.yaml") transport_note="the rig's UDP profiles"
+    discovery_note="$discovery, on a two-host rig (plants on sim, controllers on flight, their namespaces linked by veth; deploy/hil run --rig): discovery: $disc" ;;
+  *) echo "constellation: --discovery '$discovery': simple, server or static" >&2; exit 1 ;;
+esac
 next_domain() { domain=$((domain_base + 2 * (runs % 2))); runs=$((runs + 1)); }
 
 # The launcher's reason for a failed run (its FAILED line, else its last line), one table cell.
@@ -92,7 +118,7 @@ for n in ${satellites//,/ }; do
   launch_s=$EPOCHREALTIME
   # The limit: the run, and a launch of up to 7 minutes (N = 64 on 2 CPUs took minutes).
   limit_s=$((seconds + 420))
-  timeout -k 30 "$limit_s" "$REPO/deploy/hil" run --build-dir "$build_dir" \
+  timeout -k 30 "$limit_s" "$REPO/deploy/hil" run --build-dir "$build_dir" "${rig_opts[@]}" \
     --out "$work/runs" --domain "$domain" --satellites "$n" --clock realtime --rate-hz "$rate_hz" \
     --duration "$seconds" --priority "$priority" --phase-us "$phase_us" --csv-every "$csv_every" \
     --discovery-timeout "$discovery_timeout" >"$hil_out" 2>&1 &
@@ -139,7 +165,7 @@ for n in ${lockstep_satellites//,/ }; do
   echo "constellation: lockstep N = $n (domain $domain, $duration s)" >&2
   t0=$EPOCHREALTIME
   limit_s=$((n * 60 + 3 * discovery_timeout + 120))
-  timeout -k 30 "$limit_s" "$REPO/deploy/hil" run --build-dir "$build_dir" \
+  timeout -k 30 "$limit_s" "$REPO/deploy/hil" run --build-dir "$build_dir" "${rig_opts[@]}" \
     --out "$work/runs" --domain "$domain" --satellites "$n" --clock lockstep --rate-hz "$rate_hz" \
     --duration "$duration" --discovery-timeout "$discovery_timeout" >"$hil_out" 2>&1
   rc=$?
@@ -157,7 +183,8 @@ report="$header
 $(results_build_line "$(cd "$build_dir/.." && pwd)" 2>/dev/null)
 
 How measured:
-- Each N is one \`deploy/hil run --satellites N\` (default scenario nominal.yaml, pd_smc, adcs_udp_loopback,
+- Discovery: $discovery_note
+- Each N is one \`deploy/hil run --satellites N\` (default scenario nominal.yaml, pd_smc, $transport_note,
   controllers SCHED_FIFO $priority, plants SCHED_FIFO 70, --phase-us $phase_us, --discovery-timeout $discovery_timeout,
   --csv-every $csv_every); realtime runs --duration $seconds.
 - Deadline misses: the plant's \`command_deadline_misses\` and the controller's (DDS deadlines, 50 ms, of the
