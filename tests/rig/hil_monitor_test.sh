@@ -19,9 +19,14 @@ python3 - "$run/monitor/monitor_summary.json" "$run/manifest.json" <<'PY'
 import json, sys
 attitude = json.load(open(sys.argv[1]))["topics"]["attitude"]
 STEPS = 500
-MIN_SEEN_FRACTION = 0.9  # best-effort readers may drop a few samples on a loaded machine
-assert attitude["received"] >= MIN_SEEN_FRACTION * STEPS, \
+# Its reader is best effort, KEEP_LAST 1: a sample is lost when the monitor's receive thread is
+# not scheduled before the next step's sample. Beside stress-ng --cpu 1 it received 403 of 500
+# (at 3a883a2), so the bound is half, as for the other best-effort readers; what it counts
+# never exceeds what was sent.
+assert 2 * attitude["received"] >= STEPS, \
     f"monitor received {attitude['received']} of {STEPS} attitude samples: {attitude}"
+assert attitude["received"] + attitude["lost"] <= STEPS, \
+    f"monitor counted more than the {STEPS} samples sent: {attitude}"
 monitor_cmd = json.load(open(sys.argv[2]))["commands"]["monitor"]
 assert "--wheel-telemetry-topic" not in monitor_cmd, f"model wheels, yet: {monitor_cmd}"
 print(f"monitor: {attitude['received']} attitude samples, {attitude['lost']} lost")
