@@ -161,11 +161,11 @@ bool BridgeCore::RunCycle(CanSocket& socket, std::int64_t now_ns) noexcept {
     OnReceive(s, rx, now_ns);
   }
   if (n == config_.max_rx_frames_per_cycle) ++counters_.rx_drain_limited;
-  return Send(socket, Cycle(now_ns));
+  return Send(socket, Cycle(now_ns)) > 0;
 }
 
 bool BridgeCore::RunCommand(CanSocket& socket, std::int64_t now_ns) noexcept {
-  return Send(socket, CommandFrames(now_ns));
+  return Send(socket, CommandFrames(now_ns)) > 0;
 }
 
 CycleFrames BridgeCore::UnansweredFrames(std::uint64_t seq) const noexcept {
@@ -179,25 +179,18 @@ CycleFrames BridgeCore::UnansweredFrames(std::uint64_t seq) const noexcept {
 }
 
 int BridgeCore::ResendUnanswered(CanSocket& socket, std::uint64_t seq) noexcept {
-  const CycleFrames frames = UnansweredFrames(seq);
-  int written = 0;
-  for (int i = 0; i < frames.count; ++i) {
-    const SendStatus s = socket.Send(frames.frames[static_cast<std::size_t>(i)]);
-    OnSend(s);
-    if (s == SendStatus::kSent) ++written;
-  }
-  return written;
+  return Send(socket, UnansweredFrames(seq));
 }
 
-bool BridgeCore::Send(CanSocket& socket, const CycleFrames& frames) noexcept {
-  bool wheel_frame_written = false;
+int BridgeCore::Send(CanSocket& socket, const CycleFrames& frames) noexcept {
+  int wheel_frames_written = 0;
   for (int i = 0; i < frames.count; ++i) {
     const SendStatus s = socket.Send(frames.frames[static_cast<std::size_t>(i)]);
     OnSend(s);
-    if (i < frames.wheel_frames && s == SendStatus::kSent) wheel_frame_written = true;
+    if (i < frames.wheel_frames && s == SendStatus::kSent) ++wheel_frames_written;
   }
-  if (wheel_frame_written) OnFramesWritten(MonotonicNowNs());
-  return wheel_frame_written;
+  if (wheel_frames_written > 0) OnFramesWritten(MonotonicNowNs());
+  return wheel_frames_written;
 }
 
 BridgeStatus BridgeCore::status() const noexcept {

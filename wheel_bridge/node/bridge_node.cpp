@@ -147,9 +147,9 @@ bool BridgeNode::AwaitAnswer(std::uint64_t seq, std::int64_t deadline_ns) noexce
     return core_->answers().command.seq == seq &&
            std::all_of(t.wheels.begin(), t.wheels.end(), [](const WheelReading& w) { return w.fresh; });
   };
-  // A wheel that had its frame answers within ms; one still silent after kResendNs lost the
-  // frame (seen inside user-mode Linux on a loaded machine) and gets it again. The emulator's
-  // idle telemetry (every 100 ms) repeats a lost answer by itself.
+  // A wheel that had its frame answers within ms; one still silent after kResendNs lost or
+  // dropped it and gets it again. The emulator's idle telemetry (every 100 ms) repeats a lost
+  // answer by itself.
   constexpr std::int64_t kResendNs = 1'000'000'000;
   std::int64_t resend_ns = rt::NowNs() + kResendNs;
   while (!answered()) {

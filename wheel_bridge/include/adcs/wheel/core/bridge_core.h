@@ -139,7 +139,9 @@ class BridgeCore {
 
  private:
   void AppendWheelFrames(std::int64_t now_ns, CycleFrames& out) noexcept;
-  bool Send(CanSocket& socket, const CycleFrames& frames) noexcept;
+  /// Writes the frames; returns the wheel frames written (the first write of a command is
+  /// remembered, OnFramesWritten).
+  int Send(CanSocket& socket, const CycleFrames& frames) noexcept;
 
   BridgeCoreConfig config_;
   WheelProfile profile_;
