@@ -3,6 +3,8 @@
 
 #include "adcs/common/cli_parse.h"
 #include "adcs/dds/exit_codes.h"
+#include "adcs/dds/qos_file.h"
+#include "adcs/monitor/monitor_node.h"
 #include "controller_node.h"
 
 int main(int argc, char** argv) {
@@ -27,11 +29,21 @@ int main(int argc, char** argv) {
   app.add_flag("--standby", options.standby,
                "hot standby (realtime): publish commands with a lower ownership strength; the "
                "readers use them only while the primary controller's are missing");
+  std::string record_qos;
+  app.add_option("--record", options.record_file,
+                 "lockstep: record the loop's own topics (sensor sets, commands) into this MCAP "
+                 "file with this process's participant (monitor/recorder/README.md)");
+  app.add_option("--record-qos", record_qos,
+                 "with --record: QoS file with the recorder_* reader profiles (default "
+                 "monitor/qos/monitor_qos.xml above the executable)");
   if (const int rc = adcs::cli::Parse(app, argc, argv); rc >= 0) return rc;
 
   if (phase_lock == "arrival") options.phase_lock = adcs::controller::ControllerOptions::PhaseLock::kArrival;
   return adcs::dds::RunMain("controller", [&] {
     adcs::dds::SetUpRig(options.rig);
+    if (!options.record_file.empty()) {
+      adcs::dds::LoadQosFile(adcs::monitor::ResolveMonitorQosFile(record_qos));
+    }
     adcs::controller::ControllerNode node(options);
     return node.Run();
   });

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <optional>
 #include <stdexcept>
 #include <thread>
@@ -51,6 +52,16 @@ ControllerNode::ControllerNode(const ControllerOptions& options) : options_(opti
         "--phase-us {} must be less than the control period ({} us at {} Hz)",
         options.phase_us, period_ns / 1000, options.rig.rate_hz));
   }
+  if (!options.record_file.empty()) {
+    if (!Lockstep(options)) {
+      throw std::invalid_argument("--record needs --clock lockstep (in realtime the recorder "
+                                  "process records: deploy/hil run --record)");
+    }
+    const std::filesystem::path dir = std::filesystem::absolute(options.record_file).parent_path();
+    if (!std::filesystem::is_directory(dir)) {
+      throw std::invalid_argument("--record " + options.record_file + ": no folder " + dir.string());
+    }
+  }
   if (options.standby && Lockstep(options)) {
     throw std::invalid_argument(
         "--standby needs --clock realtime (in lockstep the plant waits for the answer to each "
@@ -76,6 +87,7 @@ ControllerNode::ControllerNode(const ControllerOptions& options) : options_(opti
   command_.satellite_id(options.rig.satellite_id);
   age_ring_ = std::make_unique<rt::SpscRing<std::int64_t, 4096>>();
   ages_ns_.reserve(std::size_t{1} << 16);
+  if (!options.record_file.empty()) StartRecorder();
   if (Lockstep(options)) {
     lockstep_input_ = std::make_unique<LockstepInput>(
         *participant_, options.rig.satellite_id,
@@ -178,6 +190,34 @@ void ControllerNode::LockstepStep(const MeasuredAttitude& a, const MeasuredRate&
   Publish(law_->Update(InputOf(a, r, w)), a, r.seq, false);
 }
 
+void ControllerNode::StartRecorder() {
+  recorder::RecorderOptions r;
+  r.clock = dds::ClockMode::kLockstep;
+  r.out_path = options_.record_file;
+  r.lockstep_loop_topics_only = true;
+  r.shared_participant = participant_.get();
+  r.recorded_in = fmt::format("the controller process of satellite {} (controller --record: its "
+                              "own participant's readers)", options_.rig.satellite_id);
+  recorder_ = std::make_unique<recorder::Recorder>(r);
+  // The recorder's command reader matches this process's writer (delivered in-process); the
+  // plant waits for its sensor-set reader (plant_sim --wait-for-set-observers 1).
+  const std::vector<recorder::ChannelCounts> channels = recorder_->counts();
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  const auto own_writer_matched = [&] {
+    const std::vector<int> m = recorder_->matched();
+    for (std::size_t i = 0; i < channels.size(); ++i) {
+      if (channels[i].topic == idl::kWheelTorqueCommandTopic) return m[i] > 0;
+    }
+    return false;
+  };
+  while (!own_writer_matched() && std::chrono::steady_clock::now() < end) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  spdlog::info("controller: recording the loop's topics into {}{}", options_.record_file,
+               own_writer_matched() ? "" : " (warning: its command reader has not matched this "
+                                           "controller's writer after 5 s)");
+}
+
 void ControllerNode::WaitForPlant() {
   const auto end = std::chrono::steady_clock::now() +
                    std::chrono::duration<double>(options_.rig.discovery_timeout_s);
@@ -235,6 +275,7 @@ dds::Outcome ControllerNode::Run() {
   };
   harness_->Supervise(supervision);
   harness_->Stop();
+  if (recorder_) recorder_->Stop();  // closes the file; logs its totals
   spdlog::info("controller: stopped after {} commands ({} in safe mode, {} safe episodes, "
                "{} rejected samples, {} deadline misses)", commands_.load(), safe_commands_.load(),
                safe_episodes_.load(), Rejected(), DeadlineMisses());
@@ -274,6 +315,13 @@ nlohmann::json ControllerNode::Stats() const {
   });
   j["sched"] = harness_->rt_report().Describe();
   j["memory_locked"] = harness_->rt_report().memory_locked;
+  if (recorder_) {
+    nlohmann::json rec;
+    for (const recorder::ChannelCounts& c : recorder_->counts()) {
+      rec[c.topic] = {{"received", c.received}, {"written", c.written}, {"dropped", c.dropped}};
+    }
+    j["recording"] = {{"file", options_.record_file}, {"channels", rec}};
+  }
   if (harness_->has_loop()) {
     j["timing"] = harness_->TimingJson();
     std::vector<std::int64_t> ages = ages_ns_;

@@ -25,6 +25,7 @@
 #include "adcs/dds/exit_codes.h"
 #include "adcs/dds/node_harness.h"
 #include "adcs/dds/rig_options.h"
+#include "adcs/recorder/recorder.h"
 #include "adcs/rt/spsc_ring.h"
 #include "lockstep_input.h"
 #include "sensor_inputs.h"
@@ -61,6 +62,11 @@ struct ControllerOptions {
   /// them only while the primary's are missing. Participant, loop timing and the default
   /// security role are "controller_standby".
   bool standby{false};
+  /// Lockstep: record the loop's own topics into this MCAP file ("" = no). The recorder's
+  /// readers go on this process's participant (recorder::RecorderOptions::shared_participant):
+  /// the sensor set reaches them in the controller's own datagram and the commands in-process,
+  /// so no writer sends anything more. The recorder_* reader profiles must be loaded.
+  std::string record_file;
 };
 
 class ControllerNode {
@@ -83,6 +89,7 @@ class ControllerNode {
   void Publish(const control::ControlOutput& out, const MeasuredAttitude& answered,
                std::uint64_t rate_seq, bool safe) noexcept;
   void WaitForPlant();
+  void StartRecorder();  // --record: before the inputs, so the first sensor set is recorded
   nlohmann::json Stats() const;
   std::uint64_t DeadlineMisses() const;  // over the inputs of the clock mode
   std::uint64_t Rejected() const;        // samples rejected, over the inputs of the clock mode
@@ -97,6 +104,7 @@ class ControllerNode {
   std::unique_ptr<control::AttitudeLaw> law_;
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<dds::Writer<adcs::msg::WheelTorqueCommandPubSubType>> command_writer_;
+  std::unique_ptr<recorder::Recorder> recorder_;  // --record; after participant_: goes first
   std::unique_ptr<SensorInputs> inputs_;             // realtime
   std::unique_ptr<LockstepInput> lockstep_input_;    // lockstep
   std::unique_ptr<dds::NodeHarness> harness_;  // the loop, the supervisor; from Run()

@@ -207,6 +207,70 @@ TEST_F(RecorderTest, TheLoopTopicsAloneReadNoObserverCopyAndAreForLockstepOnly) 
   EXPECT_FALSE(std::filesystem::exists(o.out_path));
 }
 
+// On the process's own participant (the controller's --record): its own writer's samples reach
+// the recorder in-process, every one, and the participant outlives the recorder's readers.
+TEST_F(RecorderTest, OnTheProcessOwnParticipantItsWritersSamplesAreRecordedInProcess) {
+  dds::ParticipantOptions p;
+  p.domain_id = kDomain;
+  p.name = "recorder_test_shared";
+  dds::Participant participant(p);
+  dds::Writer<adcs::msg::WheelTorqueCommandPubSubType> commands(
+      participant, idl::kWheelTorqueCommandTopic, idl::qos::kLockstepWriter);
+  const std::string path = Path("shared.mcap");
+  RecorderOptions o;
+  o.clock = dds::ClockMode::kLockstep;
+  o.out_path = path;
+  o.lockstep_loop_topics_only = true;
+  o.shared_participant = &participant;
+  o.recorded_in = "the test process";
+  {
+    Recorder recorder(o);
+    ASSERT_TRUE(commands.WaitForMatch(1, std::chrono::seconds(10)));
+    adcs::msg::WheelTorqueCommand c;
+    c.satellite_id(1);
+    for (int i = 1; i <= 500; ++i) {  // back to back: in-process delivery loses none
+      c.stamp().seq(static_cast<std::uint64_t>(i));
+      commands.Write(c);
+    }
+    recorder.Stop();
+    for (const ChannelCounts& n : recorder.counts()) {
+      if (n.topic == idl::kWheelTorqueCommandTopic) {
+        EXPECT_EQ(n.received, 500u);
+        EXPECT_EQ(n.written + n.dropped, 500u);
+      }
+    }
+  }
+  EXPECT_EQ(commands.matched(), 0);  // the recorder's reader went with it; the writer lives on
+  mcap::Reader reader(path);
+  std::uint16_t command_id = 0;
+  ASSERT_TRUE(reader.ReadMessages({}).complete);
+  for (const auto& [id, ch] : reader.channels()) {
+    if (ch.topic == idl::kWheelTorqueCommandTopic) command_id = id;
+  }
+  std::uint64_t last_seq = 0, recorded = 0;
+  const mcap::ReadResult r = reader.ReadMessages([&](const mcap::MessageView& m) {
+    if (m.channel_id != command_id) return;
+    const auto c = adcs::idl::FromCdr<adcs::msg::WheelTorqueCommandPubSubType>(
+        std::span<const std::uint8_t>(m.data.data(), m.data.size()));
+    ASSERT_TRUE(c.has_value());
+    EXPECT_GT(c->stamp().seq(), last_seq);
+    last_seq = c->stamp().seq();
+    ++recorded;
+  });
+  ASSERT_TRUE(r.complete) << r.reason;
+  EXPECT_GT(recorded, 0u);
+  const mcap::Metadata* meta = nullptr;
+  for (const auto& m : reader.metadata()) {
+    if (m.name == "adcs.recorder") meta = &m;
+  }
+  ASSERT_NE(meta, nullptr);
+  EXPECT_EQ(meta->metadata.at("recorded_in"), "the test process");
+  EXPECT_EQ(meta->metadata.at("domain"), std::to_string(kDomain));
+  EXPECT_EQ(meta->metadata.at(std::string(idl::kWheelTorqueCommandTopic) + ".written"),
+            std::to_string(recorded));
+  std::filesystem::remove(path);
+}
+
 TEST_F(RecorderTest, AnUnwritableFileIsAClearErrorBeforeAnyDds) {
   RecorderOptions o;
   o.participant.domain_id = kDomain;

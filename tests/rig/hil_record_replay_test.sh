@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # deploy/hil replay (issue #16): a controller re-driven from a lockstep run's recording.mcap.
 #   1. deploy/hil run --clock lockstep --record (pd_smc, 40 s at 100 Hz: 4000 steps; the loop's
-#      own topics, two chunks of the recorder's 1 MiB): the run folder has recording.mcap.
+#      own topics, two chunks of the recorder's 1 MiB): the run folder has recording.mcap, written
+#      by the controller (no recorder process), which took every step's sensor set and command.
 #   2. deploy/hil replay RUN into the same preset: exit 0, every replayed command identical to
 #      the recorded one, one replayed step per recorded sensor set (in order, seqs within the
-#      run's 4000 steps; at least half recorded: the recorder's readers are best effort and may
-#      lose samples on a loaded host, by design), replay.csv one row a step, replay.svg.
+#      run's 4000 steps; at least half written: a full ring drops, by design), replay.csv one row
+#      a step, replay.svg.
 #   3. into pd_beta_smc: exit 4 and a reported divergence (seq within the run, an axis).
 #   4. the recording cut inside its last chunk (a recorder killed mid-write): exit 0, identical
 #      up to the damage (the first chunk's steps), and the message says the file is damaged,
@@ -30,7 +31,27 @@ hil run --record --clock lockstep --duration 40 --controller "$repo/deploy/contr
 run="$(ls -d "$out/runs"/*/ 2>/dev/null | head -1)"; run="${run%/}"
 [[ $rc -eq 0 && -s "$run/recording.mcap" ]] ||
   { echo "FAIL: the recorded run exited $rc (recording: $(ls -l "$run/recording.mcap" 2>&1)):"; cat "$out/run.log"; exit 1; }
-# Without --monitor the loop's own topics: sensor sets and commands, no observer copy.
+# Without --monitor the loop's own topics: sensor sets and commands, no observer copy, recorded
+# by the controller (controller --record): its readers share its participant, so they took every
+# sensor set the controller answered (same datagram) and every command it wrote (in-process).
+python3 - "$run" <<'PY' || fail=1
+import json, os, sys
+run = sys.argv[1]
+m, c = json.load(open(os.path.join(run, "manifest.json"))), json.load(open(os.path.join(run, "controller_stats.json")))
+steps = json.load(open(os.path.join(run, "plant_stats.json")))["control_steps"]
+fail = []
+if m.get("recording", {}).get("recorded_in") != "controller": fail.append(f"manifest recording {m.get('recording')}")
+if "recorder" in m["commands"]: fail.append("a recorder process ran")
+ch = c.get("recording", {}).get("channels", {})
+sets, cmds = ch.get("adcs/sensor_set", {}), ch.get("adcs/wheel_torque_command", {})
+if sets.get("received") != steps: fail.append(f"{sets.get('received')} sensor sets taken of the plant's {steps} steps")
+if cmds.get("received") != c["commands"]: fail.append(f"{cmds.get('received')} commands taken of the controller's {c['commands']}")
+for name, x in (("sensor_set", sets), ("command", cmds)):
+    if x and x["written"] + x["dropped"] != x["received"]: fail.append(f"{name}: written {x['written']} + dropped {x['dropped']} != received {x['received']}")
+print(f"recorded in the controller: {sets.get('received')} sensor sets of {steps} steps, {cmds.get('received')} commands of {c['commands']}")
+for f in fail: print("FAIL:", f)
+sys.exit(1 if fail else 0)
+PY
 "$bin/mcap_tool" info "$run/recording.mcap" >"$out/info.txt" 2>&1
 grep -q " adcs/sensor_set \[" "$out/info.txt" && ! grep -q " adcs/attitude \[" "$out/info.txt" ||
   { echo "FAIL: not the loop's topics alone (sensor sets, no attitude):"; cat "$out/info.txt"; fail=1; }

@@ -2,8 +2,9 @@
 # The recorder refuses bad input with a clear message and a non-zero exit, before any DDS:
 # an --out in a folder that does not exist, an unknown option, a bad --compression, no --out,
 # a --can interface that does not exist;
-# and deploy/hil refuses --record with a rig file that places no monitor (the recorder runs on
-# the monitor's host).
+# the controller refuses --record in realtime and into a folder that does not exist; and
+# deploy/hil refuses --record with a rig file that places no monitor (the recorder runs on the
+# monitor's host).
 # Usage: recorder_bad_input_test.sh BIN_DIR
 set -uo pipefail
 repo="$(cd "$(dirname "$0")/../.." && pwd)"
@@ -26,6 +27,10 @@ expect_refused "compression" "$bin/recorder" --domain 79 --out /tmp/x.mcap --com
 expect_refused "out" "$bin/recorder" --domain 79
 # A CAN interface that does not exist (or no CAN in this kernel): named, before any DDS.
 expect_refused "recorder: --can can9: " "$bin/recorder" --domain 79 --out /tmp/x.mcap --can can9
+# The controller's own recorder (lockstep only).
+expect_refused "record needs --clock lockstep" "$bin/controller" --domain 79 --record /tmp/x.mcap
+expect_refused "record /nonexistent-adcs-dir/x.mcap: no folder /nonexistent-adcs-dir" \
+  "$bin/controller" --domain 79 --clock lockstep --record /nonexistent-adcs-dir/x.mcap
 rig="$(mktemp /tmp/adcs-recorder-rig.XXXXXX.yaml)"
 trap 'rm -f "$rig"' EXIT
 sed '/^  monitor: /d' "$repo/deploy/rigs/three_hosts.yaml" >"$rig"

@@ -298,7 +298,12 @@ Recorder::Recorder(const RecorderOptions& options) : options_(options) {
   start_mono_ns_ = rt::NowNs();
   start_real_ns_ = rt::RealNowNs();
   WriteClock();
-  participant_ = std::make_unique<dds::Participant>(options_.participant);
+  if (options_.shared_participant != nullptr) {
+    participant_ = options_.shared_participant;
+  } else {
+    own_participant_ = std::make_unique<dds::Participant>(options_.participant);
+    participant_ = own_participant_.get();
+  }
   for (std::size_t i = 0; i < topics.size(); ++i) {
     Channel& c = *channels_[i];
     const TopicEntry& t = topics[i];
@@ -377,7 +382,10 @@ void Recorder::Finish() {
                       {"satellites", options_.satellites > 0
                                          ? fmt::format("1..{}", options_.satellites)
                                          : "all"},
-                      {"domain", std::to_string(options_.participant.domain_id)},
+                      {"domain", std::to_string(options_.shared_participant != nullptr
+                                                    ? options_.shared_participant->options().domain_id
+                                                    : options_.participant.domain_id)},
+                      {"recorded_in", options_.recorded_in},
                       {"clock", options_.clock == dds::ClockMode::kLockstep ? "lockstep"
                                                                             : "realtime"},
                       {"topics", options_.lockstep_loop_topics_only
@@ -404,7 +412,8 @@ void Recorder::Stop() {
   stopped_ = true;
   // No more samples: the readers go first (each deletion waits for its listener).
   for (auto& c : channels_) c->reader.reset();
-  participant_.reset();
+  own_participant_.reset();
+  participant_ = nullptr;
   for (auto& c : can_channels_) {
     c->stop.store(true, std::memory_order_release);
     if (c->thread.joinable()) c->thread.join();

@@ -45,6 +45,13 @@ struct RecorderOptions {
   /// telemetry, command receipts), which a lockstep plant writes only while someone reads them.
   /// The loop's own topics (sensor sets, commands, measured wheels, loop timing) are recorded.
   bool lockstep_loop_topics_only{false};
+  /// When set, the readers go on this participant (the process's own; it must outlive the
+  /// recorder) and `participant` is unused. A reader on the participant that already reads a
+  /// topic gets that topic's datagrams with it, and one of the participant's own writers is
+  /// delivered in-process: the writers send nothing more (the controller's --record).
+  dds::Participant* shared_participant{nullptr};
+  /// Which process records, for the file's metadata (`recorded_in`).
+  std::string recorded_in{"the recorder process"};
 };
 
 /// One recorded channel's totals.
@@ -102,7 +109,8 @@ class Recorder {
   RecorderOptions options_;
   std::unique_ptr<mcap::Writer> writer_;
   // Before channels_: the readers in them go first, also when the constructor throws.
-  std::unique_ptr<dds::Participant> participant_;
+  std::unique_ptr<dds::Participant> own_participant_;
+  dds::Participant* participant_{nullptr};  // own_participant_ or options_.shared_participant
   std::vector<std::unique_ptr<Channel>> channels_;
   std::vector<std::unique_ptr<CanChannel>> can_channels_;
   std::uint16_t clock_channel_{0};
