@@ -9,13 +9,17 @@
 #    run: the plant's wall time and its lockstep round trip p50, medians, and the ratio
 #    with/without --record (target <= 1.1x). With the monitor the plant also writes attitude,
 #    body rate, wheel telemetry and receipts each step (only sensor sets without it); --record
-#    alone records the loop's own topics (recorder --topics loop), --record --monitor all.
+#    alone records the loop's own topics in the controller (controller --record: readers on its
+#    participant), --record --monitor every topic in the recorder process.
 # 2. A --minutes realtime run at 1 kHz with --record: the recorder's RSS every 5 s (first
 #    sample after 30 s, last, max), samples dropped from its queues and lost on the way (the
 #    plant's steps against the recorded sensor samples), and the file size per simulated minute.
 #    --minutes 0 leaves it out.
 # 3. Replay speed in lockstep: deploy/hil replay of one of the recordings of 1, simulated seconds
 #    per wall second, next to the recorded run's own (the rig in lockstep, the same run).
+# 4. Whether compression pays: that recording's records written again by adcs::mcap::Writer
+#    (mcap_tool rewrite) with zstd and without, 5 times each in turn: file size and the writer's
+#    time per message (medians).
 # Default ~16 min on 2 CPUs. Run as root (SCHED_FIFO); for figures to keep, hold the build lock
 # and run nothing else: flock /tmp/adcs-build.lock deploy/bench/record.sh --out FILE
 set -u -o pipefail
@@ -29,7 +33,7 @@ while [[ $# -gt 0 ]]; do
     --domain) domain="$2"; shift 2 ;;
     --build-dir) build_dir="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
-    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,24p' "$0"; exit 0 ;;
     *) echo "record: unknown option '$1'" >&2; exit 1 ;;
   esac
 done
@@ -66,6 +70,17 @@ last_recorded="$(awk -F'\t' '$1 == "record" {r = $2} END {print r}' "$work/locks
   --out "$work/replay" >"$work/replay.log" 2>&1 ||
   { echo "record: the replay failed:" >&2; cat "$work/replay.log" >&2; exit 1; }
 
+# 4. The same recording rewritten with and without zstd.
+: >"$work/rewrite.txt"
+for ((i = 1; i <= 5; i++)); do
+  for c in zstd none; do
+    "$build_dir/mcap_tool" rewrite "$last_recorded/recording.mcap" --out "$work/rewrite.mcap" \
+      --compression "$c" >>"$work/rewrite.txt" 2>&1 ||
+      { echo "record: mcap_tool rewrite failed:" >&2; cat "$work/rewrite.txt" >&2; exit 1; }
+  done
+done
+rm -f "$work/rewrite.mcap"
+
 # 2. Realtime at 1 kHz with --record, the recorder's RSS sampled every 5 s.
 : >"$work/rss.tsv"
 rt_rc="" rt_run=""
@@ -100,8 +115,10 @@ med = {m: (statistics.median(wall[m]), statistics.median(rtt[m])) for m in wall}
 print("## 1. Recorder cost in lockstep (the paper's 200 s case, 100 Hz, 20 000 steps)")
 print()
 print(f"{repeats} runs each, in turn (none, --monitor, --record, --record --monitor) in this run; medians. "
-      "--record alone records the loop's own topics (sensor sets, commands, loop timing); with --monitor "
-      "the plant also writes attitude, body rate, wheel telemetry and receipts, and the recorder takes them too.")
+      "--record alone records the loop's own topics (sensor sets, commands) in the controller process "
+      "(controller --record: the recorder's readers on the controller's participant, no recorder process); "
+      "with --monitor the plant also writes attitude, body rate, wheel telemetry and receipts, and the "
+      "recorder process takes every topic.")
 print()
 print("| | plant wall time [s] | round trip p50 [µs] | runs (wall time) |")
 print("|---|---|---|---|")
@@ -124,6 +141,24 @@ print("| | steps | wall [s] | simulated s per wall s |")
 print("|---|---|---|---|")
 print(f"| deploy/hil replay (adcs_replay → controller), identical: {r['identical']} | {r['steps_replayed']} | {r['wall_s']:.2f} | **{sim_s / r['wall_s']:.0f}** |")
 print(f"| the recorded run itself (plant_sim ⇄ controller) | 20000 | {rec_wall:.2f} | {200.0 / rec_wall:.0f} |")
+print()
+
+rw = {"zstd": [], "none": []}
+for line in open(os.path.join(work, "rewrite.txt")):
+    m = re.search(r"(\d+) messages, (\d+) payload bytes, compression (\w+): (\d+) bytes in [\d.]+ s \((\d+) ns per message\)", line)
+    if m: rw[m[3]].append((int(m[1]), int(m[2]), int(m[4]), int(m[5])))
+print("## 4. Does compression pay? (the --record recording of 3, rewritten by mcap_tool rewrite)")
+print()
+print(f"{rw['zstd'][0][0]} messages, {rw['zstd'][0][1] / 2**20:.2f} MiB of CDR payload, 200 simulated s; 5 rewrites each, in turn; "
+      "the writer's time per message is the median (file in the page cache, chunks of 1 MiB).")
+print()
+print("| compression | file [MiB] | MiB per simulated minute | writer time per message [ns] (runs) |")
+print("|---|---|---|---|")
+for c in ("zstd", "none"):
+    size = rw[c][0][2]
+    times = [t for _, _, _, t in rw[c]]
+    print(f"| {c} | {size / 2**20:.2f} | {size / 2**20 / (200 / 60):.2f} | {statistics.median(times):.0f} ({', '.join(map(str, times))}) |")
+print(f"| zstd / none | {rw['zstd'][0][2] / rw['none'][0][2]:.2f}× | | {statistics.median([t for *_, t in rw['zstd']]) / statistics.median([t for *_, t in rw['none']]):.2f}× |")
 print()
 
 if minutes == 0:

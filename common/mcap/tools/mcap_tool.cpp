@@ -4,9 +4,14 @@
 //   mcap_tool candump FILE --channel TOPIC   a CAN channel as candump -L text
 //   mcap_tool selftest-write FILE [--compression zstd|none] [--expected JSON]
 //                                            a fixed test file (and what a reader must find in it)
+//   mcap_tool rewrite FILE --out FILE [--compression zstd|none] [--chunk-bytes N]
+//                                            FILE's records again, the writer timed
+#include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <string>
@@ -28,7 +33,8 @@ int Usage() {
                "usage: mcap_tool info FILE\n"
                "       mcap_tool verify FILE\n"
                "       mcap_tool candump FILE --channel TOPIC\n"
-               "       mcap_tool selftest-write FILE [--compression zstd|none] [--expected JSON]\n");
+               "       mcap_tool selftest-write FILE [--compression zstd|none] [--expected JSON]\n"
+               "       mcap_tool rewrite FILE --out FILE [--compression zstd|none] [--chunk-bytes N]\n");
   return kUsage;
 }
 
@@ -173,7 +179,7 @@ int Candump(const std::string& path, const std::string& topic) {
 int SelftestWrite(const std::string& path, const std::string& compression,
                   const std::string& expected_path) {
   adcs::mcap::WriterOptions options;
-  options.chunk_size_bytes = 32 * 1024;
+  options.chunk_size_bytes = 32 * 1024;  // run_check.sh's rewrite passes the same
   if (compression == "none") {
     options.compression = adcs::mcap::Compression::kNone;
   } else if (compression != "zstd") {
@@ -243,6 +249,60 @@ int SelftestWrite(const std::string& path, const std::string& compression,
   return 0;
 }
 
+// Writes FILE's schemas, channels, messages and metadata into OUT with `compression`, timing the
+// writer alone (the messages are read into memory first): what compression costs and saves on
+// a real recording (deploy/bench/record.sh).
+int Rewrite(const std::string& path, const std::string& out_path, const std::string& compression,
+            const std::string& chunk_bytes) {
+  if (compression != "zstd" && compression != "none") return Usage();
+  char* end = nullptr;
+  const unsigned long long chunk = std::strtoull(chunk_bytes.c_str(), &end, 10);
+  if (end == chunk_bytes.c_str() || *end != '\0' || chunk == 0) return Usage();
+  Reader reader(path);
+  struct Message {
+    std::uint16_t channel_id;
+    std::uint32_t sequence;
+    std::uint64_t log_time_ns, publish_time_ns;
+    std::vector<std::uint8_t> data;
+  };
+  std::vector<Message> messages;
+  std::uint64_t payload_bytes = 0;
+  const ReadResult r = reader.ReadMessages([&](const adcs::mcap::MessageView& m) {
+    messages.push_back({m.channel_id, m.sequence, m.log_time_ns, m.publish_time_ns,
+                        {m.data.begin(), m.data.end()}});
+    payload_bytes += m.data.size();
+  });
+  adcs::mcap::ThrowUnlessComplete(r);
+  adcs::mcap::WriterOptions options;
+  options.compression = compression == "none" ? adcs::mcap::Compression::kNone : adcs::mcap::Compression::kZstd;
+  options.chunk_size_bytes = chunk;
+  const auto start = std::chrono::steady_clock::now();
+  adcs::mcap::Writer writer(out_path, options);
+  std::map<std::uint16_t, std::uint16_t> schema_of, channel_of;
+  for (const auto& [id, schema] : reader.schemas()) {
+    schema_of[id] = writer.AddSchema(schema.name, schema.encoding, schema.data);
+  }
+  for (const auto& [id, channel] : reader.channels()) {
+    channel_of[id] = writer.AddChannel(channel.schema_id == 0 ? 0 : schema_of.at(channel.schema_id),
+                                       channel.topic, channel.message_encoding, channel.metadata);
+  }
+  for (const Message& m : messages) {
+    writer.WriteMessage(channel_of.at(m.channel_id), m.sequence, m.log_time_ns, m.publish_time_ns,
+                        m.data);
+  }
+  for (const adcs::mcap::Metadata& m : reader.metadata()) writer.AddMetadata(m.name, m.metadata);
+  writer.Close();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const auto out_bytes = std::filesystem::file_size(out_path);
+  std::printf("rewrite: %s: %zu messages, %llu payload bytes, compression %s: %llu bytes in %.3f s "
+              "(%.0f ns per message)\n",
+              out_path.c_str(), messages.size(), static_cast<unsigned long long>(payload_bytes),
+              compression.c_str(), static_cast<unsigned long long>(out_bytes), seconds,
+              messages.empty() ? 0.0 : seconds * 1e9 / static_cast<double>(messages.size()));
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -265,6 +325,11 @@ int main(int argc, char** argv) {
     if (command == "candump") {
       if (options.count("--channel") == 0) return Usage();
       return Candump(path, options["--channel"]);
+    }
+    if (command == "rewrite") {
+      if (options.count("--out") == 0) return Usage();
+      return Rewrite(path, options["--out"], option("--compression", "zstd"),
+                     option("--chunk-bytes", std::to_string(adcs::mcap::WriterOptions{}.chunk_size_bytes)));
     }
     if (command == "selftest-write") {
       return SelftestWrite(path, option("--compression", "zstd"), option("--expected", ""));

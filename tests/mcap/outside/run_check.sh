@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Writes mcap_tool's self-test file and reads it with @mcap/core (check.mjs).
+# Writes mcap_tool's self-test file and reads it with @mcap/core (check.mjs), and the same
+# file after mcap_tool rewrite.
 # Usage: run_check.sh MCAP_TOOL zstd|none. Exit 77 (skipped) when node or node_modules is missing.
 #        run_check.sh --recording FILE EXPECTED_JSON: reads a recording (tests/rig/hil_record_test.sh)
 #        against the expected counts recording_check wrote, then decodes every message with
@@ -26,6 +27,11 @@ trap 'rm -rf "$dir"' EXIT
 "$tool" selftest-write "$dir/selftest.mcap" --compression "$compression" --expected "$dir/expected.json"
 "$tool" verify "$dir/selftest.mcap"
 node "$here/check.mjs" "$dir/selftest.mcap" "$dir/expected.json"
+# mcap_tool rewrite (deploy/bench/record.sh's compression figures): the same records written
+# again, which the reference library reads as it read the original.
+"$tool" rewrite "$dir/selftest.mcap" --out "$dir/rewritten.mcap" --compression "$compression" \
+  --chunk-bytes 32768  # selftest-write's chunks
+node "$here/check.mjs" "$dir/rewritten.mcap" "$dir/expected.json"
 # The other direction: a file the reference library wrote, read by ours.
 expected=$(node "$here/write.mjs" "$dir/theirs.mcap")
 "$tool" verify "$dir/theirs.mcap"
