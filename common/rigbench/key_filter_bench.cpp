@@ -93,7 +93,9 @@ class FilteredReader {
     if (filtered_ == nullptr) {
       throw std::runtime_error("could not create the ContentFilteredTopic 'satellite_id = %0' (Fast DDS's log says why)");
     }
-    subscriber_ = dp->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+    fdds::SubscriberQos subscriber_qos = fdds::SUBSCRIBER_QOS_DEFAULT;  // the writers' partition
+    subscriber_qos.partition().push_back(participant.options().partition.c_str());
+    subscriber_ = dp->create_subscriber(subscriber_qos);
     fdds::DataReaderQos qos;
     if (subscriber_->get_datareader_qos_from_profile(adcs::idl::qos::kRtSensorReader, qos) !=
         ReturnCode_t::RETCODE_OK) {
@@ -103,6 +105,16 @@ class FilteredReader {
     reader_ = subscriber_->create_datareader(filtered_, qos, &listener_, fdds::StatusMask::all());
     if (reader_ == nullptr) throw std::runtime_error("could not create the filtered reader (permissions?)");
   }
+  // The reader goes first: its listener is a member, and a callback after it (a deadline, a
+  // writer leaving) would use freed memory. The rest goes with the participant.
+  ~FilteredReader() {
+    if (reader_ != nullptr) {
+      reader_->set_listener(nullptr);
+      subscriber_->delete_datareader(reader_);
+    }
+  }
+  FilteredReader(const FilteredReader&) = delete;
+  FilteredReader& operator=(const FilteredReader&) = delete;
   int matched() const { return listener_.matched.load(); }
   std::uint64_t deadline_misses() const { return listener_.misses.load(); }
   std::uint64_t foreign_misses() const { return listener_.foreign_misses.load(); }
@@ -223,7 +235,11 @@ int RunWriter(adcs::dds::Participant& participant, const std::vector<std::uint32
   fdds::TypeSupport type(new adcs::msg::AttitudePubSubType());
   if (type.register_type(dp) != ReturnCode_t::RETCODE_OK) throw std::runtime_error("register_type");
   fdds::Topic* topic = dp->create_topic(adcs::idl::kAttitudeTopic, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
-  fdds::Publisher* publisher = dp->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  // In the participant's partition, as the plain reader's dds::Participant subscriber (the
+  // default partition matches no satellite's).
+  fdds::PublisherQos publisher_qos = fdds::PUBLISHER_QOS_DEFAULT;
+  publisher_qos.partition().push_back(participant.options().partition.c_str());
+  fdds::Publisher* publisher = dp->create_publisher(publisher_qos);
   if (topic == nullptr || publisher == nullptr) throw std::runtime_error("could not create topic/publisher");
   fdds::DataWriterQos qos;
   if (publisher->get_datawriter_qos_from_profile(adcs::idl::qos::kRtSensorWriter, qos) != ReturnCode_t::RETCODE_OK) {

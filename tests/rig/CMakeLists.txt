@@ -154,3 +154,10 @@ if(TARGET adcs_multisat_plant)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/multisat_layout_test.sh ${PROJECT_BINARY_DIR}/bin)
   set_tests_properties(rig.multisat_layout PROPERTIES LABELS rig TIMEOUT 60)
 endif()
+# deploy/bench/key-filter.sh end to end, 1 s per row (benchmark builds only): every row ran, no
+# process crashed, filter rows deliver their own satellite only. Own network namespaces.
+if(TARGET adcs_key_filter_bench)
+  add_test(NAME rig.key_filter_bench
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/key_filter_bench_test.sh ${PROJECT_BINARY_DIR}/bin)
+  set_tests_properties(rig.key_filter_bench PROPERTIES LABELS rig TIMEOUT 180)
+endif()
