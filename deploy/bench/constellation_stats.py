@@ -38,27 +38,49 @@ def read_pids(run_dir):
                 name, pid = line.split()
                 if name in ("plant_sim", "controller"):  # one pair: no satellite suffix
                     name += "_1"
-                if name.startswith(("plant_sim_", "controller_")):
+                if name.startswith(("plant_sim_", "controller_", "discovery_")):
                     pids[name] = int(pid)
     except (OSError, ValueError):
         pass
     return pids
 
 
+def tree(pid):
+    """pid and its descendants (a discovery server is `fastdds discovery`, a Python wrapper
+    whose child is the server binary)."""
+    out, todo = [], [pid]
+    while todo:
+        p = todo.pop()
+        out.append(p)
+        try:
+            for task in os.listdir(f"/proc/{p}/task"):
+                with open(f"/proc/{p}/task/{task}/children") as f:
+                    todo.extend(int(c) for c in f.read().split())
+        except (OSError, ValueError):
+            pass
+    return out
+
+
 def proc_sample(pid):
-    """(cpu seconds, rss bytes) of pid, or None when it is gone."""
-    try:
-        with open(f"/proc/{pid}/stat") as f:
-            fields = f.read().rsplit(")", 1)[1].split()
-        cpu_s = (int(fields[11]) + int(fields[12])) * TICK_S  # utime, stime
-        rss = 0
-        with open(f"/proc/{pid}/status") as f:
-            for line in f:
-                if line.startswith("VmRSS:"):
-                    rss = int(line.split()[1]) * 1024
-        return cpu_s, rss
-    except (OSError, IndexError, ValueError):
-        return None
+    """(cpu seconds, rss bytes) of pid and its descendants, or None when pid is gone."""
+    total_cpu_s, total_rss = 0.0, 0
+    for i, p in enumerate(tree(pid)):
+        try:
+            with open(f"/proc/{p}/stat") as f:
+                fields = f.read().rsplit(")", 1)[1].split()
+            cpu_s = (int(fields[11]) + int(fields[12])) * TICK_S  # utime, stime
+            rss = 0
+            with open(f"/proc/{p}/status") as f:
+                for line in f:
+                    if line.startswith("VmRSS:"):
+                        rss = int(line.split()[1]) * 1024
+        except (OSError, IndexError, ValueError):
+            if i == 0:
+                return None
+            continue  # a child that just ended
+        total_cpu_s += cpu_s
+        total_rss += rss
+    return total_cpu_s, total_rss
 
 
 def sample(run_dir, interval_s, out, watch_pid):
@@ -209,6 +231,13 @@ def realtime(run_dir, n, rate_hz, seconds, launch_epoch_s, samples_path):
         rss = [statistics.median(s["rss"]) / 2**20 for name, s in series.items() if name.startswith(kind + "_") and s["rss"]]
         r[kind + "_cpu_pct"] = (statistics.median(cpu), sum(cpu), len(cpu)) if cpu else (None, None, 0)
         r[kind + "_rss_mib"] = (statistics.median(rss), sum(rss), len(rss)) if rss else (None, None, 0)
+    # The discovery servers (--discovery server): CPU % of each sampling interval, summed over
+    # the servers; median and max over the run (the launch, when every participant announces
+    # itself, is in the first intervals).
+    servers = [s["cpu_pct"] for name, s in series.items() if name.startswith("discovery_") and s["cpu_pct"]]
+    if servers:
+        per_interval = [sum(v) for v in zip(*servers)]
+        r["discovery_cpu_pct"] = (statistics.median(per_interval), max(per_interval), len(per_interval))
     r["samples"] = max((len(s["rss"]) for s in series.values()), default=0)
     return r
 
@@ -248,6 +277,8 @@ def explain(rt):
         what.append("discovery (launch ≥ 3× N = 1's)")
     if r["sample_age_p99_ms"][1] is not None and r["sample_age_p99_ms"][1] > 20:
         what.append("the receive threads (sample age p99 > 20 ms)")
+    if r.get("discovery_cpu_pct") and r["discovery_cpu_pct"][1] >= 85:
+        what.append("the discovery server (≥ 85 % of one CPU in a sampling interval)")
     return (f"At N = {r['n']}, the first N past the knee ({r['result']}): total CPU {fmt(total_cpu(r))} % of "
             f"{100 * ncpu} %, last loop closed {fmt(r['closed_last_s'], '{:.2f}')} s after launch (N = {one['n']}: "
             f"{fmt(one['closed_last_s'], '{:.2f}')} s), controllers' sample age p99 up to "
@@ -315,6 +346,13 @@ def tables(work):
                        f"{fmt(rss_total)} | {fmt(r['closed_first_s'], '{:.2f}')} / {fmt(r['closed_last_s'], '{:.2f}')} "
                        f"({r['closed_count']} / {r['n']}) |")
         out.append("")
+        if any(r.get("discovery_cpu_pct") for r in rt):
+            out.append("Discovery server CPU % (the server process and its children, summed over the servers; "
+                       "per sampling interval, 100 % = one CPU): " + "; ".join(
+                           f"N = {r['n']}: median {fmt(r['discovery_cpu_pct'][0], '{:.1f}')}, max "
+                           f"{fmt(r['discovery_cpu_pct'][1], '{:.1f}')} ({r['discovery_cpu_pct'][2]} intervals)"
+                           if r.get("discovery_cpu_pct") else f"N = {r['n']}: –" for r in rt) + ".")
+            out.append("")
         out.append(f"Knee (the largest N with zero deadline misses, controllers' and plants', every loop closed): "
                    f"**{'none' if knee is None else 'N = ' + str(knee)}**. {explain(rt)}")
         out.append("")
