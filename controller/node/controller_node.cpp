@@ -280,6 +280,7 @@ dds::Outcome ControllerNode::Run() {
                "{} rejected samples, {} deadline misses)", commands_.load(), safe_commands_.load(),
                safe_episodes_.load(), Rejected(), DeadlineMisses());
   if (!options_.stats_file.empty()) dds::WriteJsonFile(options_.stats_file, Stats());
+  dds::OutputsWritten();  // the rest is teardown
   return dds::Outcome::kDone;
 }
 

@@ -377,6 +377,7 @@ void PlantNode::Finish(bool completed, double wall_s) {
                    {"completed", completed}};
   dds::WriteJsonFile(options_.out_dir + "/metrics.json", report);
   dds::WriteJsonFile(options_.out_dir + "/plant_stats.json", stats);
+  dds::OutputsWritten(dds::ExitCodeOf(completed ? dds::Outcome::kDone : dds::Outcome::kStopped));
   spdlog::info("plant_sim: {} at t = {:.3f} s after {:.2f} s wall; final attitude error {:.3g} "
                "deg; {} zero-torque episode(s); round trip p50 {:.1f} us",
                completed ? "finished" : "stopped", plant_->time_s(), wall_s,

@@ -7,10 +7,15 @@
 
 #include <gtest/gtest.h>
 #include <spdlog/sinks/ostream_sink.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
+#include <csignal>
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -119,6 +124,66 @@ TEST(ExitCodeTest, EachOutcomeAndExceptionHasItsCodeAndOneLogLine) {
             std::make_pair(1, std::string("plant_sim: bad --phase-us\n")));
   EXPECT_EQ(code_and_log([] { throw 42; }),
             std::make_pair(1, std::string("plant_sim: unknown exception\n")));
+}
+
+// The stop watchdog, in a forked child whose run never returns after SIGTERM (a hung DDS
+// teardown): it ends the child with the code OutputsWritten() named (130 here), with 4 before
+// that, and logs its threads. Exit codes only: the deadline (0.2 s) is a lower bound on when it fires.
+int ExitOfHungChild(bool outputs_written, std::string& log) {
+  int ready[2], logs[2];
+  if (pipe(ready) != 0 || pipe(logs) != 0) return -1;
+  const pid_t pid = fork();
+  if (pid == 0) {
+    dup2(logs[1], STDOUT_FILENO);
+    dup2(logs[1], STDERR_FILENO);
+    setenv("ADCS_STOP_WATCHDOG_S", "0.2", 1);
+    spdlog::set_default_logger(spdlog::stdout_color_mt("hung_child"));
+    const int code = RunMain("hung", [&]() -> Outcome {
+      if (outputs_written) OutputsWritten(kExitStopped);
+      const char byte = 1;
+      if (write(ready[1], &byte, 1) != 1) _exit(90);
+      for (;;) std::this_thread::sleep_for(std::chrono::milliseconds(10));  // SIGTERM ignored
+    });
+    _exit(100 + code);  // never: the watchdog ends the process
+  }
+  close(ready[1]);
+  close(logs[1]);
+  char byte = 0;
+  if (read(ready[0], &byte, 1) != 1) return -2;
+  kill(pid, SIGTERM);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  char buffer[4096];
+  for (ssize_t n; (n = read(logs[0], buffer, sizeof buffer)) > 0;) log.append(buffer, static_cast<std::size_t>(n));
+  close(ready[0]);
+  close(logs[0]);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -3;
+}
+
+TEST(StopWatchdogTest, EndsAHungProcessWithItsCodeOnceItsOutputsAreWrittenFourBefore) {
+  std::string written_log, unwritten_log;
+  EXPECT_EQ(ExitOfHungChild(true, written_log), kExitStopped) << written_log;  // the code it named
+  EXPECT_NE(written_log.find("hung: stop watchdog: still running 0.2 s after SIGTERM; its outputs "
+                             "are written, so it exits 130"), std::string::npos) << written_log;
+  EXPECT_NE(written_log.find("wchan="), std::string::npos) << written_log;  // the threads listed
+  EXPECT_EQ(ExitOfHungChild(false, unwritten_log), kExitStopWatchdog) << unwritten_log;
+  EXPECT_NE(unwritten_log.find("its outputs are not written: exit code 4"), std::string::npos)
+      << unwritten_log;
+}
+
+TEST(StopWatchdogTest, ABadDeadlineIsAClearErrorAndARunThatReturnsDisarmsIt) {
+  setenv("ADCS_STOP_WATCHDOG_S", "soon", 1);
+  LogCapture capture;
+  EXPECT_EQ(RunMain("p", [] { return Outcome::kDone; }), kExitError);
+  EXPECT_NE(capture.text().find("ADCS_STOP_WATCHDOG_S must be a positive number of seconds, not "
+                                "'soon'"), std::string::npos) << capture.text();
+  // A run that returned leaves no watchdog behind: a later stop request ends nothing.
+  setenv("ADCS_STOP_WATCHDOG_S", "0.05", 1);
+  EXPECT_EQ(RunMain("p", [] { return Outcome::kDone; }), kExitDone);
+  unsetenv("ADCS_STOP_WATCHDOG_S");
+  rt::StopRequested().store(true);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // still alive to get here
+  rt::StopRequested().store(false);
 }
 
 class NodeHarnessTest : public ::testing::Test {

@@ -285,6 +285,7 @@ dds::Outcome BridgeNode::Run() {
                  s.bus.bus_off, s.bus.recoveries, s.bus.dropped_on_write());
   }
   if (!options_.stats_file.empty()) dds::WriteJsonFile(options_.stats_file, Stats());
+  dds::OutputsWritten();  // the rest is teardown
   return dds::Outcome::kDone;
 }
 

@@ -10,6 +10,8 @@
 ///        code adcs::cli::Parse returns for a usage error, is the same value)
 ///   2    discovery timeout: the peer never appeared within --discovery-timeout
 ///   3    peer lost: the peer stopped answering (lockstep answer timeout)
+///   4    stop watchdog: still running $ADCS_STOP_WATCHDOG_S after SIGINT/SIGTERM, before its
+///        outputs were written (RunMain)
 ///   130  stopped by SIGINT/SIGTERM before the run was complete (plant_sim's scenario)
 
 #include <functional>
@@ -27,6 +29,10 @@ inline constexpr int kExitError = 1;
 inline constexpr int kExitUsage = cli::kExitUsage;
 inline constexpr int kExitDiscoveryTimeout = 2;
 inline constexpr int kExitPeerLost = 3;
+inline constexpr int kExitStopWatchdog = 4;
+/// The stop watchdog's deadline after SIGINT/SIGTERM [s], when $ADCS_STOP_WATCHDOG_S is unset
+/// (deploy/hil sets 0.8 of its stop grace): a process this late is hung, not slow.
+inline constexpr double kDefaultStopWatchdogS = 20.0;
 inline constexpr int kExitStopped = 130;
 
 /// The peer did not appear within the discovery timeout (exit code 2).
@@ -56,8 +62,17 @@ int ExitCodeOf(Outcome outcome) noexcept;
 /// the message for those two).
 int ExitCodeOfCurrentException(std::string_view process);
 
+/// Tells the stop watchdog that this process's outputs (stats, trajectory, metrics) are
+/// written and which exit code its run ends with: what is left is the DDS teardown, which the
+/// watchdog may cut short with that code.
+void OutputsWritten(int exit_code = kExitDone) noexcept;
+
 /// The body of a rig process's main, after its command line was parsed: installs the
 /// SIGINT/SIGTERM handlers, runs `run`, and maps its outcome or exception to the exit code.
+/// The stop watchdog: a process still running $ADCS_STOP_WATCHDOG_S (kDefaultStopWatchdogS)
+/// after SIGINT/SIGTERM logs its threads' kernel states (the DDS teardown has been seen to
+/// hang inside user-mode Linux) and ends itself: with OutputsWritten()'s code once that was
+/// called, else kExitStopWatchdog. A deploy/hil stop then never needs SIGKILL, and it says which.
 int RunMain(std::string_view process, const std::function<Outcome()>& run);
 
 }  // namespace adcs::dds
