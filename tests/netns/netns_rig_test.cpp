@@ -64,14 +64,16 @@ std::string RunOnceLoopRuns(const std::string& out) {
 // received, counted lost (a gap in seq) or sent before the monitor's first (before_first: the
 // monitor's reader of the commands can match after the loop started, later with security's
 // handshake), but for losses after its last received command, which no gap shows: at most
-// kUnseenTailLosses of them. The monitor's losses come mostly in the first seconds (about half
-// of them under ASan, 5 % or less by the end of the run), so the tail bound has a margin.
+// kUnseenTailLosses of them, or 1 % of the commands if more: a best-effort reader on a loaded
+// host loses in bursts (it lost a quarter of 20 000 in a fresh-clone run beside the other
+// tests, and 11 after its last), so no fixed count bounds the tail; 1 % still catches a monitor
+// that stopped counting early.
 constexpr long kUnseenTailLosses = 10;
 void ExpectMonitorAccountsForEveryCommand(const nlohmann::json& torque, long commands) {
   const long seen = torque["received"].get<long>() + torque["lost"].get<long>() +
                     torque["before_first"].get<long>();
   EXPECT_LE(seen, commands) << torque.dump(2);
-  EXPECT_GE(seen, commands - kUnseenTailLosses) << torque.dump(2);
+  EXPECT_GE(seen, commands - std::max(kUnseenTailLosses, commands / 100)) << torque.dump(2);
 }
 
 struct RigCase {
