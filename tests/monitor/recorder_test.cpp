@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <map>
 #include <thread>
+#include <vector>
 
 #include "adcs/dds/endpoints.h"
 #include "adcs/dds/qos_file.h"
@@ -156,7 +157,26 @@ TEST_F(RecorderTest, TheLoopTopicsAloneReadNoObserverCopyAndAreForLockstepOnly) 
                                                    idl::qos::kLockstepWriter);
   dds::Writer<adcs::msg::AttitudePubSubType> attitude(participant, idl::kAttitudeTopic,
                                                       idl::qos::kLockstepWriter);
+  // The sensor set's reader of the recorder (the counter of its own side), and what it took.
+  const auto of_sets = [&](const auto& values) {
+    const std::vector<ChannelCounts> channels = recorder.counts();
+    for (std::size_t i = 0; i < channels.size(); ++i) {
+      if (channels[i].topic == idl::kSensorSetTopic) return values[i];
+    }
+    ADD_FAILURE() << "no sensor set channel";
+    return values[0];
+  };
+  const auto wait_for = [](const auto& done) {  // generous: a loaded host delays discovery
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (!done() && std::chrono::steady_clock::now() < end) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return done();
+  };
   ASSERT_TRUE(sets.WaitForMatch(1, std::chrono::seconds(10)));
+  // Matching is seen from each side on its own: the recorder's reader must have the writer too,
+  // or a best-effort reader drops what comes first.
+  ASSERT_TRUE(wait_for([&] { return of_sets(recorder.matched()) > 0; }));
   // Both writers were announced together: the recorder matched one, so it had the other too.
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   EXPECT_EQ(attitude.matched(), 0);
@@ -167,7 +187,7 @@ TEST_F(RecorderTest, TheLoopTopicsAloneReadNoObserverCopyAndAreForLockstepOnly) 
     sets.Write(set);
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_TRUE(wait_for([&] { return of_sets(recorder.counts()).received >= 20u; }));
   recorder.Stop();
 
   mcap::Reader reader(path);
