@@ -199,23 +199,38 @@ void ControllerNode::StartRecorder() {
   r.recorded_in = fmt::format("the controller process of satellite {} (controller --record: its "
                               "own participant's readers)", options_.rig.satellite_id);
   recorder_ = std::make_unique<recorder::Recorder>(r);
-  // The recorder's command reader matches this process's writer (delivered in-process); the
-  // plant waits for its sensor-set reader (plant_sim --wait-for-set-observers 1).
   const std::vector<recorder::ChannelCounts> channels = recorder_->counts();
-  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(5);
-  const auto own_writer_matched = [&] {
+  const auto matched_on = [&](std::string_view topic) {
     const std::vector<int> m = recorder_->matched();
     for (std::size_t i = 0; i < channels.size(); ++i) {
-      if (channels[i].topic == idl::kWheelTorqueCommandTopic) return m[i] > 0;
+      if (channels[i].topic == topic) return m[i] > 0;
     }
     return false;
   };
-  while (!own_writer_matched() && std::chrono::steady_clock::now() < end) {
+  // The recorder's command reader matches this process's writer (delivered in-process).
+  const auto own_end = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (!matched_on(idl::kWheelTorqueCommandTopic) && std::chrono::steady_clock::now() < own_end) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  // Its best-effort sensor-set reader must have matched the plant's writer before this
+  // controller's own set reader exists: the plant sends its first set once its writer has
+  // matched both readers (plant_sim --wait-for-set-observers 1), and a reader that has not yet
+  // matched the writer on its own side drops what comes (seen: 3999 of 4000 sets under ASan).
+  const auto plant_end = std::chrono::steady_clock::now() +
+                         std::chrono::duration<double>(options_.rig.discovery_timeout_s);
+  while (!matched_on(idl::kSensorSetTopic)) {
+    if (rt::StopRequested().load()) break;
+    if (std::chrono::steady_clock::now() > plant_end) {
+      throw dds::DiscoveryTimeout(fmt::format(
+          "no plant_sim's sensor set on DDS domain {} reached the recorder within {:.1f} s",
+          options_.rig.participant.domain_id, options_.rig.discovery_timeout_s));
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   spdlog::info("controller: recording the loop's topics into {}{}", options_.record_file,
-               own_writer_matched() ? "" : " (warning: its command reader has not matched this "
-                                           "controller's writer after 5 s)");
+               matched_on(idl::kWheelTorqueCommandTopic)
+                   ? "" : " (warning: its command reader has not matched this controller's "
+                          "writer after 5 s)");
 }
 
 void ControllerNode::WaitForPlant() {

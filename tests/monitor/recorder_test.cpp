@@ -260,7 +260,13 @@ TEST_F(RecorderTest, OnTheProcessOwnParticipantItsWritersSamplesAreRecordedInPro
       }
     }
   }
-  EXPECT_EQ(commands.matched(), 0);  // the recorder's reader went with it; the writer lives on
+  // The recorder's reader went with it, and the writer lives on: the writer learns of the
+  // removal asynchronously, even in-process (seen still matched right after, under ASan).
+  const auto unmatched_by = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (commands.matched() != 0 && std::chrono::steady_clock::now() < unmatched_by) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  EXPECT_EQ(commands.matched(), 0);
   mcap::Reader reader(path);
   std::uint16_t command_id = 0;
   ASSERT_TRUE(reader.ReadMessages({}).complete);
