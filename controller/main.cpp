@@ -6,6 +6,7 @@
 #include "adcs/dds/qos_file.h"
 #include "adcs/monitor/monitor_node.h"
 #include "controller_node.h"
+#include "multisat_controller_node.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"controller: the sliding-mode attitude law in a real-time loop over Fast DDS"};
@@ -36,6 +37,12 @@ int main(int argc, char** argv) {
   app.add_option("--record-qos", record_qos,
                  "with --record: QoS file with the recorder_* reader profiles (default "
                  "monitor/qos/monitor_qos.xml above the executable)");
+  std::uint32_t satellites = 1;
+  app.add_option("--satellites", satellites,
+                 "the laws of satellites --satellite .. --satellite + N - 1 in this one process "
+                 "(realtime); --scenario may then be a comma-separated list, entry i mod its "
+                 "length for the i-th; satellite K's stats in DIR(--stats)/satellite-K/")
+      ->capture_default_str()->check(CLI::Range(1U, 1000U));
   if (const int rc = adcs::cli::Parse(app, argc, argv); rc >= 0) return rc;
 
   if (phase_lock == "arrival") options.phase_lock = adcs::controller::ControllerOptions::PhaseLock::kArrival;
@@ -43,6 +50,10 @@ int main(int argc, char** argv) {
     adcs::dds::SetUpRig(options.rig);
     if (!options.record_file.empty()) {
       adcs::dds::LoadQosFile(adcs::monitor::ResolveMonitorQosFile(record_qos));
+    }
+    if (satellites > 1) {
+      adcs::controller::MultisatControllerNode node(options, satellites);
+      return node.Run();
     }
     adcs::controller::ControllerNode node(options);
     return node.Run();

@@ -6,6 +6,7 @@
 
 #include "adcs/common/cli_parse.h"
 #include "adcs/dds/exit_codes.h"
+#include "multisat_plant_node.h"
 #include "plant_node.h"
 
 int main(int argc, char** argv) {
@@ -39,10 +40,20 @@ int main(int argc, char** argv) {
       ->transform(CLI::CheckedTransformer(sources, CLI::ignore_case))->default_str("model");
   app.add_option("--measured-wheel-topic", options.measured_wheel_topic,
                  "bus mode: topic of the bridge's measured wheel telemetry")->capture_default_str();
+  std::uint32_t satellites = 1;
+  app.add_option("--satellites", satellites,
+                 "the plants of satellites --satellite .. --satellite + N - 1 in this one process "
+                 "(realtime, model wheels); --scenario may then be a comma-separated list, "
+                 "entry i mod its length for the i-th; satellite K's files in OUT/satellite-K/")
+      ->capture_default_str()->check(CLI::Range(1U, 1000U));
   if (const int rc = adcs::cli::Parse(app, argc, argv); rc >= 0) return rc;
 
   return adcs::dds::RunMain("plant_sim", [&] {
     adcs::dds::SetUpRig(options.rig);
+    if (satellites > 1) {
+      adcs::plant_node::MultisatPlantNode node(options, satellites);
+      return node.Run();
+    }
     adcs::plant_node::PlantNode node(options);
     return node.Run();
   });

@@ -13,16 +13,6 @@ target_link_libraries(adcs_udp_pingpong PRIVATE adcs_rt CLI11::CLI11 nlohmann_js
 set_target_properties(adcs_dds_pingpong adcs_udp_pingpong PROPERTIES
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
-# deploy/bench/constellation-layouts.sh (issue #15's alternative layout, deploy/RIG.md "Two
-# layouts"): M satellites' plants in one process, M satellites' laws in another.
-add_executable(adcs_multisat_plant multisat_plant.cpp)
-target_link_libraries(adcs_multisat_plant PRIVATE adcs_dds adcs_plant CLI11::CLI11 adcs_warnings)
-add_executable(adcs_multisat_controller multisat_controller.cpp)
-target_link_libraries(adcs_multisat_controller PRIVATE adcs_controller_node CLI11::CLI11
-                      adcs_warnings)
-set_target_properties(adcs_multisat_plant adcs_multisat_controller PROPERTIES
-                      RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
-
 # deploy/bench/key-filter.sh: a keyed reader's cost, plain key check or ContentFilteredTopic.
 # Fast DDS's DDS-SQL filter needs the type's TypeObject, which the rig's types (adcs_idl) are
 # generated without: the bench registers one for Attitude, made here with -typeobject (only the

@@ -119,7 +119,7 @@ for n in ${satellites//,/ }; do
   # The limit: the run, and a launch of up to 7 minutes (N = 64 on 2 CPUs took minutes).
   limit_s=$((seconds + 420))
   timeout -k 30 "$limit_s" "$REPO/deploy/hil" run --build-dir "$build_dir" "${rig_opts[@]}" \
-    --out "$work/runs" --domain "$domain" --satellites "$n" --clock realtime --rate-hz "$rate_hz" \
+    --out "$work/runs" --domain "$domain" --satellites "$n" --layout pairs --clock realtime --rate-hz "$rate_hz" \
     --duration "$seconds" --priority "$priority" --phase-us "$phase_us" --csv-every "$csv_every" \
     --discovery-timeout "$discovery_timeout" >"$hil_out" 2>&1 &
   hil_pid=$!; bg_pids=("$hil_pid")

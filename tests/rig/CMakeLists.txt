@@ -146,14 +146,18 @@ add_test(NAME rig.hil_replay_realtime
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_replay_realtime_test.sh ${PROJECT_BINARY_DIR}/bin)
 set_tests_properties(rig.hil_replay_realtime PROPERTIES LABELS rig TIMEOUT 120)
 
-# The alternative layout of issue #15 (common/rigbench's multisat programs, benchmark builds
-# only): 12 satellites per process for 2 s, each plant slot gets its own satellite's commands
-# only. DDS domain 223.
-if(TARGET adcs_multisat_plant)
-  add_test(NAME rig.multisat_layout
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/multisat_layout_test.sh ${PROJECT_BINARY_DIR}/bin)
-  set_tests_properties(rig.multisat_layout PROPERTIES LABELS rig TIMEOUT 60)
-endif()
+# The shared layout of issue #15 (plant_sim and controller --satellites 12): 12 satellites per
+# process for 2 s, each plant slot gets its own satellite's commands only, each satellite its
+# own files. DDS domain 223.
+add_test(NAME rig.multisat_layout
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/multisat_layout_test.sh ${PROJECT_BINARY_DIR}/bin)
+set_tests_properties(rig.multisat_layout PROPERTIES LABELS rig TIMEOUT 60)
+# deploy/hil run --satellites N --layout shared (tests/rig/hil_shared_layout_test.sh says what
+# each part checks): usage, 4 satellites on their own scenarios against adcs_sim, the default
+# for 12 (secure), the shared controller's crash. DDS domains 150..152 (about 45 s).
+add_test(NAME rig.hil_shared_layout
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_shared_layout_test.sh ${PROJECT_BINARY_DIR}/bin)
+set_tests_properties(rig.hil_shared_layout PROPERTIES LABELS rig TIMEOUT 240)
 # deploy/bench/key-filter.sh end to end, 1 s per row (benchmark builds only): every row ran, no
 # process crashed, filter rows deliver their own satellite only. Own network namespaces.
 if(TARGET adcs_key_filter_bench)
