@@ -3,28 +3,29 @@
 # printed as one Markdown table (deploy/RIG.md, "Two layouts").
 #
 #   deploy/bench/constellation-layouts.sh [--satellites 16,24,32,64] [--seconds 30]
-#       [--domain 225] [--discovery-timeout 30] [--build-dir DIR] [--out FILE]
+#       [--layouts pairs,shared] [--domain 225] [--discovery-timeout 30] [--build-dir DIR] [--out FILE]
 #
 # For each N, realtime at 100 Hz for --seconds:
 #   (a) per satellite: deploy/bench/constellation.sh --satellites N (N plant_sim + N controller
 #       processes, each satellite in its own partition), no lockstep; its figures are taken from
 #       its tables;
-#   (b) multisat: one adcs_multisat_plant (SCHED_FIFO 70, as plant_sim under deploy/hil) and one
-#       adcs_multisat_controller (SCHED_FIFO 80, --phase-us 500) with M = N; CPU and RSS sampled
-#       from /proc every second.
-# Run as root (SCHED_FIFO). Needs plant_sim, controller (and cyclictest, for (a)) and the two
-# multisat programs (ADCS_BUILD_BENCHMARKS) built. Uses DDS domain D (and D + 2, in (a)); for
+#   (b) shared: one plant_sim --satellites N (SCHED_FIFO 70, as under deploy/hil) and one
+#       controller --satellites N (SCHED_FIFO 80, --phase-us 500); CPU and RSS sampled from
+#       /proc every second.
+# --layouts names the ones to run (pairs = (a)). Run as root (SCHED_FIFO). Needs plant_sim,
+# controller (and cyclictest, for (a)) built. Uses DDS domain D (and D + 2, in (a)); for
 # figures to keep, hold the build lock: flock /tmp/adcs-build.lock ...
 set -u -o pipefail
 REPO="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 BENCH="$REPO/deploy/bench"
-satellites=16,24,32,64 seconds=30 domain=225 discovery_timeout=30 build_dir="" out=""
+satellites=16,24,32,64 seconds=30 layouts=pairs,shared domain=225 discovery_timeout=30 build_dir="" out=""
 rate_hz=100
 args=("$@")
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --satellites) satellites="$2"; shift 2 ;;
     --seconds) seconds="$2"; shift 2 ;;
+    --layouts) layouts="$2"; shift 2 ;;
     --domain) domain="$2"; shift 2 ;;
     --discovery-timeout) discovery_timeout="$2"; shift 2 ;;
     --build-dir) build_dir="$2"; shift 2 ;;
@@ -35,11 +36,13 @@ while [[ $# -gt 0 ]]; do
 done
 [[ "$(id -u)" == 0 ]] || { echo "constellation-layouts: run as root (SCHED_FIFO)" >&2; exit 1; }
 [[ -z "$build_dir" ]] && build_dir="$REPO/build/default/bin"
-for exe in plant_sim controller adcs_multisat_plant adcs_multisat_controller; do
+[[ ",$layouts," =~ ,(pairs|shared), ]] || { echo "constellation-layouts: --layouts: pairs and/or shared" >&2; exit 1; }
+runs() { [[ ",$layouts," == *",$1,"* ]]; }
+for exe in plant_sim controller; do
   [[ -x "$build_dir/$exe" ]] || { echo "constellation-layouts: $exe not built in $build_dir (pass --build-dir)" >&2; exit 1; }
 done
 source "$BENCH/results_header.sh"
-cd "$REPO" || exit 1  # the multisat programs read deploy/scenarios, deploy/controllers
+cd "$REPO" || exit 1  # the processes read deploy/scenarios, deploy/controllers
 
 work="$(mktemp -d /tmp/constellation-layouts.XXXXXX)"
 bg_pids=()
@@ -65,36 +68,40 @@ sample_procs() {  # OUT PID...
 
 for n in ${satellites//,/ }; do
   # ---- (a) one process per satellite and role: constellation.sh's realtime part.
+  if runs pairs; then
   echo "constellation-layouts: N = $n, per satellite (constellation.sh)" >&2
   "$BENCH/constellation.sh" --satellites "$n" --seconds "$seconds" --lockstep-satellites "" \
     --domain "$domain" --discovery-timeout "$discovery_timeout" --build-dir "$build_dir" \
     >"$work/per-satellite-$n.md" 2>"$work/per-satellite-$n.err"
   echo "$?" >"$work/per-satellite-$n.rc"
+  fi
+  runs shared || continue
 
   # ---- (b) one process per role for all N satellites.
-  echo "constellation-layouts: N = $n, multisat (one plant, one controller process)" >&2
-  common=(--satellites "$n" --first-id 1 --rate-hz "$rate_hz" --domain "$domain" --log-level warn
-          --discovery-timeout "$discovery_timeout")
+  echo "constellation-layouts: N = $n, shared (one plant, one controller process)" >&2
+  common=(--satellites "$n" --satellite 1 --rate-hz "$rate_hz" --domain "$domain" --log-level warn
+          --discovery-timeout "$discovery_timeout" --scenario deploy/scenarios/nominal.yaml)
+  mkdir -p "$work/shared-$n"
   launch_s=$EPOCHREALTIME
-  # The controller stops when the plant has left (--seconds is its upper bound).
-  "$build_dir/adcs_multisat_controller" "${common[@]}" --priority 80 --phase-us 500 \
-    --seconds $((seconds + 2 * discovery_timeout + 60)) >"$work/ctl-$n.out" 2>&1 &
+  # The controller runs until stopped (as under deploy/hil).
+  "$build_dir/controller" "${common[@]}" --priority 80 --phase-us 500 \
+    --stats "$work/shared-$n/controller_stats.json" >"$work/ctl-$n.out" 2>&1 &
   ctl_pid=$!
-  "$build_dir/adcs_multisat_plant" "${common[@]}" --priority 70 --seconds "$seconds" \
+  "$build_dir/plant_sim" "${common[@]}" --priority 70 --duration "$seconds" --out "$work/shared-$n" \
     >"$work/plant-$n.out" 2>&1 &
   plant_pid=$!; bg_pids=("$ctl_pid" "$plant_pid")
   sample_procs "$work/samples-$n.txt" "$plant_pid" "$ctl_pid" &
   bg_pids+=("$!")
   wait "$plant_pid"; plant_rc=$?
-  timeout 30 tail --pid="$ctl_pid" -f /dev/null; kill "$ctl_pid" 2>/dev/null
+  kill -TERM "$ctl_pid" 2>/dev/null
   wait "$ctl_pid"; ctl_rc=$?
   bg_pids=()
   echo "$launch_s $plant_rc $ctl_rc" >"$work/multisat-$n.run"
 done
 
-table="$(python3 - "$work" "$satellites" <<'PY'
+table="$(python3 - "$work" "$satellites" "$layouts" <<'PY'
 import json, os, statistics, sys
-work, ns = sys.argv[1], [int(n) for n in sys.argv[2].split(",")]
+work, ns, layouts = sys.argv[1], [int(n) for n in sys.argv[2].split(",")], sys.argv[3].split(",")
 
 def cells(md, header_word, n):
     """The cells of row N of constellation.sh's table whose header names header_word."""
@@ -108,15 +115,15 @@ def cells(md, header_word, n):
                 return c
     return None
 
-def last_json(path):
+def load(path):
     try:
-        lines = [l for l in open(path) if l.startswith("{")]
-        return json.loads(lines[-1]) if lines else None
-    except OSError:
+        return json.load(open(path))
+    except (OSError, ValueError):
         return None
 
 rows = []
 for n in ns:
+  if "pairs" in layouts:
     md = open(os.path.join(work, f"per-satellite-{n}.md")).read()
     rc = open(os.path.join(work, f"per-satellite-{n}.rc")).read().strip()
     a, b = cells(md, "deadline misses", n), cells(md, "wake-up p99", n)
@@ -132,12 +139,13 @@ for n in ns:
         rows.append(f"| {n} | per satellite | {2 * n} | | | | | | | constellation.sh exit {rc}: "
                     f"{(err[-1] if err else 'no table').replace('|', '/')[:200]} |")
 
+  if "shared" in layouts:
     launch_s, plant_rc, ctl_rc = open(os.path.join(work, f"multisat-{n}.run")).read().split()
-    plant = last_json(os.path.join(work, f"plant-{n}.out"))
-    ctl = last_json(os.path.join(work, f"ctl-{n}.out"))
+    plant = load(os.path.join(work, f"shared-{n}", "plant_stats.json"))
+    ctl = load(os.path.join(work, f"shared-{n}", "controller_stats.json"))
     if plant is None or ctl is None:
         tail = [l for l in open(os.path.join(work, f"plant-{n}.out")).read().splitlines() if l][-1:] or ["no output"]
-        rows.append(f"| {n} | multisat | 2 | | | | | | | failed (plant exit {plant_rc}, controller exit "
+        rows.append(f"| {n} | shared | 2 | | | | | | | failed (plant exit {plant_rc}, controller exit "
                     f"{ctl_rc}): {tail[0].replace('|', '/')[:200]} |")
         continue
     # CPU %: over the samples from 2 s after the last loop closed to the last sample (steady
@@ -156,12 +164,15 @@ for n in ns:
             cpu += 100.0 * (s[-1][1] - s[0][1]) / hz / (s[-1][0] - s[0][0])
         rss += statistics.median(x[2] for x in s) / 1024.0
     closed = plant["last_loop_closed_real_s"] - float(launch_s) if plant["loops_closed"] else None
-    worst = max(plant["per_satellite"], key=lambda s: s["deadline_misses"])
+    plant_misses = [x["deadline_misses"] for x in plant["per_satellite"]]
+    ctl_misses = sum(x["deadline_misses"] for x in ctl["per_satellite"])
+    stale = sum(x["zero_torque_steps"] for x in plant["per_satellite"])
     result = "completed" if plant_rc == "0" and ctl_rc == "0" else f"failed (plant exit {plant_rc}, controller exit {ctl_rc})"
-    rows.append(f"| {n} | multisat | 2 | plants {plant['deadline_misses']} / {worst['deadline_misses']}; "
-                f"controllers {ctl['deadline_misses_matched']} ({ctl['deadline_misses']}) | "
-                f"stale steps {plant['stale_steps']}, plant overruns {plant['overruns']}, controller overruns "
-                f"{ctl['overruns']}, failed writes {plant['failed_writes'] + ctl['failed_writes']} | {ctl['wake_latency_p99_us']:.0f} | {cpu:.0f} | {rss:.0f} | "
+    rows.append(f"| {n} | shared | 2 | plants {sum(plant_misses)} / {max(plant_misses)}; "
+                f"controllers {ctl['deadline_misses']} ({ctl_misses}) | "
+                f"stale steps {stale}, plant overruns {plant['timing']['overruns']}, controller overruns "
+                f"{ctl['timing']['overruns']}, failed writes {plant['failed_writes'] + ctl['failed_writes']} | "
+                f"{ctl['timing']['wake_latency_ns']['p99'] * 1e-3:.0f} | {cpu:.0f} | {rss:.0f} | "
                 f"{'n/a' if closed is None else f'{closed:.2f}'} ({plant['loops_closed']} / {n} closed) | {result} |")
 
 print("| N | layout | processes | deadline misses: plants total / max per satellite; controllers in the loop (all) | "
@@ -180,10 +191,10 @@ How measured:
   (deploy/hil run --satellites N: N plant_sim + N controller processes); its cells as it prints them (see its
   \"How measured\": controllers' misses counted in the loop, CPU and RSS the sums of per-process medians, launch to
   the first and the last satellite's first command; zero-torque time total / max [s]).
-- multisat: one adcs_multisat_plant (SCHED_FIFO 70, one loop at the plant step, 1 ms, integrating the N plants)
-  and one adcs_multisat_controller (SCHED_FIFO 80, one loop at the control period, N laws, --phase-us 500), each
+- shared: one plant_sim --satellites N (SCHED_FIFO 70, one loop at the plant step, 1 ms, integrating the N plants)
+  and one controller --satellites N (SCHED_FIFO 80, one loop at the control period, N laws, --phase-us 500), each
   one participant in the N satellites' partitions, one writer and one reader per topic, one keyed instance per
-  satellite (common/rigbench/multisat_*.cpp). Deadline misses: the plant's command reader's per satellite (50 ms,
+  satellite (plant_sim/node/multisat_plant_node.cpp, controller/node/multisat_controller_node.cpp). Deadline misses: the plant's command reader's per satellite (50 ms,
   total / max per satellite); the controller's while its plant was matched (in parentheses: all, including after
   the plant left). Stale steps: plant steps of zero torque after a satellite's first command. Failed writes:
   samples Fast DDS refused, both processes. Overruns: whole
