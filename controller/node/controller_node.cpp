@@ -17,13 +17,6 @@
 #include "adcs/rt/timing_stats.h"
 
 namespace adcs::controller {
-namespace {
-
-bool Lockstep(const ControllerOptions& o) { return o.rig.clock == dds::ClockMode::kLockstep; }
-
-const char* ProcessName(const ControllerOptions& o) {
-  return o.standby ? "controller_standby" : "controller";
-}
 
 control::ControlInput InputOf(const MeasuredAttitude& a, const MeasuredRate& r,
                               const MeasuredWheels& w) {
@@ -32,6 +25,14 @@ control::ControlInput InputOf(const MeasuredAttitude& a, const MeasuredRate& r,
   in.w_IB_B = Eigen::Vector3d(r.values[0], r.values[1], r.values[2]);
   in.h_w_B = Eigen::Vector3d(w.values[0], w.values[1], w.values[2]);
   return in;
+}
+
+namespace {
+
+bool Lockstep(const ControllerOptions& o) { return o.rig.clock == dds::ClockMode::kLockstep; }
+
+const char* ProcessName(const ControllerOptions& o) {
+  return o.standby ? "controller_standby" : "controller";
 }
 
 nlohmann::json FaultJson(const dds::FaultCounters& f) {

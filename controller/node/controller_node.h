@@ -39,6 +39,10 @@ void FillCommand(adcs::msg::WheelTorqueCommand& command, std::uint64_t seq,
                  const control::ControlOutput& out, const MeasuredAttitude& answered,
                  std::uint64_t rate_seq, bool safe) noexcept;
 
+/// The law's input from the newest attitude, body rate and wheel samples.
+control::ControlInput InputOf(const MeasuredAttitude& a, const MeasuredRate& r,
+                              const MeasuredWheels& w);
+
 struct ControllerOptions {
   dds::RigOptions rig;
   /// Controller preset YAML (deploy/controllers/*.yaml).

@@ -24,6 +24,9 @@ struct MeasuredSet {
   MeasuredWheels wheels;
 };
 
+/// The set split into its three inputs, received at rx_ns.
+MeasuredSet SetOf(const adcs::msg::SensorSet& s, std::int64_t rx_ns);
+
 class LockstepInput {
  public:
   /// Called on the listener thread with each accepted set.

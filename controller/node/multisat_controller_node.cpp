@@ -2,8 +2,6 @@
 
 #include <spdlog/spdlog.h>
 
-#include <sys/resource.h>
-
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
@@ -27,7 +25,6 @@ MultisatControllerNode::MultisatControllerNode(const ControllerOptions& options,
     throw std::invalid_argument("controller --satellites " + std::to_string(satellites) + ": " +
                                 what + " (deploy/RIG.md, \"Two layouts\")");
   };
-  if (options.rig.clock == dds::ClockMode::kLockstep) refuse("realtime only (--clock realtime)");
   if (options.standby) refuse("no --standby");
   if (!options.record_file.empty()) refuse("no --record");
   if (options.phase_lock != ControllerOptions::PhaseLock::kClock) refuse("--phase-lock clock only");
@@ -48,9 +45,20 @@ MultisatControllerNode::MultisatControllerNode(const ControllerOptions& options,
     participant.more_partitions.push_back(dds::SatellitePartition(options.rig.satellite_id + i));
   }
   participant_ = std::make_unique<dds::Participant>(participant);
+  const bool lockstep = options.rig.clock == dds::ClockMode::kLockstep;
   command_writer_ = std::make_unique<dds::Writer<adcs::msg::WheelTorqueCommandPubSubType>>(
-      *participant_, idl::kWheelTorqueCommandTopic, idl::qos::kRtCommandWriter);
+      *participant_, idl::kWheelTorqueCommandTopic,
+      lockstep ? idl::qos::kLockstepWriter : idl::qos::kRtCommandWriter);
   const dds::SatelliteRange range{satellites, options.rig.satellite_id};
+  if (lockstep) {
+    sets_ = std::make_unique<Demux<adcs::msg::SensorSetPubSubType, MeasuredSet>>(
+        *participant_, idl::kSensorSetTopic, idl::qos::kLockstepReader, range, &SetOf,
+        [this](std::uint32_t i, const MeasuredSet& m) { LockstepStep(i, m); });
+    spdlog::info("controller: satellites {}..{} in one process, law {} ({}), {:.1f} Hz, lockstep",
+                 satellites_.front().id, satellites_.back().id, preset.name,
+                 satellites_.front().law->name(), options.rig.rate_hz);
+    return;
+  }
   attitude_ = std::make_unique<Demux<adcs::msg::AttitudePubSubType, MeasuredAttitude>>(
       *participant_, idl::kAttitudeTopic, idl::qos::kRtSensorReader, range, &AttitudeOf);
   rate_ = std::make_unique<Demux<adcs::msg::BodyRatePubSubType, MeasuredRate>>(
@@ -68,15 +76,18 @@ MultisatControllerNode::~MultisatControllerNode() {
 }
 
 bool MultisatControllerNode::PlantMatched() const {
+  if (sets_) return sets_->matched() > 0;
   return attitude_->matched() > 0 && rate_->matched() > 0 && wheels_->matched() > 0;
 }
 
 std::uint64_t MultisatControllerNode::MatchedDeadlineMisses() const {
+  if (sets_) return sets_->matched_deadline_misses();
   return attitude_->matched_deadline_misses() + rate_->matched_deadline_misses() +
          wheels_->matched_deadline_misses();
 }
 
 std::uint64_t MultisatControllerNode::DeadlineMisses(std::uint32_t index) const {
+  if (sets_) return sets_->deadline_misses(index);
   return attitude_->deadline_misses(index) + rate_->deadline_misses(index) +
          wheels_->deadline_misses(index);
 }
@@ -88,10 +99,10 @@ dds::Outcome MultisatControllerNode::Run() {
     if (rt::StopRequested().load()) return dds::Outcome::kStopped;
     if (std::chrono::steady_clock::now() > end) {
       throw dds::DiscoveryTimeout(fmt::format(
-          "no plant_sim appeared on DDS domain {} within {:.1f} s (attitude, rate, wheel writers "
-          "matched: {}, {}, {}; command readers: {})", options_.rig.participant.domain_id,
-          options_.rig.discovery_timeout_s, attitude_->matched(), rate_->matched(),
-          wheels_->matched(), command_writer_->matched()));
+          "no plant_sim appeared on DDS domain {} within {:.1f} s (its sensor writers matched: "
+          "{}; command readers: {})", options_.rig.participant.domain_id,
+          options_.rig.discovery_timeout_s, PlantMatched() ? "all" : "not all",
+          command_writer_->matched()));
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
@@ -103,13 +114,21 @@ dds::Outcome MultisatControllerNode::Run() {
                  "late or invalid (episodes of all satellites: {})",
                  last_safe_satellite_.load(std::memory_order_relaxed), e);
   });
-  // As the controller's --phase-lock clock: phase_us after each of the plant's sensor instants.
-  harness_->StartLoop({period_ns_, rt::LoopPhase{period_ns_, options_.phase_us * 1000},
-                       std::size_t{1} << 20, [this](std::int64_t now_ns) { return Cycle(now_ns); }});
+  if (sets_) {
+    harness_->LockMemory();  // lockstep: the listener answers each set
+  } else {
+    // As the controller's --phase-lock clock: phase_us after each of the plant's sensor instants.
+    harness_->StartLoop({period_ns_, rt::LoopPhase{period_ns_, options_.phase_us * 1000},
+                         std::size_t{1} << 20, [this](std::int64_t now_ns) { return Cycle(now_ns); }});
+  }
   dds::NodeHarness::Supervision supervision;
   supervision.duration_s = options_.duration_s;
   supervision.tick = std::chrono::milliseconds(50);
   supervision.report = [this] {
+    if (sets_) {
+      sets_->ReportChanges();
+      return;
+    }
     attitude_->ReportChanges();
     rate_->ReportChanges();
     wheels_->ReportChanges();
@@ -117,12 +136,17 @@ dds::Outcome MultisatControllerNode::Run() {
   supervision.deadline_misses = [this] { return MatchedDeadlineMisses(); };
   harness_->Supervise(supervision);
   harness_->Stop();
+  {
+    const std::lock_guard<std::mutex> lock(lockstep_mutex_);
+    lockstep_stopped_ = true;  // lockstep: no set is answered past this point
+  }
   std::uint64_t sent = 0;
   for (const Satellite& sat : satellites_) sent += sat.sent;
+  const std::uint64_t foreign = sets_ ? sets_->foreign()
+                                      : attitude_->foreign() + rate_->foreign() + wheels_->foreign();
   spdlog::info("controller: stopped after {} commands to {} satellites ({} safe episodes, {} "
                "samples of another satellite, {} deadline misses)", sent, count_,
-               safe_episodes_.load(), attitude_->foreign() + rate_->foreign() + wheels_->foreign(),
-               MatchedDeadlineMisses());
+               safe_episodes_.load(), foreign, MatchedDeadlineMisses());
   if (!options_.stats_file.empty()) WriteStats();
   dds::OutputsWritten();  // the rest is teardown
   return dds::Outcome::kDone;
@@ -173,15 +197,28 @@ void MultisatControllerNode::ControlOne(Satellite& sat, std::uint32_t index,
   if (command_writer_->Write(command_)) ++sat.sent;
 }
 
+// Lockstep: satellite `index`'s answer to its sensor set m (as ControllerNode::LockstepStep).
+void MultisatControllerNode::LockstepStep(std::uint32_t index, const MeasuredSet& m) {
+  const std::lock_guard<std::mutex> lock(lockstep_mutex_);
+  if (lockstep_stopped_) return;
+  Satellite& sat = satellites_[index];
+  if (m.attitude.seq == 1) sat.law->Reset();  // a (re)started plant begins at t = 0
+  sat.safe = false;
+  const control::ControlOutput out = sat.law->Update(InputOf(m.attitude, m.rate, m.wheels));
+  command_.satellite_id(sat.id);
+  FillCommand(command_, ++sat.seq, out, m.attitude, m.rate.seq, false);
+  if (command_writer_->Write(command_)) ++sat.sent;
+}
+
 void MultisatControllerNode::WriteStats() const {
-  const nlohmann::json timing = harness_->TimingJson();
+  const nlohmann::json timing = harness_->has_loop() ? harness_->TimingJson() : nlohmann::json();
   nlohmann::json per = nlohmann::json::array();
   const std::string dir = std::filesystem::path(options_.stats_file).parent_path().string();
   for (std::uint32_t i = 0; i < count_; ++i) {
     const Satellite& sat = satellites_[i];
     const nlohmann::json s = {{"process", "controller"},
                               {"satellite_id", sat.id},
-                              {"clock", "realtime"},
+                              {"clock", sets_ ? "lockstep" : "realtime"},
                               {"rate_hz", options_.rig.rate_hz},
                               {"commands", sat.sent},
                               {"safe_mode_commands", sat.safe_commands},
@@ -197,31 +234,28 @@ void MultisatControllerNode::WriteStats() const {
                    {"safe_mode_episodes", sat.safe_episodes},
                    {"deadline_misses", DeadlineMisses(i)}});
   }
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  const auto seconds = [](const timeval& t) {
-    return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_usec) * 1e-6;
-  };
+  const char* clock = sets_ ? "lockstep" : "realtime";
   nlohmann::json j = {
       {"process", "controller"},
       {"satellites", count_},
       {"first_id", options_.rig.satellite_id},
-      {"clock", "realtime"},
+      {"clock", clock},
       {"rate_hz", options_.rig.rate_hz},
       {"phase_lock", "clock"},
       {"phase_us", options_.phase_us},
       {"safe_mode_episodes", safe_episodes_.load()},
       {"deadline_misses", MatchedDeadlineMisses()},
-      {"foreign_samples", attitude_->foreign() + rate_->foreign() + wheels_->foreign()},
+      {"foreign_samples", sets_ ? sets_->foreign()
+                                : attitude_->foreign() + rate_->foreign() + wheels_->foreign()},
       {"rejected_samples",
-       attitude_->faults().total() + rate_->faults().total() + wheels_->faults().total()},
+       sets_ ? sets_->faults().total()
+             : attitude_->faults().total() + rate_->faults().total() + wheels_->faults().total()},
       {"failed_writes", command_writer_->failed_writes()},
       {"sched", harness_->rt_report().Describe()},
       {"memory_locked", harness_->rt_report().memory_locked},
       {"timing", timing},
-      {"cpu_s", seconds(usage.ru_utime) + seconds(usage.ru_stime)},
-      {"max_rss_kib", usage.ru_maxrss},
       {"per_satellite", per}};
+  j.update(dds::ProcessUsageJson());
   dds::WriteJsonFile(options_.stats_file, j);
 }
 

@@ -8,14 +8,16 @@
 /// or than that satellite's last deadline miss give a safe-mode command (zero torque), and its
 /// law is reset when fresh data returns. Each satellite's law has its own scenario's reference
 /// (--scenario a list, entry i mod its length). --stats FILE: the process's counters there and
-/// satellite K's in DIR(FILE)/satellite-K/controller_stats.json. Realtime, --phase-lock clock,
-/// no --standby, no --record (refused otherwise).
+/// satellite K's in DIR(FILE)/satellite-K/controller_stats.json. In lockstep one reader of the
+/// sensor sets of all M answers each set with its satellite's law on the listener thread. With
+/// --phase-lock clock, no --standby, no --record (refused otherwise).
 
 #include <nlohmann/json.hpp>
 
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include "adcs/control/attitude_law.h"
@@ -23,6 +25,7 @@
 #include "adcs/dds/node_harness.h"
 #include "adcs/dds/satellite_demux.h"
 #include "controller_node.h"
+#include "lockstep_input.h"
 #include "sensor_inputs.h"
 
 namespace adcs::controller {
@@ -57,6 +60,7 @@ class MultisatControllerNode {
   std::uint64_t DeadlineMisses(std::uint32_t index) const;
   bool Cycle(std::int64_t intended_ns) noexcept;
   void ControlOne(Satellite& sat, std::uint32_t index, std::int64_t now_ns) noexcept;
+  void LockstepStep(std::uint32_t index, const MeasuredSet& m);  // the listener thread's
   void WriteStats() const;
 
   ControllerOptions options_;
@@ -70,12 +74,14 @@ class MultisatControllerNode {
   std::unique_ptr<Demux<adcs::msg::AttitudePubSubType, MeasuredAttitude>> attitude_;
   std::unique_ptr<Demux<adcs::msg::BodyRatePubSubType, MeasuredRate>> rate_;
   std::unique_ptr<Demux<adcs::msg::WheelTelemetryPubSubType, MeasuredWheels>> wheels_;
+  std::unique_ptr<Demux<adcs::msg::SensorSetPubSubType, MeasuredSet>> sets_;  // lockstep
   std::unique_ptr<dds::NodeHarness> harness_;
   std::int64_t max_age_ns_{0};  // the readers' smallest deadline: older data is stale
-  std::atomic<bool> plant_gone_{false};
   std::atomic<std::uint64_t> safe_episodes_{0};        // all satellites'
   std::atomic<std::uint32_t> last_safe_satellite_{0};  // the id of the latest episode
-  adcs::msg::WheelTorqueCommand command_;              // the loop thread's
+  adcs::msg::WheelTorqueCommand command_;  // the loop's (lockstep: the listener's)
+  std::mutex lockstep_mutex_;              // lockstep: the listener's answer against the stop
+  bool lockstep_stopped_{false};
 };
 
 }  // namespace adcs::controller

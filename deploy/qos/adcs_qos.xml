@@ -90,7 +90,7 @@
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
         <!-- Instances: up to 256, as the readers'. A writer of one satellite has one; a writer of
-             several (common/rigbench's multisat programs) one per satellite, and Fast DDS's
+             several (plant_sim and controller with --satellites M) one per satellite, and Fast DDS's
              default of 10 refuses the write of an 11th instance. -->
         <resourceLimitsQos>
           <max_instances>256</max_instances>
@@ -143,7 +143,7 @@
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
         <!-- Instances: up to 256, as the readers'. A writer of one satellite has one; a writer of
-             several (common/rigbench's multisat programs) one per satellite, and Fast DDS's
+             several (plant_sim and controller with --satellites M) one per satellite, and Fast DDS's
              default of 10 refuses the write of an 11th instance. -->
         <resourceLimitsQos>
           <max_instances>256</max_instances>
@@ -199,6 +199,12 @@
     <data_writer profile_name="lockstep_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <!-- Instances: up to 256, as rt_sensor_writer (--satellites M writes M). -->
+        <resourceLimitsQos>
+          <max_instances>256</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+          <max_samples>256</max_samples>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>

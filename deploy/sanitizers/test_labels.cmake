@@ -77,3 +77,7 @@ set_tests_properties(mcap.outside_zstd mcap.outside_none PROPERTIES LABELS "unit
 # thread) run under TSan in RecorderTest (adcs_recorder_tests).
 set_tests_properties(rig.hil_record rig.hil_record_outside rig.recorder_bad_input
                      rig.hil_record_replay rig.hil_replay_realtime PROPERTIES LABELS "rig;no_tsan")
+# deploy/hil --layout shared runs --record (bin/recorder, not in the TSan build) and --secure
+# (Fast DDS's security lock orders, as rig.hil_secure). The shared processes' threads run under
+# TSan in rig.multisat_layout.
+set_tests_properties(rig.hil_shared_layout PROPERTIES LABELS "rig;no_tsan")

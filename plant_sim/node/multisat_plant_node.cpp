@@ -2,8 +2,6 @@
 
 #include <spdlog/spdlog.h>
 
-#include <sys/resource.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -22,17 +20,6 @@ namespace {
 
 Eigen::Vector3d ToVector(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
 
-// This process's CPU time (user + system) [s] and peak resident memory [KiB].
-nlohmann::json ProcessUsageJson() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  const auto seconds = [](const timeval& t) {
-    return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_usec) * 1e-6;
-  };
-  return {{"cpu_s", seconds(usage.ru_utime) + seconds(usage.ru_stime)},
-          {"max_rss_kib", usage.ru_maxrss}};
-}
-
 }  // namespace
 
 MultisatPlantNode::MultisatPlantNode(const PlantOptions& options, std::uint32_t satellites)
@@ -41,7 +28,6 @@ MultisatPlantNode::MultisatPlantNode(const PlantOptions& options, std::uint32_t 
     throw std::invalid_argument("plant_sim --satellites " + std::to_string(satellites) + ": " +
                                 what + " (deploy/RIG.md, \"Two layouts\")");
   };
-  if (options.rig.clock == dds::ClockMode::kLockstep) refuse("realtime only (--clock realtime)");
   if (options.wheel_source != WheelSource::kModel) refuse("the plant's own wheel model only");
   const std::vector<std::string> files = SatelliteFiles(options.scenario_file, satellites);
   satellites_.resize(satellites);
@@ -77,20 +63,31 @@ MultisatPlantNode::MultisatPlantNode(const PlantOptions& options, std::uint32_t 
     participant.more_partitions.push_back(dds::SatellitePartition(options.rig.satellite_id + i));
   }
   participant_ = std::make_unique<dds::Participant>(participant);
+  const bool lockstep = Lockstep();
+  const char* writer_profile = lockstep ? idl::qos::kLockstepWriter : idl::qos::kRtSensorWriter;
   attitude_writer_ = std::make_unique<dds::Writer<adcs::msg::AttitudePubSubType>>(
-      *participant_, idl::kAttitudeTopic, idl::qos::kRtSensorWriter);
+      *participant_, idl::kAttitudeTopic, writer_profile);
   rate_writer_ = std::make_unique<dds::Writer<adcs::msg::BodyRatePubSubType>>(
-      *participant_, idl::kBodyRateTopic, idl::qos::kRtSensorWriter);
+      *participant_, idl::kBodyRateTopic, writer_profile);
   wheel_writer_ = std::make_unique<dds::Writer<adcs::msg::WheelTelemetryPubSubType>>(
-      *participant_, idl::kWheelTelemetryTopic, idl::qos::kRtSensorWriter);
-  commands_ = std::make_unique<Commands>(*participant_, idl::kWheelTorqueCommandTopic,
-                                         idl::qos::kRtCommandReader,
-                                         dds::SatelliteRange{satellites, options.rig.satellite_id},
-                                         &dds::TorqueCommandOf);
+      *participant_, idl::kWheelTelemetryTopic, writer_profile);
+  if (lockstep) {
+    set_writer_ = std::make_unique<dds::Writer<adcs::msg::SensorSetPubSubType>>(
+        *participant_, idl::kSensorSetTopic, writer_profile);
+  }
+  Commands::OnAdmitted on_command;
+  if (lockstep) {
+    on_command = [this](std::uint32_t i, const ReceivedTorqueCommand& c) { OnCommand(i, c); };
+  }
+  commands_ = std::make_unique<Commands>(
+      *participant_, idl::kWheelTorqueCommandTopic,
+      lockstep ? idl::qos::kLockstepReader : idl::qos::kRtCommandReader,
+      dds::SatelliteRange{satellites, options.rig.satellite_id}, &dds::TorqueCommandOf,
+      std::move(on_command));
   spdlog::info("plant_sim: satellites {}..{} in one process, scenarios {} ({} s, plant step {} s, "
-               "{:.1f} Hz sensors/control, clock realtime)", satellites_.front().id,
+               "{:.1f} Hz sensors/control, clock {})", satellites_.front().id,
                satellites_.back().id, options.scenario_file, first_scenario_.duration_s,
-               first_scenario_.plant_step_s, options.rig.rate_hz);
+               first_scenario_.plant_step_s, options.rig.rate_hz, lockstep ? "lockstep" : "realtime");
 }
 
 MultisatPlantNode::~MultisatPlantNode() {
@@ -100,8 +97,13 @@ MultisatPlantNode::~MultisatPlantNode() {
 void MultisatPlantNode::WaitForController() {
   const auto end = std::chrono::steady_clock::now() +
                    std::chrono::duration<double>(options_.rig.discovery_timeout_s);
-  while (commands_->matched() == 0 || attitude_writer_->matched() == 0 ||
-         rate_writer_->matched() == 0 || wheel_writer_->matched() == 0) {
+  const auto matched = [this] {
+    return commands_->matched() > 0 &&
+           (set_writer_ ? set_writer_->matched() > 0
+                        : attitude_writer_->matched() > 0 && rate_writer_->matched() > 0 &&
+                              wheel_writer_->matched() > 0);
+  };
+  while (!matched()) {
     if (rt::StopRequested().load()) return;
     if (std::chrono::steady_clock::now() > end) {
       throw dds::DiscoveryTimeout(fmt::format(
@@ -120,6 +122,74 @@ dds::Outcome MultisatPlantNode::Run() {
   if (rt::StopRequested().load()) return dds::Outcome::kStopped;
   harness_ = std::make_unique<dds::NodeHarness>(*participant_, "plant_sim",
                                                 options_.rig.satellite_id, options_.rig.rt);
+  const auto start = std::chrono::steady_clock::now();
+  const bool completed = Lockstep() ? RunLockstep() : RunRealtime();
+  const std::chrono::duration<double> wall = std::chrono::steady_clock::now() - start;
+  Finish(completed, wall.count());
+  return completed ? dds::Outcome::kDone : dds::Outcome::kStopped;
+}
+
+void MultisatPlantNode::OnCommand(std::uint32_t /*index*/, const ReceivedTorqueCommand& c) {
+  {
+    const std::lock_guard<std::mutex> lock(answer_mutex_);
+    if (c.answers.seq != awaited_seq_ || ++answered_ < count_) return;
+  }
+  answer_cv_.notify_one();
+}
+
+// Each control period: every satellite's sensor set, then all M answers, then the period's
+// plant steps of each satellite with its answer held (PlantNode::RunLockstep, M times).
+bool MultisatPlantNode::RunLockstep() {
+  harness_->LockMemory();
+  const auto timeout = std::chrono::duration<double>(options_.answer_timeout_s);
+  const long periods = total_steps_ / steps_per_period_;
+  for (long k = 0; k < periods; ++k) {
+    const auto seq = static_cast<std::uint64_t>(k + 1);
+    {
+      const std::lock_guard<std::mutex> lock(answer_mutex_);
+      awaited_seq_ = seq;
+      answered_ = 0;
+    }
+    for (const Satellite& sat : satellites_) Publish(sat.id, seq, *sat.plant);
+    std::unique_lock<std::mutex> lock(answer_mutex_);
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (answered_ < count_) {
+      if (rt::StopRequested().load()) return false;
+      if (std::chrono::steady_clock::now() > end) {
+        std::string missing;
+        for (std::uint32_t i = 0; i < count_; ++i) {
+          const auto c = commands_->latest(i).Load();
+          if (!c || c->answers.seq != seq) missing += (missing.empty() ? "" : ", ") + std::to_string(satellites_[i].id);
+        }
+        throw dds::PeerLost("controller", fmt::format(
+            "the controller did not answer step {} (t = {:.3f} s) of satellite(s) {} within {:.1f} s",
+            k, static_cast<double>(step_) * first_scenario_.plant_step_s, missing,
+            options_.answer_timeout_s));
+      }
+      answer_cv_.wait_for(lock, std::chrono::milliseconds(50));
+    }
+    lock.unlock();
+    for (std::uint32_t i = 0; i < count_; ++i) {
+      Satellite& sat = satellites_[i];
+      const auto c = commands_->latest(i).Load();  // answers seq: counted by OnCommand
+      ++sat.commands_used;
+      if (sat.first_cmd_rx_ns < 0) sat.first_cmd_rx_ns = c->rx_mono_ns;
+      const Eigen::Vector3d cmd = ToVector(c->wheel_torque_cmd_nm);
+      const Eigen::Vector3d s = ToVector(c->sliding_variable);
+      for (int j = 0; j < steps_per_period_; ++j) {
+        const plant::TrajectorySample sample = plant::SampleBeforeStep(*sat.plant, cmd, s);
+        sat.metrics->Add(sample);
+        sat.csv->Add(sample);
+        ++sat.recorded;
+        sat.plant->Advance(cmd);
+      }
+    }
+    step_ += steps_per_period_;
+  }
+  return true;
+}
+
+bool MultisatPlantNode::RunRealtime() {
   harness_->OnChange(safe_episodes_, [this](std::uint64_t e) {
     spdlog::warn("plant_sim: ZERO WHEEL TORQUE: satellite {}'s torque commands missed their "
                  "deadline (episodes of all satellites: {}, t = {:.2f} s)",
@@ -130,7 +200,6 @@ dds::Outcome MultisatPlantNode::Run() {
     spdlog::warn("plant_sim: {} late plant step(s) integrated at once to keep the wall "
                  "clock's pace ({} in all)", c - before, c);
   });
-  const auto start = std::chrono::steady_clock::now();
   // As plant_sim: step 0, and so every sensor instant, on a multiple of the control period.
   const rt::LoopPhase sensor_instants{plant_step_ns_ * steps_per_period_, 0};
   harness_->StartLoop({plant_step_ns_, sensor_instants, static_cast<std::size_t>(total_steps_),
@@ -153,10 +222,7 @@ dds::Outcome MultisatPlantNode::Run() {
     spdlog::error("plant_sim: {} trajectory samples were dropped (writer thread behind); the "
                   "metrics miss them", rows_->dropped());
   }
-  const bool completed = step_ >= total_steps_;
-  const std::chrono::duration<double> wall = std::chrono::steady_clock::now() - start;
-  Finish(completed, wall.count());
-  return completed ? dds::Outcome::kDone : dds::Outcome::kStopped;
+  return step_ >= total_steps_;
 }
 
 // The loop thread: every satellite's plant steps due by intended_ns (after a late cycle more
@@ -250,9 +316,21 @@ void MultisatPlantNode::Publish(std::uint32_t id, std::uint64_t seq,
     w.status(adcs::msg::WHEEL_STATUS_ENABLED);
     w.telemetry_tx(seq);
   }
-  wheel_writer_->Write(wheels_);
-  rate_writer_->Write(rate_);
-  attitude_writer_->Write(attitude_);
+  if (set_writer_) {  // lockstep: the controller's input; the three topics for observers only
+    set_.satellite_id(id);
+    set_.stamp() = attitude_.stamp();
+    set_.sim_time_s(p.time_s());
+    for (std::size_t k = 0; k < 4; ++k) set_.q_IB()[k] = attitude_.q_IB()[k];
+    for (std::size_t k = 0; k < 3; ++k) {
+      set_.w_IB_B()[k] = rate_.w_IB_B()[k];
+      set_.h_w_B()[k] = wheels_.wheels()[k].momentum_nms();
+    }
+    set_writer_->Write(set_);
+  }
+  const auto wanted = [this](const auto& writer) { return !set_writer_ || writer.matched() > 0; };
+  if (wanted(*wheel_writer_)) wheel_writer_->Write(wheels_);
+  if (wanted(*rate_writer_)) rate_writer_->Write(rate_);
+  if (wanted(*attitude_writer_)) attitude_writer_->Write(attitude_);
 }
 
 void MultisatPlantNode::Finish(bool completed, double wall_s) {
@@ -305,7 +383,9 @@ void MultisatPlantNode::Finish(bool completed, double wall_s) {
       {"foreign_commands", commands_->foreign()},
       {"rejected_commands", commands_->faults().total()},
       {"failed_writes", attitude_writer_->failed_writes() + rate_writer_->failed_writes() +
-                            wheel_writer_->failed_writes()},
+                            wheel_writer_->failed_writes() +
+                            (set_writer_ ? set_writer_->failed_writes() : 0)},
+      {"clock", Lockstep() ? "lockstep" : "realtime"},
       {"dropped_trajectory_samples", rows_->dropped()},
       {"loops_closed", closed},
       // The last satellite's first command, CLOCK_REALTIME [s]: the launch-to-closed time.
@@ -318,12 +398,13 @@ void MultisatPlantNode::Finish(bool completed, double wall_s) {
   attitude_writer_.reset();
   rate_writer_.reset();
   wheel_writer_.reset();
+  set_writer_.reset();
   stats["sched"] = harness_->rt_report().Describe();
   stats["memory_locked"] = harness_->rt_report().memory_locked;
   if (harness_->has_loop()) stats["timing"] = harness_->TimingJson();
   harness_.reset();
   participant_.reset();
-  stats.update(ProcessUsageJson());
+  stats.update(dds::ProcessUsageJson());
 
   double worst_error_deg = 0.0;
   for (std::uint32_t i = 0; i < count_; ++i) {
@@ -332,7 +413,7 @@ void MultisatPlantNode::Finish(bool completed, double wall_s) {
     worst_error_deg = std::max(worst_error_deg, metrics.final_attitude_error_deg);
     nlohmann::json report = plant::ToJson(metrics);
     report["scenario"] = {{"name", sat.plant->scenario().name}, {"file", sat.scenario_file}};
-    report["rig"] = {{"clock", "realtime"},
+    report["rig"] = {{"clock", Lockstep() ? "lockstep" : "realtime"},
                      {"rate_hz", options_.rig.rate_hz},
                      {"transport", options_.rig.participant.profile},
                      {"wheel_source", "model"},

@@ -8,11 +8,15 @@
 /// satellite: a command older than the reader's deadline (or than that satellite's last
 /// deadline miss) gives zero torque, logged and counted. Satellite K's trajectory.csv,
 /// metrics.json and plant_stats.json go into OUT/satellite-K/, the process's plant_stats.json
-/// into OUT. Realtime, model wheels, no sensor faults (refused otherwise).
+/// into OUT. In lockstep each control period writes every satellite's sensor set and waits
+/// for all M answers before integrating the period (as plant_sim: satellite K's trajectory is
+/// adcs_sim's of its scenario, whatever M). Model wheels, no sensor faults (refused otherwise).
 
 #include <atomic>
+#include <condition_variable>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -67,6 +71,10 @@ class MultisatPlantNode {
     plant::TrajectorySample sample;
   };
 
+  bool Lockstep() const { return options_.rig.clock == dds::ClockMode::kLockstep; }
+  bool RunRealtime();
+  bool RunLockstep();
+  void OnCommand(std::uint32_t index, const ReceivedTorqueCommand& c);  // lockstep, listener
   bool Cycle(std::int64_t intended_ns) noexcept;
   void Step(Satellite& sat, std::uint32_t index, std::int64_t now_ns) noexcept;
   void Publish(std::uint32_t id, std::uint64_t seq, const plant::ScenarioPlant& p) noexcept;
@@ -84,6 +92,7 @@ class MultisatPlantNode {
   std::unique_ptr<dds::Writer<adcs::msg::AttitudePubSubType>> attitude_writer_;
   std::unique_ptr<dds::Writer<adcs::msg::BodyRatePubSubType>> rate_writer_;
   std::unique_ptr<dds::Writer<adcs::msg::WheelTelemetryPubSubType>> wheel_writer_;
+  std::unique_ptr<dds::Writer<adcs::msg::SensorSetPubSubType>> set_writer_;  // lockstep only
   using Commands = dds::SatelliteDemux<adcs::msg::WheelTorqueCommandPubSubType, ReceivedTorqueCommand>;
   std::unique_ptr<Commands> commands_;
   std::unique_ptr<dds::NodeHarness> harness_;
@@ -92,6 +101,12 @@ class MultisatPlantNode {
   adcs::msg::Attitude attitude_;
   adcs::msg::BodyRate rate_;
   adcs::msg::WheelTelemetry wheels_;
+  adcs::msg::SensorSet set_;
+  // Lockstep: the answers to the period under way (seq awaited_seq_), counted by the listener.
+  std::mutex answer_mutex_;
+  std::condition_variable answer_cv_;
+  std::uint64_t awaited_seq_{0};
+  std::uint32_t answered_{0};
   std::int64_t first_cycle_ns_{-1};
   long step_{0};
   std::atomic<std::uint64_t> safe_episodes_{0};          // all satellites'

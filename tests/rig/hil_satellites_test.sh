@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# deploy/hil run --satellites N (issue #15): N pairs of plant_sim and controller on one domain.
+# deploy/hil run --satellites N (issue #15): N pairs of plant_sim and controller on one domain
+# (the pairs layout; the shared one: hil_shared_layout_test.sh).
 #   1. usage: --satellites 0, 65 and abc exit 1 naming the option and the value, and start
 #      nothing (no run folder, no process); a combination not built yet (--wheels emulator)
 #      exits 1 "not yet".

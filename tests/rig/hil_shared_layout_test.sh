@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # deploy/hil run --satellites N --layout shared (issue #15, deploy/RIG.md "Two layouts"): one
 # plant_sim and one controller process for all N satellites.
-#   1. usage: --layout bogus, --layout shared in lockstep, --layout shared with one satellite
-#      exit 1 naming why, and start nothing; so do plant_sim and controller --satellites 2 in
-#      lockstep, with --standby, with scenarios of different durations, with an empty entry.
+#   1. usage: --layout bogus, --layout shared in lockstep with --monitor, --layout shared with
+#      one satellite exit 1 naming why, and start nothing; so do plant_sim and controller
+#      --satellites 2 with bus wheels, --standby, scenarios of different durations, an empty entry.
 #   2. realtime, 4 satellites, 10 s, disturbance.yaml with --vary seed,attitude, --monitor and
 #      --record: the run completes with two rig processes (pids: plant_sim and controller, no
 #      plant_sim_K); each satellite has its folder (trajectory.csv, metrics.json, both stats
@@ -18,6 +18,8 @@
 #   4. the shared controller SIGKILLed 3 s into the plant's loop (4 satellites, 12 s): a crash
 #      hits every satellite: each plant slot falls back to zero torque for at least 4 s, the
 #      plant runs to its end, and the launcher exits 2 naming the controller.
+#   5. lockstep, 4 satellites, two scenarios alternating, 20 s: each trajectory.csv is
+#      byte-identical to adcs_sim's of its own scenario.
 # DDS domains 150, 151, 152. Counts and bounds with reasons, no wall-time bound.
 set -uo pipefail
 repo="$(cd "$(dirname "$0")/../.." && pwd)"
@@ -37,7 +39,8 @@ check_usage() {  # WANT_MESSAGE ARGS...
   [[ -z "$(ls -A "$out/bad" 2>/dev/null)" ]] || { echo "FAIL: $* made a run folder"; fail=1; }
 }
 check_usage "--layout must be auto, pairs or shared, not 'bogus'" --satellites 4 --layout bogus
-check_usage "--layout shared with --clock lockstep: not yet" --satellites 4 --layout shared --clock lockstep
+check_usage "--layout shared with --clock lockstep and --monitor or --record: not yet" \
+  --satellites 4 --layout shared --clock lockstep --monitor
 check_usage "--layout shared needs --satellites N with N > 1" --layout shared
 # The processes themselves: what --satellites M cannot do exits 1 with the reason, before DDS.
 sed 's/^duration_s: .*/duration_s: 100.0/' "$repo/deploy/scenarios/nominal.yaml" >"$out/short.yaml"
@@ -47,7 +50,7 @@ check_process() {  # WANT_MESSAGE PROGRAM ARGS...
   [[ $rc -eq 1 ]] && grep -qF -- "$want" "$out/bad.log" ||
     { echo "FAIL: $program $*: exit $rc, want 1 and '$want':"; cat "$out/bad.log"; fail=1; }
 }
-check_process "plant_sim --satellites 2: realtime only" plant_sim --satellites 2 --clock lockstep
+check_process "plant_sim --satellites 2: the plant's own wheel model only" plant_sim --satellites 2 --wheel-source bus
 check_process "the plant step and duration of the first" plant_sim --satellites 2 \
   --scenario "deploy/scenarios/nominal.yaml,$out/short.yaml" --out "$out/bad-out"
 check_process "empty entry in the file list" plant_sim --satellites 2 --scenario "deploy/scenarios/nominal.yaml,,x" --out "$out/bad-out"
@@ -164,5 +167,26 @@ if fails:
     sys.exit("FAIL: " + "; ".join(fails))
 print("PASS: the shared controller's crash put every satellite's plant in its fail-safe")
 PY
+# 5. Lockstep: every satellite's trajectory.csv is byte-identical to adcs_sim's of its own
+#    scenario (the list alternates two), 20 s at 100 Hz, whatever N (here 4).
+"${hil[@]}" --satellites 4 --layout shared --clock lockstep --duration 20 --domain 152 \
+  --scenario "$repo/deploy/scenarios/nominal.yaml,$repo/deploy/scenarios/inertia40_t0.yaml" \
+  --out "$out/lockstep" >"$out/lockstep.log" 2>&1; rc=$?
+run="$(ls -d "$out/lockstep"/*/ 2>/dev/null | head -1)"
+if [[ $rc -ne 0 || -z "$run" ]]; then
+  echo "FAIL: lockstep, shared: exit $rc"; cat "$out/lockstep.log"; fail=1
+else
+  for k in 1 2 3 4; do
+    scen=nominal.yaml; ((k % 2 == 0)) && scen=inertia40_t0.yaml
+    (cd "$repo" && "$bin/adcs_sim" --scenario "deploy/scenarios/$scen" --rate-hz 100 --duration 20 \
+      --csv "$out/sim-ls-$k.csv" >/dev/null 2>&1)
+    cmp -s "$out/sim-ls-$k.csv" "$run/satellite-$k/trajectory.csv" ||
+      { echo "FAIL: lockstep satellite $k: trajectory.csv differs from adcs_sim's of $scen"; fail=1; }
+  done
+  cmp -s "$run/satellite-1/trajectory.csv" "$run/satellite-2/trajectory.csv" &&
+    { echo "FAIL: lockstep satellites 1 and 2 alike: the scenario list was not used"; fail=1; }
+  grep -q '"layout": "shared"' "$run/manifest.json" || { echo "FAIL: lockstep manifest: layout not shared"; fail=1; }
+  [[ $fail -eq 0 ]] && echo "PASS: lockstep, shared: 4 trajectories identical to adcs_sim's"
+fi
 [[ $fail -eq 0 ]] && echo "PASS: hil shared layout"
 exit $fail

@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <sys/resource.h>
+
 #include <fstream>
 #include <stdexcept>
 #include <thread>
@@ -16,6 +18,16 @@ void WriteJsonFile(const std::string& path, const nlohmann::json& j) {
   out << j.dump(2) << "\n";
   out.close();
   if (!out) throw std::runtime_error("cannot write '" + path + "'");
+}
+
+nlohmann::json ProcessUsageJson() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  const auto seconds = [](const timeval& t) {
+    return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_usec) * 1e-6;
+  };
+  return {{"cpu_s", seconds(usage.ru_utime) + seconds(usage.ru_stime)},
+          {"max_rss_kib", usage.ru_maxrss}};
 }
 
 NodeHarness::NodeHarness(Participant& participant, std::string process,

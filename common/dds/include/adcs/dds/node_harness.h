@@ -66,6 +66,10 @@ class ChangeLog {
 /// "cannot write '<path>'" when the file cannot be written.
 void WriteJsonFile(const std::string& path, const nlohmann::json& j);
 
+/// This process's CPU time, user + system (`cpu_s` [s]), and peak resident memory
+/// (`max_rss_kib` [KiB]), from getrusage(RUSAGE_SELF).
+nlohmann::json ProcessUsageJson();
+
 class NodeHarness {
  public:
   /// The periodic part.

@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -24,11 +25,16 @@ class SatelliteDemux {
  public:
   using Sample = typename PubSubT::type;
   using Convert = Value (*)(const Sample&, std::int64_t rx_mono_ns);
+  /// Called on the listener thread after each admitted sample was stored (lockstep: the law
+  /// answers each sensor set; the plant wakes when every satellite answered).
+  using OnAdmitted = std::function<void(std::uint32_t index, const Value&)>;
 
   SatelliteDemux(Participant& participant, const std::string& topic,
-                 const std::string& profile, SatelliteRange satellites, Convert convert)
+                 const std::string& profile, SatelliteRange satellites, Convert convert,
+                 OnAdmitted on_admitted = {})
       : range_(satellites),
         convert_(convert),
+        on_admitted_(std::move(on_admitted)),
         slots_(std::make_unique<Slot[]>(satellites.count)),
         faults_(topic),
         reader_(participant, topic, profile, satellites,
@@ -73,12 +79,15 @@ class SatelliteDemux {
     }
     Slot& slot = slots_[id - range_.first];
     if (!Admit(s, info, id, slot.gate, faults_)) return;
-    slot.latest.Store(convert_(s, rx_ns));
+    const Value value = convert_(s, rx_ns);
+    slot.latest.Store(value);
     slot.admitted.fetch_add(1, std::memory_order_relaxed);
+    if (on_admitted_) on_admitted_(id - range_.first, value);
   }
 
   SatelliteRange range_;
   Convert convert_;
+  OnAdmitted on_admitted_;
   std::unique_ptr<Slot[]> slots_;
   FaultCounters faults_;
   std::atomic<std::uint64_t> foreign_{0};
