@@ -3,7 +3,8 @@
 # printed as one Markdown table (deploy/RIG.md, "Two layouts").
 #
 #   deploy/bench/constellation-layouts.sh [--satellites 16,24,32,64] [--seconds 30]
-#       [--layouts pairs,shared] [--domain 225] [--discovery-timeout 30] [--build-dir DIR] [--out FILE]
+#       [--layouts pairs,shared] [--lockstep-satellites 4,16,32] [--lockstep-duration 20]
+#       [--domain 225] [--discovery-timeout 30] [--build-dir DIR] [--out FILE]
 #
 # For each N, realtime at 100 Hz for --seconds:
 #   (a) per satellite: deploy/bench/constellation.sh --satellites N (N plant_sim + N controller
@@ -12,13 +13,17 @@
 #   (b) shared: one plant_sim --satellites N (SCHED_FIFO 70, as under deploy/hil) and one
 #       controller --satellites N (SCHED_FIFO 80, --phase-us 500); CPU and RSS sampled from
 #       /proc every second.
+# Then lockstep (--lockstep-satellites, "" for none): for each N, deploy/hil run --clock lockstep
+# --satellites N --layout L for each layout, and one satellite alone, --lockstep-duration s of
+# nominal.yaml each: the aggregate simulated seconds per wall second, and the speed-up over
+# running the N cases one after another (N times the one satellite's wall time, measured here).
 # --layouts names the ones to run (pairs = (a)). Run as root (SCHED_FIFO). Needs plant_sim,
 # controller (and cyclictest, for (a)) built. Uses DDS domain D (and D + 2, in (a)); for
 # figures to keep, hold the build lock: flock /tmp/adcs-build.lock ...
 set -u -o pipefail
 REPO="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 BENCH="$REPO/deploy/bench"
-satellites=16,24,32,64 seconds=30 layouts=pairs,shared domain=225 discovery_timeout=30 build_dir="" out=""
+satellites=16,24,32,64 seconds=30 layouts=pairs,shared lockstep_satellites=4,16,32 lockstep_duration=20 domain=225 discovery_timeout=30 build_dir="" out=""
 rate_hz=100
 args=("$@")
 while [[ $# -gt 0 ]]; do
@@ -26,11 +31,13 @@ while [[ $# -gt 0 ]]; do
     --satellites) satellites="$2"; shift 2 ;;
     --seconds) seconds="$2"; shift 2 ;;
     --layouts) layouts="$2"; shift 2 ;;
+    --lockstep-satellites) lockstep_satellites="$2"; shift 2 ;;
+    --lockstep-duration) lockstep_duration="$2"; shift 2 ;;
     --domain) domain="$2"; shift 2 ;;
     --discovery-timeout) discovery_timeout="$2"; shift 2 ;;
     --build-dir) build_dir="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
-    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,22p' "$0"; exit 0 ;;
     *) echo "constellation-layouts: unknown option '$1'" >&2; exit 1 ;;
   esac
 done
@@ -99,9 +106,43 @@ for n in ${satellites//,/ }; do
   echo "$launch_s $plant_rc $ctl_rc" >"$work/multisat-$n.run"
 done
 
+# ---- Lockstep: the whole deploy/hil run's wall time (launch, discovery, the run, the summary).
+lockstep_rows=""
+lockstep_run() {  # N LAYOUT: prints "wall_s rc"
+  local t0=$EPOCHREALTIME rc
+  local -a layout=(); [[ "$1" -gt 1 ]] && layout=(--layout "$2")
+  "$REPO/deploy/hil" run --build-dir "$build_dir" --out "$work/ls-runs" --domain "$domain" \
+    --satellites "$1" "${layout[@]}" --clock lockstep --rate-hz "$rate_hz" --duration "$lockstep_duration" \
+    --discovery-timeout "$discovery_timeout" --log-level warn >"$work/ls-$1-$2.out" 2>&1
+  rc=$?
+  rm -rf "$work/ls-runs"
+  awk -v a="$t0" -v b="$EPOCHREALTIME" -v rc="$rc" 'BEGIN{printf "%.3f %d\n", b - a, rc}'
+}
+if [[ -n "$lockstep_satellites" ]]; then
+  echo "constellation-layouts: lockstep, one satellite" >&2
+  read -r one_wall one_rc < <(lockstep_run 1 pairs)
+  for n in ${lockstep_satellites//,/ }; do
+    for layout in ${layouts//,/ }; do
+      echo "constellation-layouts: lockstep N = $n, $layout" >&2
+      read -r wall rc < <(lockstep_run "$n" "$layout")
+      lockstep_rows+="$(awk -v n="$n" -v l="$layout" -v w="$wall" -v rc="$rc" -v d="$lockstep_duration" -v one="$one_wall" \
+        'BEGIN{printf "| %d | %s | %.2f | %.1f | %.2f× | %s |\n", n, l, w, n * d / w, n * one / w, rc == 0 ? "completed" : "failed (exit " rc ")"}')"$'\n'
+    done
+  done
+  lockstep_table="Lockstep, ${lockstep_duration} s of nominal.yaml per satellite at ${rate_hz} Hz: one satellite alone took ${one_wall} s (exit ${one_rc}).
+
+| N | layout | wall time [s] | aggregate simulated s per wall s | speed-up over N runs one after another | run |
+|---|---|---|---|---|---|
+${lockstep_rows%$'\n'}"
+else
+  lockstep_table=""
+fi
+
 table="$(python3 - "$work" "$satellites" "$layouts" <<'PY'
 import json, os, statistics, sys
-work, ns, layouts = sys.argv[1], [int(n) for n in sys.argv[2].split(",")], sys.argv[3].split(",")
+work, ns, layouts = sys.argv[1], [int(n) for n in sys.argv[2].split(",") if n], sys.argv[3].split(",")
+if not ns:  # --satellites "": lockstep only
+    sys.exit(0)
 
 def cells(md, header_word, n):
     """The cells of row N of constellation.sh's table whose header names header_word."""
@@ -203,7 +244,9 @@ How measured:
   (100 % = one CPU; $(nproc) CPUs here); RSS: the median VmRSS sample of each, summed. Launch to loops closed:
   from just before both start to the plant's receipt of the last satellite's first command.
 
-$table"
+$table
+
+$lockstep_table"
 echo "$report"
 [[ -n "$out" ]] && echo "$report" >"$out"
 rm -rf "$work"

@@ -166,7 +166,7 @@ for n in ${lockstep_satellites//,/ }; do
   t0=$EPOCHREALTIME
   limit_s=$((n * 60 + 3 * discovery_timeout + 120))
   timeout -k 30 "$limit_s" "$REPO/deploy/hil" run --build-dir "$build_dir" "${rig_opts[@]}" \
-    --out "$work/runs" --domain "$domain" --satellites "$n" --clock lockstep --rate-hz "$rate_hz" \
+    --out "$work/runs" --domain "$domain" --satellites "$n" --layout pairs --clock lockstep --rate-hz "$rate_hz" \
     --duration "$duration" --discovery-timeout "$discovery_timeout" >"$hil_out" 2>&1
   rc=$?
   wall="$(awk -v a="$t0" -v b="$EPOCHREALTIME" 'BEGIN{printf "%.3f", b - a}')"
