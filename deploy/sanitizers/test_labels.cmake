@@ -35,9 +35,10 @@ set_tests_properties(rig.hil_standby PROPERTIES LABELS "rig;sanitizer_timing")
 # Fast DDS allocated through nothrow new (foonathan::memory::new_allocator_impl::allocate) and
 # ASan reported alloc-dealloc-mismatch in PDP::addReaderProxyData when the ControllerNode
 # created its first reader; the counter then lacked the nothrow forms. It has them now; these
-# two stay out of the ASan run until they are run there again.
+# stay out of the ASan run until they are run there again.
 set_tests_properties(LoopAllocationTest.ControllerLoopAllocatesNothingWhileClosingTheLoop
                      LoopAllocationTest.PlantAndControllerLoopsAllocateNothingTogether
+                     LoopAllocationTest.SharedPlantAndControllerLoopsAllocateNothingFor12Satellites
                      PROPERTIES LABELS "rig;no_asan")
 
 # RSS may grow < 1 MiB over 10^7 samples. Under TSan it grows ~1.2 MiB (its shadow and

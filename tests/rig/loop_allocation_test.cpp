@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <thread>
 #include <utility>
@@ -21,6 +22,8 @@
 #include "child_process.h"
 #include "controller_node.h"
 #include "eventually.h"
+#include "multisat_controller_node.h"
+#include "multisat_plant_node.h"
 #include "plant_node.h"
 #include "fake_plant.h"
 #include "thread_allocation_counter.h"
@@ -99,7 +102,8 @@ struct LoopRun {
   long whole{-1};            // from the loops' start to the last poll (10 ms) before one ended
 };
 
-LoopRun RunPlantAndController(const std::string& profile, int domain) {
+// satellites > 1: the shared layout (plant_sim and controller --satellites N).
+LoopRun RunPlantAndController(const std::string& profile, int domain, std::uint32_t satellites = 1) {
   eprosima::fastrtps::LibrarySettingsAttributes library;
   library.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
   eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(library);
@@ -117,11 +121,24 @@ LoopRun RunPlantAndController(const std::string& profile, int domain) {
   p.scenario_file = c.scenario_file;
   p.out_dir = FreshDir("alloc_plant");
   p.duration_s = 4.0;
-  controller::ControllerNode controller_node(c);
-  plant_node::PlantNode plant(p);
-  std::thread controller_runner([&] { controller_node.Run(); });
+  std::unique_ptr<controller::ControllerNode> controller_node;
+  std::unique_ptr<controller::MultisatControllerNode> shared_controller;
+  std::unique_ptr<plant_node::PlantNode> plant;
+  std::unique_ptr<plant_node::MultisatPlantNode> shared_plant;
+  if (satellites == 1) {
+    controller_node = std::make_unique<controller::ControllerNode>(c);
+    plant = std::make_unique<plant_node::PlantNode>(p);
+  } else {
+    shared_controller = std::make_unique<controller::MultisatControllerNode>(c, satellites);
+    shared_plant = std::make_unique<plant_node::MultisatPlantNode>(p, satellites);
+  }
+  std::thread controller_runner([&] {
+    if (controller_node) controller_node->Run(); else shared_controller->Run();
+  });
   LoopRun run;
-  std::thread plant_runner([&] { run.completed = plant.Run() == dds::Outcome::kDone; });
+  std::thread plant_runner([&] {
+    run.completed = (plant ? plant->Run() : shared_plant->Run()) == dds::Outcome::kDone;
+  });
   // Each loop starts once discovery matched the other: waited for, since that takes longer on
   // a loaded machine. The window is well inside the plant's 4 s.
   run.both_running = Eventually(
@@ -146,6 +163,17 @@ TEST(LoopAllocationTest, PlantAndControllerLoopsAllocateNothingTogether) {
   // GIVEN plant_sim's and the controller's nodes closing the loop in realtime over UDPv4
   // WHEN both loops run for 1.5 s after a 0.5 s warm-up
   const LoopRun run = RunPlantAndController(idl::qos::kUdpLoopback, 115);
+  // THEN the loops ran and their threads made no heap allocation in that window.
+  ASSERT_TRUE(run.both_running) << "not two threads named " << rt::CyclicLoop::kThreadName;
+  ASSERT_GE(run.window, 0) << "no thread named " << rt::CyclicLoop::kThreadName;
+  EXPECT_TRUE(run.completed);
+  EXPECT_EQ(run.window, 0) << "heap allocations on the RT loop threads";
+}
+
+TEST(LoopAllocationTest, SharedPlantAndControllerLoopsAllocateNothingFor12Satellites) {
+  // GIVEN plant_sim and controller --satellites 12 (the shared layout) closing 12 loops
+  // WHEN both loops run for 1.5 s after a 0.5 s warm-up (each instance's first write is in it)
+  const LoopRun run = RunPlantAndController(idl::qos::kUdpLoopback, 153, 12);
   // THEN the loops ran and their threads made no heap allocation in that window.
   ASSERT_TRUE(run.both_running) << "not two threads named " << rt::CyclicLoop::kThreadName;
   ASSERT_GE(run.window, 0) << "no thread named " << rt::CyclicLoop::kThreadName;
