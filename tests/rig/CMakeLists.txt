@@ -154,7 +154,7 @@ add_test(NAME rig.multisat_layout
 set_tests_properties(rig.multisat_layout PROPERTIES LABELS rig TIMEOUT 60)
 # deploy/hil run --satellites N --layout shared (tests/rig/hil_shared_layout_test.sh says what
 # each part checks): usage, 4 satellites on their own scenarios against adcs_sim, the default
-# for 12 (secure), the shared controller's crash. DDS domains 150..152 (about 45 s).
+# for 32 (secure), the shared controller's crash, lockstep. DDS domains 150..152 (about 50 s).
 add_test(NAME rig.hil_shared_layout
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_shared_layout_test.sh ${PROJECT_BINARY_DIR}/bin)
 set_tests_properties(rig.hil_shared_layout PROPERTIES LABELS rig TIMEOUT 240)

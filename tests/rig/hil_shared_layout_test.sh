@@ -13,8 +13,9 @@
 #      for at most 0.3 s, at least one); no sample of another satellite reached either process; the
 #      monitor has one row per satellite whose attitude count is at most the plant's own and at
 #      least half of it (best effort).
-#   3. the default layout: 12 satellites, realtime, --secure, 3 s: auto picks shared (the
-#      manifest says so), every satellite completes.
+#   3. the default layout: 32 satellites, realtime, --secure, 3 s: auto picks shared (the
+#      manifest says so), every satellite completes and has its row in satellites.csv (32
+#      satellites' lines passed the 128 KiB of one environment string once).
 #   4. the shared controller SIGKILLed 3 s into the plant's loop (4 satellites, 12 s): a crash
 #      hits every satellite: each plant slot falls back to zero torque for at least 4 s, the
 #      plant runs to its end, and the launcher exits 2 naming the controller.
@@ -127,18 +128,23 @@ PY
 fi
 
 # 3. The default for large N: shared, with security on.
-"${hil[@]}" --satellites 12 --secure --clock realtime --duration 3 --domain 151 \
-  --out "$out/twelve" >"$out/twelve.log" 2>&1; rc=$?
-run="$(ls -d "$out/twelve"/*/ 2>/dev/null | head -1)"
-python3 - "$run" "$rc" <<'PY' || { cat "$out/twelve.log"; fail=1; }
-import json, os, sys
+"${hil[@]}" --satellites 32 --secure --clock realtime --duration 3 --domain 151 \
+  --out "$out/many" >"$out/many.log" 2>&1; rc=$?
+run="$(ls -d "$out/many"/*/ 2>/dev/null | head -1)"
+python3 - "$run" "$rc" <<'PY' || { cat "$out/many.log"; fail=1; }
+import csv, json, os, sys
 run, rc = sys.argv[1], int(sys.argv[2])
-man = json.load(open(os.path.join(run, "manifest.json")))
+try:
+    man = json.load(open(os.path.join(run, "manifest.json")))
+    rows = list(csv.DictReader(open(os.path.join(run, "satellites.csv"))))
+except (OSError, ValueError) as e:
+    sys.exit(f"FAIL: 32 satellites: exit {rc}, {e}")
 ok = [s["id"] for s in man["satellites"] if s["result"] == "completed"]
-if rc != 0 or man.get("layout") != "shared" or not man["security"]["on"] or ok != list(range(1, 13)):
-    sys.exit(f"FAIL: 12 satellites by default: exit {rc}, layout {man.get('layout')}, "
-             f"security {man['security']['on']}, completed {ok}")
-print("PASS: 12 satellites default to the shared layout, secure")
+if (rc != 0 or man.get("layout") != "shared" or not man["security"]["on"]
+        or ok != list(range(1, 33)) or [int(r["id"]) for r in rows] != ok):
+    sys.exit(f"FAIL: 32 satellites by default: exit {rc}, layout {man.get('layout')}, "
+             f"security {man['security']['on']}, completed {ok}, {len(rows)} summary rows")
+print("PASS: 32 satellites default to the shared layout, secure")
 PY
 
 # 4. The shared controller killed: every satellite falls back to zero torque.
