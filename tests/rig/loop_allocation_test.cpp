@@ -119,7 +119,8 @@ LoopRun RunPlantAndController(const std::string& profile, int domain, std::uint3
   plant_node::PlantOptions p;
   p.rig = c.rig;
   p.scenario_file = c.scenario_file;
-  p.out_dir = FreshDir("alloc_plant");
+  // Its own folder per layout: ctest -j runs the two tests side by side, and FreshDir empties it.
+  p.out_dir = FreshDir(satellites == 1 ? "alloc_plant" : "alloc_shared_plant");
   p.duration_s = 4.0;
   std::unique_ptr<controller::ControllerNode> controller_node;
   std::unique_ptr<controller::MultisatControllerNode> shared_controller;
