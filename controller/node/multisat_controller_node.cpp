@@ -178,11 +178,7 @@ void MultisatControllerNode::ControlOne(Satellite& sat, std::uint32_t index,
     if (sat.safe) sat.law->Reset();  // the memory from before the outage is not the present
     sat.safe = false;
     sat.controlled_once = true;
-    control::ControlInput in;
-    in.q_IB = QuatXyzw(a->values[0], a->values[1], a->values[2], a->values[3]);
-    in.w_IB_B = Eigen::Vector3d(r->values[0], r->values[1], r->values[2]);
-    in.h_w_B = Eigen::Vector3d(w->values[0], w->values[1], w->values[2]);
-    out = sat.law->Update(in);
+    out = sat.law->Update(InputOf(*a, *r, *w));
   } else {
     if (!sat.safe && sat.controlled_once) {
       ++sat.safe_episodes;
@@ -203,7 +199,6 @@ void MultisatControllerNode::LockstepStep(std::uint32_t index, const MeasuredSet
   if (lockstep_stopped_) return;
   Satellite& sat = satellites_[index];
   if (m.attitude.seq == 1) sat.law->Reset();  // a (re)started plant begins at t = 0
-  sat.safe = false;
   const control::ControlOutput out = sat.law->Update(InputOf(m.attitude, m.rate, m.wheels));
   command_.satellite_id(sat.id);
   FillCommand(command_, ++sat.seq, out, m.attitude, m.rate.seq, false);

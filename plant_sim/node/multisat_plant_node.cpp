@@ -129,6 +129,12 @@ dds::Outcome MultisatPlantNode::Run() {
   return completed ? dds::Outcome::kDone : dds::Outcome::kStopped;
 }
 
+void MultisatPlantNode::Record(Satellite& sat, const plant::TrajectorySample& s) {
+  sat.metrics->Add(s);
+  sat.csv->Add(s);
+  ++sat.recorded;
+}
+
 void MultisatPlantNode::OnCommand(std::uint32_t /*index*/, const ReceivedTorqueCommand& c) {
   {
     const std::lock_guard<std::mutex> lock(answer_mutex_);
@@ -177,10 +183,7 @@ bool MultisatPlantNode::RunLockstep() {
       const Eigen::Vector3d cmd = ToVector(c->wheel_torque_cmd_nm);
       const Eigen::Vector3d s = ToVector(c->sliding_variable);
       for (int j = 0; j < steps_per_period_; ++j) {
-        const plant::TrajectorySample sample = plant::SampleBeforeStep(*sat.plant, cmd, s);
-        sat.metrics->Add(sample);
-        sat.csv->Add(sample);
-        ++sat.recorded;
+        Record(sat, plant::SampleBeforeStep(*sat.plant, cmd, s));
         sat.plant->Advance(cmd);
       }
     }
@@ -207,12 +210,7 @@ bool MultisatPlantNode::RunRealtime() {
   dds::NodeHarness::Supervision supervision;
   supervision.tick = std::chrono::milliseconds(20);
   supervision.drain = [this] {
-    while (const auto row = rows_->TryPop()) {
-      Satellite& sat = satellites_[row->index];
-      sat.metrics->Add(row->sample);
-      sat.csv->Add(row->sample);
-      ++sat.recorded;
-    }
+    while (const auto row = rows_->TryPop()) Record(satellites_[row->index], row->sample);
   };
   supervision.report = [this] { commands_->ReportChanges(); };
   supervision.deadline_misses = [this] { return commands_->matched_deadline_misses(); };

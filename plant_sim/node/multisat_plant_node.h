@@ -75,6 +75,8 @@ class MultisatPlantNode {
   bool RunRealtime();
   bool RunLockstep();
   void OnCommand(std::uint32_t index, const ReceivedTorqueCommand& c);  // lockstep, listener
+  // One step of satellite `sat` into its metrics and CSV (off the loop thread).
+  void Record(Satellite& sat, const plant::TrajectorySample& s);
   bool Cycle(std::int64_t intended_ns) noexcept;
   void Step(Satellite& sat, std::uint32_t index, std::int64_t now_ns) noexcept;
   void Publish(std::uint32_t id, std::uint64_t seq, const plant::ScenarioPlant& p) noexcept;
